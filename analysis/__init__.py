@@ -1,0 +1,1 @@
+"""analysis: loop analysis, reports and (later) tuning built on fotf and uam."""

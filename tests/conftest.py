@@ -1,0 +1,25 @@
+"""Shared fixtures: close figures, and check that no test leaves defaults changed."""
+
+import copy
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import pytest  # noqa: E402
+
+import fotf.config  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _defaults_unchanged():
+    before = copy.deepcopy(fotf.config.defaults)
+    yield
+    assert fotf.config.defaults == before, "a test changed fotf.config.defaults"
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
