@@ -10,6 +10,7 @@ python-control systems through rational approximations.
 from .config import defaults, get_default, reset_defaults, set_defaults
 
 # --- core: the FOTF class, parsing, arithmetic, stability -------------------
+from .core import FOTF
 # --- end core ---------------------------------------------------------------
 
 # --- frequency: margins and norms -------------------------------------------
