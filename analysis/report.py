@@ -1,0 +1,147 @@
+"""The report written by ``fopid-uam report``: sections -> ``report.md`` and ``index.html``.
+
+Each section is built by a function ``build(outdir: Path) -> Section`` that saves its
+figures (PNG) into ``outdir`` and returns Markdown that refers to them by file name.
+:func:`write_report` collects the sections, writes ``report.md`` next to the figures and a
+self-contained ``index.html`` with every figure embedded as a data URI.
+"""
+
+from __future__ import annotations
+
+import base64
+import datetime as _dt
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+__all__ = ["Section", "write_report", "ReportResult"]
+
+
+@dataclass
+class Section:
+    """One section of the report.
+
+    Parameters
+    ----------
+    title : str
+        Section heading (rendered as a level-2 heading).
+    markdown : str
+        Body in Markdown (tables, lists, images as ``![caption](file.png)``); headings
+        inside it should start at level 3.
+    figures : list of pathlib.Path
+        PNG files the body refers to, already saved in the output folder.
+
+    Examples
+    --------
+    >>> from analysis.report import Section
+    >>> Section("Margins", "| a | b |\\n|---|---|\\n| 1 | 2 |").title
+    'Margins'
+    """
+
+    title: str
+    markdown: str
+    figures: list[Path] = field(default_factory=list)
+
+
+@dataclass
+class ReportResult:
+    """Paths written by :func:`write_report`.
+
+    Attributes
+    ----------
+    markdown : pathlib.Path
+        ``report.md``.
+    html : pathlib.Path
+        ``index.html`` (self-contained).
+    sections : list of Section
+        The sections, in order.
+    """
+
+    markdown: Path
+    html: Path
+    sections: list[Section]
+
+
+_CSS = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto;
+       padding: 0 1em; line-height: 1.45; color: #222; }
+table { border-collapse: collapse; margin: 1em 0; }
+th, td { border: 1px solid #bbb; padding: 0.3em 0.7em; text-align: right; }
+th { background: #eee; }
+td:first-child, th:first-child { text-align: left; }
+img { max-width: 100%; }
+code { background: #f4f4f4; padding: 0 0.2em; }
+pre { background: #f4f4f4; padding: 0.6em; overflow-x: auto; }
+"""
+
+
+def _embed_images(html: str, folder: Path) -> str:
+    def repl(match: re.Match[str]) -> str:
+        src = match.group(1)
+        path = folder / src
+        if src.startswith("data:") or not path.is_file():
+            if not src.startswith("data:"):
+                raise FileNotFoundError(f"report refers to a missing figure {src!r}")
+            return match.group(0)
+        data = base64.b64encode(path.read_bytes()).decode("ascii")
+        return f'src="data:image/png;base64,{data}"'
+
+    return re.sub(r'src="([^"]+)"', repl, html)
+
+
+def write_report(
+    outdir: str | Path,
+    builders: Sequence[Callable[[Path], Section]],
+    title: str = "fopid-uam report",
+) -> ReportResult:
+    """Build every section and write ``report.md`` and ``index.html`` into `outdir`.
+
+    Parameters
+    ----------
+    outdir : str or pathlib.Path
+        Output folder (created if missing).
+    builders : sequence of callables
+        Each takes the output folder and returns a :class:`Section`.
+    title : str, optional
+        Report title.
+
+    Returns
+    -------
+    ReportResult
+        Paths of the files written and the sections.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from analysis.report import Section, write_report
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     res = write_report(d, [lambda out: Section("Hello", "Some *text*.")])
+    ...     "<em>text</em>" in res.html.read_text()
+    True
+    """
+    import markdown as md
+
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    sections = [build(out) for build in builders]
+    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    parts = [f"# {title}\n", f"Generated {stamp}.\n"]
+    parts.append("## Contents\n")
+    parts += [f"{i}. {s.title}" for i, s in enumerate(sections, 1)]
+    parts.append("")
+    for s in sections:
+        parts.append(f"## {s.title}\n")
+        parts.append(s.markdown.strip() + "\n")
+    text = "\n".join(parts)
+    md_path = out / "report.md"
+    md_path.write_text(text, encoding="utf-8")
+    body = md.markdown(text, extensions=["tables", "fenced_code"])
+    html = (
+        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'>"
+        f"<title>{title}</title><style>{_CSS}</style></head><body>\n"
+        f"{_embed_images(body, out)}\n</body></html>\n"
+    )
+    html_path = out / "index.html"
+    html_path.write_text(html, encoding="utf-8")
+    return ReportResult(markdown=md_path, html=html_path, sections=sections)
