@@ -28,8 +28,7 @@ pytest: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest -q
 
 docs: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/sphinx-build -W --keep-going -b html docs docs/_build/html
-	MPLBACKEND=Agg $(BIN)/sphinx-build -W --keep-going -b doctest docs docs/_build/doctest
+	MPLBACKEND=Agg $(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 bench: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py

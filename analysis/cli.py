@@ -1,0 +1,103 @@
+"""The ``fopid-uam`` command line: ``report`` and the subcommands of the uam package.
+
+Examples
+--------
+>>> from analysis.cli import build_parser
+>>> build_parser().parse_args(["report", "--out", "out"]).out
+'out'
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+__all__ = ["build_parser", "main", "REPORT_SECTIONS"]
+
+#: Report sections in order, as ``module:function`` names; each function takes the
+#: output folder and returns an :class:`analysis.report.Section`.
+REPORT_SECTIONS: tuple[str, ...] = (
+    "analysis.sections.loop_section:build",
+    "analysis.sections.approx_section:build",
+    "analysis.sections.uam_section:build",
+)
+
+
+def _load(spec: str) -> Callable:
+    module, func = spec.split(":")
+    return getattr(importlib.import_module(module), func)
+
+
+def _run_report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
+    builders = [_load(spec) for spec in REPORT_SECTIONS]
+    result = write_report(Path(args.out), builders)
+    print(f"wrote {result.html} and {result.markdown}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the argument parser of the ``fopid-uam`` command.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Parser with one subcommand per job.
+
+    Examples
+    --------
+    >>> from analysis.cli import build_parser
+    >>> "report" in build_parser().format_help()
+    True
+    """
+    parser = argparse.ArgumentParser(
+        prog="fopid-uam",
+        description="Fractional-order control of an unmanned aerial manipulator.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    rep = sub.add_parser("report", help="write the HTML/Markdown report")
+    rep.add_argument("--out", default="report", help="output folder (default: report)")
+    rep.set_defaults(func=_run_report)
+    try:
+        uam_cli = importlib.import_module("uam.cli")
+    except ModuleNotFoundError as exc:  # the uam CLI is optional only while unbuilt
+        if exc.name != "uam.cli":
+            raise
+    else:
+        uam_cli.add_subcommands(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``fopid-uam`` command.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments without the program name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status.
+
+    Examples
+    --------
+    >>> from analysis.cli import main
+    >>> try:
+    ...     main(["--help"])
+    ... except SystemExit as exc:
+    ...     exc.code
+    usage: fopid-uam ...
+    0
+    """
+    args = build_parser().parse_args(argv)
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
