@@ -16,7 +16,9 @@ import fotf.config  # noqa: E402
 def _defaults_unchanged():
     before = copy.deepcopy(fotf.config.defaults)
     yield
-    assert fotf.config.defaults == before, "a test changed fotf.config.defaults"
+    # modules may register new defaults when first imported; existing ones must stay
+    after = {key: fotf.config.defaults.get(key) for key in before}
+    assert after == before, "a test changed fotf.config.defaults"
 
 
 @pytest.fixture(autouse=True)
