@@ -11,6 +11,8 @@ from .config import defaults, get_default, reset_defaults, set_defaults
 
 # --- core: the FOTF class, parsing, arithmetic, stability -------------------
 from .core import FOTF
+from .interconnect import feedback, parallel, series
+from .parse import FOTFParseError, fotf, parse
 # --- end core ---------------------------------------------------------------
 
 # --- frequency: margins and norms -------------------------------------------

@@ -4,21 +4,39 @@
 coefficients and real orders of any sign. Terms are kept normalised: equal orders
 merged, zero coefficients dropped, orders sorted in decreasing order, and the common
 monomial factor ``s^m`` of numerator and denominator cancelled so that the smallest
-order of the denominator is zero.
+order of the denominator is zero. A numerator that is a constant multiple of the
+denominator (``G/G``) is cancelled to a monomial as well.
+
+Arithmetic (``+ - * /`` and powers) works between :class:`FOTF`, real numbers,
+numpy scalars and SISO continuous-time :class:`control.TransferFunction` objects and
+always returns an :class:`FOTF`.
 """
 
 from __future__ import annotations
 
 import numbers
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from . import display as _display
+from .config import get_default
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .stability import StabilityResult
 
 __all__ = ["FOTF"]
 
 #: two orders closer than this are treated as equal when terms are merged
 ORDER_MERGE_TOL = 1e-12
+
+#: relative tolerance of ``==`` between two systems
+EQUALITY_RTOL = 1e-12
+
+#: sums of like terms below this many ulps of the summed magnitudes are round-off
+_CANCEL_ULPS = 8.0
 
 
 def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
@@ -43,22 +61,65 @@ def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
 def _normalise_terms(
     coef: NDArray[np.float64], orders: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Merge equal orders, drop zero coefficients, sort by decreasing order."""
+    """Merge equal orders, drop zero coefficients, sort by decreasing order.
+
+    A merged sum that is at round-off level of the magnitudes that were summed
+    (``|sum| <= 8 eps sum|c|``) is treated as an exact cancellation and dropped.
+    """
     if coef.size == 0:
         return coef, orders
     idx = np.argsort(-orders, kind="stable")
     coef, orders = coef[idx], orders[idx]
     out_c: list[float] = []
+    out_a: list[float] = []
     out_o: list[float] = []
     for c, o in zip(coef, orders, strict=True):
         if out_o and abs(out_o[-1] - o) <= ORDER_MERGE_TOL * max(1.0, abs(o)):
             out_c[-1] += c
+            out_a[-1] += abs(c)
         else:
             out_c.append(float(c))
+            out_a.append(abs(float(c)))
             out_o.append(float(o))
-    c_arr, o_arr = np.array(out_c), np.array(out_o)
-    keep = c_arr != 0.0
+    c_arr, o_arr, a_arr = np.array(out_c), np.array(out_o), np.array(out_a)
+    keep = np.abs(c_arr) > _CANCEL_ULPS * np.finfo(float).eps * a_arr
+    keep &= c_arr != 0.0
     return c_arr[keep], o_arr[keep]
+
+
+def _proportional(
+    b: NDArray, nb: NDArray, a: NDArray, na: NDArray, rtol: float = EQUALITY_RTOL
+) -> tuple[float, float] | None:
+    """``(c, m)`` if ``num == c s^m den`` term by term within `rtol`, else ``None``."""
+    if b.size != a.size or b.size < 2:
+        return None
+    shift = nb - na
+    if np.max(np.abs(shift - shift[0])) > ORDER_MERGE_TOL * max(1.0, float(np.max(np.abs(nb)))):
+        return None
+    ratio = b / a
+    if np.max(np.abs(ratio - ratio[0])) > rtol * abs(ratio[0]):
+        return None
+    return float(ratio[0]), float(shift[0])
+
+
+def _mul_terms(
+    c1: NDArray, o1: NDArray, c2: NDArray, o2: NDArray
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Product of two pseudo-polynomials: term convolution, then merge."""
+    coef = np.outer(c1, c2).ravel()
+    orders = np.add.outer(o1, o2).ravel()
+    return _normalise_terms(coef, orders)
+
+
+def _add_terms(
+    c1: NDArray, o1: NDArray, c2: NDArray, o2: NDArray
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Sum of two pseudo-polynomials."""
+    return _normalise_terms(np.concatenate([c1, c2]), np.concatenate([o1, o2]))
+
+
+def _delays_equal(t1: float, t2: float) -> bool:
+    return abs(t1 - t2) <= 1e-12 * max(1.0, abs(t1), abs(t2))
 
 
 class FOTF:
@@ -86,19 +147,37 @@ class FOTF:
     num, num_orders, den, den_orders : ndarray
         Normalised terms: orders strictly decreasing, no zero coefficient, and the
         smallest denominator order equal to zero (a common factor ``s^m`` is moved
-        into the numerator orders).
+        into the numerator orders). When the numerator is a constant multiple of the
+        denominator times ``s^m`` (within a relative ``1e-12``) the system is stored
+        as the monomial ``c s^m / 1``.
     delay : float
         The delay ``tau``.
+
+    See Also
+    --------
+    fotf.fotf : factory from strings, python-control systems and numbers.
+
+    Notes
+    -----
+    Powers ``s^alpha`` are evaluated on the principal branch of the logarithm,
+    ``-pi < arg s <= pi``. Arithmetic returns new, normalised objects; ``G == H``
+    compares the normalised terms (after scaling both so that the leading
+    denominator coefficient is one) within a relative ``1e-12`` and the delays.
 
     Examples
     --------
     >>> from fotf import FOTF
     >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])   # 1/(s^0.5 + 1)
-    >>> complex(G(1j)).real.round(6)
+    >>> round(G(1j).real, 6)
     0.5
+    >>> print(G * 2)
+        2
+    ---------
+    s^0.5 + 1
     """
 
     __array_priority__ = 20  # numpy scalars defer to our reflected operators
+    __hash__ = None  # mutable numpy attributes and a tolerant ==: not hashable
 
     def __init__(
         self,
@@ -136,6 +215,10 @@ class FOTF:
         if b.size == 0:
             # the zero system: 0/1
             a, na = np.array([1.0]), np.array([0.0])
+        prop = _proportional(b, nb, a, na)
+        if prop is not None:
+            b, nb = np.array([prop[0]]), np.array([prop[1]])
+            a, na = np.array([1.0]), np.array([0.0])
         self.num = b
         self.num_orders = nb
         self.den = a
@@ -164,6 +247,26 @@ class FOTF:
         """
         return self.num.size == 0
 
+    def is_static(self) -> bool:
+        """Whether ``G`` is a constant gain (no ``s`` and no delay).
+
+        Examples
+        --------
+        >>> from fotf import FOTF
+        >>> FOTF([3.0], [0.0], [2.0], [0.0]).is_static()
+        True
+        """
+        if self.delay != 0.0:
+            return False
+        if self.is_zero():
+            return True
+        return bool(
+            self.num.size == 1
+            and self.den.size == 1
+            and self.num_orders[0] == 0.0
+            and self.den_orders[0] == 0.0
+        )
+
     def relative_order(self) -> float:
         """Highest denominator order minus highest numerator order.
 
@@ -178,6 +281,17 @@ class FOTF:
         if self.is_zero():
             return float("inf")
         return float(self.den_orders[0] - self.num_orders[0])
+
+    def orders(self) -> NDArray[np.float64]:
+        """All orders of numerator and denominator, sorted, without repeats.
+
+        Examples
+        --------
+        >>> from fotf import FOTF
+        >>> FOTF([1.0], [0.0], [1.0, 1.0], [1.5, 0.0]).orders().tolist()
+        [0.0, 1.5]
+        """
+        return np.unique(np.concatenate([self.num_orders, self.den_orders]))
 
     # ------------------------------------------------------------- evaluation
     def __call__(self, s: ArrayLike) -> Any:
@@ -225,6 +339,519 @@ class FOTF:
         if low > 0:
             return 0.0
         return complex(self.num[-1] / self.den[-1])
+
+    def frequency_response(
+        self, omega: ArrayLike | None = None, *, name: str | None = None
+    ) -> control.FrequencyResponseData:
+        """Exact frequency response ``G(j omega)`` as python-control FRD.
+
+        Parameters
+        ----------
+        omega : array_like, optional
+            Angular frequencies in rad/s (finite, >= 0). Default: ``freq.omega_num``
+            log-spaced points in ``freq.omega_limits`` (see :mod:`fotf.config`).
+        name : str, optional
+            Name of the returned system (default ``"G"``); python-control's
+            ``bode_plot`` needs a named FRD.
+
+        Returns
+        -------
+        control.FrequencyResponseData
+            The values ``G(j omega)`` including the delay factor ``exp(-j omega tau)``;
+            it can be passed to ``control.bode_plot``, ``control.nyquist_plot`` and
+            ``control.nichols_plot``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from fotf import FOTF
+        >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])
+        >>> frd = G.frequency_response([0.1, 1.0, 10.0])
+        >>> bool(np.allclose(frd.frdata[0, 0], G(1j * np.array([0.1, 1.0, 10.0]))))
+        True
+        """
+        if omega is None:
+            lo, hi = get_default("freq.omega_limits")
+            omega_arr = np.logspace(np.log10(lo), np.log10(hi), get_default("freq.omega_num"))
+        else:
+            omega_arr = _as_real_vector(omega, "omega")
+            if np.any(omega_arr < 0):
+                raise ValueError(f"omega must be >= 0, got {omega_arr.min()}")
+        if name is None:
+            name = "G"
+        if not isinstance(name, str):
+            raise TypeError(f"name must be a string, got {name!r}")
+        resp = self(1j * omega_arr)
+        return control.FrequencyResponseData(resp, omega_arr, name=name)
+
+    def dcgain(self) -> float:
+        """Steady-state gain, the limit of ``G(s)`` as ``s -> 0``.
+
+        Returns
+        -------
+        float
+            Finite gain, ``0.0`` for a zero at the origin, or ``+-inf`` (sign of the
+            lowest-order coefficient ratio) for a pole at the origin.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("2/(s^0.5 + 4)").dcgain()
+        0.5
+        >>> fotf("-1/(s^0.3*(s + 1))").dcgain()
+        -inf
+        """
+        if self.is_zero():
+            return 0.0
+        ratio = float(self.num[-1] / self.den[-1])
+        low = self.num_orders[-1]
+        if low < 0:
+            return float(np.copysign(np.inf, ratio))
+        if low > 0:
+            return 0.0
+        return ratio
+
+    # ------------------------------------------------------------- arithmetic
+    def __neg__(self) -> FOTF:
+        return FOTF(-self.num, self.num_orders, self.den, self.den_orders, self.delay)
+
+    def __pos__(self) -> FOTF:
+        return self
+
+    def __add__(self, other: Any) -> FOTF:
+        try:
+            other = _convert(other, "other")
+        except TypeError:
+            return NotImplemented
+        if self.is_zero():
+            return other
+        if other.is_zero():
+            return self
+        if not _delays_equal(self.delay, other.delay):
+            raise ValueError(
+                "cannot add systems with different delays exactly "
+                f"(delay={self.delay} and delay={other.delay}): the sum is not a "
+                "fractional transfer function times one exponential"
+            )
+        same_den = (
+            self.den.size == other.den.size
+            and np.allclose(self.den_orders, other.den_orders, rtol=0, atol=ORDER_MERGE_TOL)
+            and np.allclose(self.den, other.den, rtol=EQUALITY_RTOL, atol=0)
+        )
+        if same_den:
+            num = _add_terms(self.num, self.num_orders, other.num, other.num_orders)
+            den = (self.den, self.den_orders)
+        else:
+            n1 = _mul_terms(self.num, self.num_orders, other.den, other.den_orders)
+            n2 = _mul_terms(other.num, other.num_orders, self.den, self.den_orders)
+            num = _add_terms(*n1, *n2)
+            den = _mul_terms(self.den, self.den_orders, other.den, other.den_orders)
+        return FOTF(*num, *den, delay=self.delay)
+
+    def __radd__(self, other: Any) -> FOTF:
+        return self + other
+
+    def __sub__(self, other: Any) -> FOTF:
+        try:
+            other = _convert(other, "other")
+        except TypeError:
+            return NotImplemented
+        return self + (-other)
+
+    def __rsub__(self, other: Any) -> FOTF:
+        return (-self) + other
+
+    def __mul__(self, other: Any) -> FOTF:
+        try:
+            other = _convert(other, "other")
+        except TypeError:
+            return NotImplemented
+        if self.is_zero() or other.is_zero():
+            return FOTF([0.0], [0.0], [1.0], [0.0])
+        num = _mul_terms(self.num, self.num_orders, other.num, other.num_orders)
+        den = _mul_terms(self.den, self.den_orders, other.den, other.den_orders)
+        return FOTF(*num, *den, delay=self.delay + other.delay)
+
+    def __rmul__(self, other: Any) -> FOTF:
+        return self * other
+
+    def __truediv__(self, other: Any) -> FOTF:
+        try:
+            other = _convert(other, "other")
+        except TypeError:
+            return NotImplemented
+        return self * other._inverse()
+
+    def __rtruediv__(self, other: Any) -> FOTF:
+        try:
+            other = _convert(other, "other")
+        except TypeError:
+            return NotImplemented
+        return other * self._inverse()
+
+    def _inverse(self) -> FOTF:
+        """``1/G``; only possible without delay and for a non-zero system."""
+        if self.is_zero():
+            raise ZeroDivisionError("division by the zero system")
+        if self.delay != 0.0:
+            raise ValueError(
+                f"cannot invert a system with delay={self.delay}: exp(+delay*s) is a "
+                "prediction, not representable (only delays >= 0 are allowed)"
+            )
+        return FOTF(self.den, self.den_orders, self.num, self.num_orders)
+
+    def __pow__(self, exponent: Any) -> FOTF:
+        """``G**n`` for integer ``n``; ``G**alpha`` for real alpha on monomials."""
+        if isinstance(exponent, bool) or not isinstance(exponent, numbers.Real):
+            return NotImplemented
+        if not np.isfinite(exponent):
+            raise ValueError(f"exponent must be finite, got {exponent}")
+        if float(exponent).is_integer():
+            n = int(exponent)
+            base = self if n >= 0 else self._inverse()
+            result = FOTF([1.0], [0.0], [1.0], [0.0])
+            k = abs(n)
+            while k:  # binary exponentiation
+                if k & 1:
+                    result = result * base
+                k >>= 1
+                if k:
+                    base = base * base
+            return result
+        alpha = float(exponent)
+        if self.num.size != 1 or self.den.size != 1:
+            raise ValueError(
+                f"a non-integer power (exponent={alpha}) is only defined for monomials "
+                "c*s^beta (one numerator and one denominator term); this system has "
+                f"{self.num.size} numerator and {self.den.size} denominator terms, and "
+                "a power of a sum of powers of s is not a fractional transfer function"
+            )
+        c = self.num[0] / self.den[0]
+        if c < 0:
+            raise ValueError(
+                f"a non-integer power (exponent={alpha}) of a monomial with negative "
+                f"coefficient {c} is not real"
+            )
+        if alpha < 0 and self.delay:
+            raise ValueError(
+                f"a negative power (exponent={alpha}) of a system with delay={self.delay} "
+                "would need a negative delay"
+            )
+        return FOTF(
+            [c**alpha], [self.num_orders[0] * alpha], [1.0], [0.0], delay=self.delay * alpha
+        )
+
+    # ----------------------------------------------------------- connections
+    def feedback(self, other: Any = 1, sign: int = -1) -> FOTF:
+        """Closed loop ``G / (1 - sign G H)`` with `other` in the feedback path.
+
+        Parameters
+        ----------
+        other : FOTF, control.TransferFunction or float, optional
+            Feedback system ``H`` (default 1, unity feedback).
+        sign : {-1, 1}, optional
+            -1 (default) for negative feedback, +1 for positive feedback.
+
+        Returns
+        -------
+        FOTF
+            The closed loop, numerator ``n_G d_H`` and denominator
+            ``d_G d_H - sign n_G n_H``.
+
+        Raises
+        ------
+        ValueError
+            If the loop ``G H`` has a delay (the closed loop is not a fractional
+            transfer function times one exponential) or `sign` is not +-1.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> print(fotf("1/s^0.5").feedback())
+            1
+        ---------
+        s^0.5 + 1
+        """
+        if isinstance(sign, bool) or sign not in (-1, 1):
+            raise ValueError(f"sign must be -1 or 1, got {sign!r}")
+        H = _convert(other, "other")
+        if self.is_zero():
+            return self
+        if H.is_zero():
+            return self
+        if self.delay + H.delay != 0.0:
+            raise ValueError(
+                "cannot close a loop with a delay exactly: the loop G*H has delay "
+                f"{self.delay + H.delay} (G: {self.delay}, H: {H.delay}); approximate the "
+                "delay first"
+            )
+        num = _mul_terms(self.num, self.num_orders, H.den, H.den_orders)
+        dd = _mul_terms(self.den, self.den_orders, H.den, H.den_orders)
+        nn = _mul_terms(self.num, self.num_orders, H.num, H.num_orders)
+        den = _add_terms(*dd, -sign * nn[0], nn[1])
+        if den[0].size == 0:
+            raise ValueError("the closed loop 1 - sign*G*H is identically zero (algebraic loop)")
+        return FOTF(*num, *den)
+
+    # ------------------------------------------------------------- comparison
+    def _scaled(self) -> tuple[NDArray, NDArray]:
+        scale = self.den[0]
+        return self.num / scale, self.den / scale
+
+    def isclose(self, other: Any, rtol: float = 1e-9) -> bool:
+        """Whether two systems have the same terms within a relative tolerance.
+
+        Both systems are scaled so that the leading denominator coefficient is one;
+        then the number of terms must agree, orders must agree within
+        ``rtol * max(1, |order|)``, coefficients within ``rtol`` times the largest
+        coefficient of the pseudo-polynomial, and the delays within ``rtol``.
+
+        Parameters
+        ----------
+        other : FOTF, control.TransferFunction or float
+            System to compare with.
+        rtol : float, optional
+            Relative tolerance (default ``1e-9``).
+
+        Returns
+        -------
+        bool
+            ``True`` if the normalised terms agree.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("1/(s^0.5+1)").isclose(fotf("2/(2*s^0.5+2.0000000001)"), rtol=1e-6)
+        True
+        """
+        if not isinstance(rtol, numbers.Real) or not rtol >= 0:
+            raise ValueError(f"rtol must be a real number >= 0, got {rtol!r}")
+        other = _convert(other, "other")
+        if self.num.size != other.num.size or self.den.size != other.den.size:
+            return False
+        if abs(self.delay - other.delay) > rtol * max(1.0, self.delay, other.delay):
+            return False
+        n1, d1 = self._scaled()
+        n2, d2 = other._scaled()
+        for o1, o2 in ((self.num_orders, other.num_orders), (self.den_orders, other.den_orders)):
+            if np.any(np.abs(o1 - o2) > rtol * np.maximum(1.0, np.abs(o1))):
+                return False
+        for c1, c2 in ((n1, n2), (d1, d2)):
+            if c1.size and np.max(np.abs(c1 - c2)) > rtol * np.max(np.abs(c1)):
+                return False
+        return True
+
+    def __eq__(self, other: object) -> bool:
+        try:
+            other_f = _convert(other, "other")
+        except (TypeError, ValueError):
+            return NotImplemented
+        return self.isclose(other_f, rtol=EQUALITY_RTOL)
+
+    # --------------------------------------------------- stability and roots
+    def commensurate_order(self, tol: float | None = None) -> float:
+        """Largest ``q`` such that every order is an integer multiple of ``q``.
+
+        See :func:`fotf.commensurate_order` for the method and parameters.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Tolerance of the rational approximation of the orders (default
+            ``stability.commensurate_tol``).
+
+        Returns
+        -------
+        float
+            The commensurate order ``q > 0`` (1 for a static gain).
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("1/(s^0.8 + 0.1*s^0.1 + 1)").commensurate_order()
+        0.1
+        """
+        from .stability import commensurate_order
+
+        return commensurate_order(self, tol=tol)
+
+    def poles(self, tol: float | None = None) -> NDArray[np.complex128]:
+        """Poles on the principal Riemann sheet.
+
+        See :func:`fotf.poles` for the convention.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Tolerance of the commensurate order (see :meth:`commensurate_order`).
+
+        Returns
+        -------
+        ndarray of complex
+            The poles ``s = w^(1/q)`` for the roots ``w`` of the denominator in
+            ``w = s^q`` with ``|arg w| < q pi``.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("1/(s^2 + 3*s + 2)").poles().real.round(6).tolist()
+        [-2.0, -1.0]
+        """
+        from .stability import poles
+
+        return poles(self, tol=tol)
+
+    def zeros(self, tol: float | None = None) -> NDArray[np.complex128]:
+        """Zeros on the principal Riemann sheet.
+
+        See :func:`fotf.zeros` for the convention.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Tolerance of the commensurate order (see :meth:`commensurate_order`).
+
+        Returns
+        -------
+        ndarray of complex
+            The zeros, mapped like :meth:`poles`.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("(s + 3)/(s^2 + 1)").zeros().real.round(6).tolist()
+        [-3.0]
+        """
+        from .stability import zeros
+
+        return zeros(self, tol=tol)
+
+    def stability(self, tol: float | None = None) -> StabilityResult:
+        """Matignon stability test with the deciding conditions exposed.
+
+        See :func:`fotf.stability`.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Tolerance of the commensurate order (see :meth:`commensurate_order`).
+
+        Returns
+        -------
+        fotf.StabilityResult
+            ``.stable``, ``.q``, ``.roots_w``, ``.critical_arg``, ``.min_margin``,
+            ``.reason``.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("1/(s^1.5 + 1)").stability().stable
+        True
+        """
+        from .stability import stability
+
+        return stability(self, tol=tol)
+
+    def is_stable(self, tol: float | None = None) -> bool:
+        """Bounded-input bounded-output stability by Matignon's theorem.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Tolerance of the commensurate order (see :meth:`commensurate_order`).
+
+        Returns
+        -------
+        bool
+            ``True`` if every root ``w`` of the denominator in ``w = s^q``
+            satisfies ``|arg w| > q pi / 2``.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("1/(s^2.1 + 1)").is_stable()
+        False
+        """
+        return self.stability(tol=tol).stable
+
+    # --------------------------------------------------------------- symbolic
+    def to_sympy(self, s: Any = None) -> Any:
+        """The transfer function as a sympy expression.
+
+        See :func:`fotf.to_sympy`.
+
+        Parameters
+        ----------
+        s : sympy.Symbol, optional
+            The Laplace variable (default ``Symbol("s")``).
+
+        Returns
+        -------
+        sympy.Expr
+            ``num/den * exp(-delay*s)`` with rational exponents for short decimals.
+
+        Examples
+        --------
+        >>> from fotf import fotf
+        >>> fotf("1/(s^0.5 + 1)").to_sympy()
+        1/(sqrt(s) + 1)
+        """
+        from .symbolic import to_sympy
+
+        return to_sympy(self, s)
+
+    # ---------------------------------------------------------------- display
+    def __str__(self) -> str:
+        return _display.fraction_str(
+            self.num, self.num_orders, self.den, self.den_orders, self.delay
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"FOTF({self.num.tolist()!r}, {self.num_orders.tolist()!r}, "
+            f"{self.den.tolist()!r}, {self.den_orders.tolist()!r}, delay={self.delay!r})"
+        )
+
+    def _repr_html_(self) -> str:
+        return _display.fraction_latex(
+            self.num, self.num_orders, self.den, self.den_orders, self.delay
+        )
+
+    def _repr_latex_(self) -> str:
+        return self._repr_html_()
+
+
+def _from_transfer_function(sys: control.TransferFunction, name: str) -> FOTF:
+    """SISO continuous-time python-control TransferFunction -> FOTF."""
+    if not sys.issiso():
+        raise ValueError(
+            f"{name} must be a SISO TransferFunction, got {sys.noutputs} outputs and "
+            f"{sys.ninputs} inputs"
+        )
+    if control.isdtime(sys, strict=True):
+        raise ValueError(
+            f"{name} must be a continuous-time TransferFunction (dt=0), got dt={sys.dt}"
+        )
+    num = np.asarray(sys.num_array[0, 0], dtype=float)
+    den = np.asarray(sys.den_array[0, 0], dtype=float)
+    return FOTF(num, np.arange(num.size - 1, -1, -1.0), den, np.arange(den.size - 1, -1, -1.0))
+
+
+def _convert(x: Any, name: str) -> FOTF:
+    """Convert a known operand (FOTF, real number, SISO TF) to FOTF, else TypeError."""
+    if isinstance(x, FOTF):
+        return x
+    if isinstance(x, control.TransferFunction):
+        return _from_transfer_function(x, name)
+    if isinstance(x, (numbers.Real, np.floating, np.integer)) and not isinstance(x, bool):
+        value = float(x)
+        if not np.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value}")
+        return FOTF([value], [0.0], [1.0], [0.0])
+    raise TypeError(
+        f"{name} must be an FOTF, a real number or a SISO control.TransferFunction, "
+        f"got {type(x).__name__}"
+    )
 
 
 def _eval_terms(coef: NDArray, orders: NDArray, s: NDArray) -> NDArray:

@@ -1,0 +1,79 @@
+"""Text and LaTeX rendering of fractional transfer functions.
+
+Numbers are written with the shortest representation that reads back to the same
+float (``repr``), so that ``fotf.fotf(str(G)) == G`` holds exactly.
+"""
+
+from __future__ import annotations
+
+from numpy.typing import NDArray
+
+__all__: list[str] = []
+
+
+def _num(x: float) -> str:
+    """Shortest round-trip text for a float; integers without ``.0``."""
+    x = float(x)
+    if x.is_integer() and abs(x) < 2.0**53:
+        return str(int(x))
+    return repr(x)
+
+
+def _terms(coef: NDArray, orders: NDArray, latex: bool = False) -> str:
+    """``b1 s^o1 + b2 s^o2 ...`` (``0`` if there are no terms)."""
+    if coef.size == 0:
+        return "0"
+    parts: list[str] = []
+    for i, (c, o) in enumerate(zip(coef, orders, strict=True)):
+        mag = abs(float(c))
+        if o == 0.0:
+            body = _num(mag)
+        else:
+            if o == 1.0:
+                power = "s"
+            elif latex:
+                power = f"s^{{{_num(o)}}}"
+            else:
+                power = f"s^{_num(o)}"
+            body = power if mag == 1.0 else f"{_num(mag)} {power}"
+        if i == 0:
+            parts.append(("-" if c < 0 else "") + body)
+        else:
+            parts.append((" - " if c < 0 else " + ") + body)
+    return "".join(parts)
+
+
+def _shifted(num_orders: NDArray, den_orders: NDArray) -> tuple[NDArray, NDArray]:
+    """Multiply through by ``s^-m`` so that no order is negative when shown."""
+    low = min(0.0, float(num_orders.min()) if num_orders.size else 0.0)
+    return num_orders - low, den_orders - low
+
+
+def fraction_str(
+    num: NDArray, num_orders: NDArray, den: NDArray, den_orders: NDArray, delay: float
+) -> str:
+    """Two-line fraction like python-control's ``TransferFunction.__str__``."""
+    num_orders, den_orders = _shifted(num_orders, den_orders)
+    top = _terms(num, num_orders)
+    bottom = _terms(den, den_orders)
+    width = max(len(top), len(bottom))
+    prefix = f"exp(-{_num(delay)}*s) * " if delay else ""
+    pad = " " * len(prefix)
+    return "\n".join(
+        [
+            pad + top.center(width).rstrip(),
+            prefix + "-" * width,
+            pad + bottom.center(width).rstrip(),
+        ]
+    )
+
+
+def fraction_latex(
+    num: NDArray, num_orders: NDArray, den: NDArray, den_orders: NDArray, delay: float
+) -> str:
+    r"""``$$\dfrac{num}{den} e^{-tau s}$$`` for Jupyter."""
+    num_orders, den_orders = _shifted(num_orders, den_orders)
+    top = _terms(num, num_orders, latex=True)
+    bottom = _terms(den, den_orders, latex=True)
+    tail = f" e^{{-{_num(delay)}\\,s}}" if delay else ""
+    return f"$$\\dfrac{{{top}}}{{{bottom}}}{tail}$$"

@@ -1,0 +1,112 @@
+"""Block-diagram connections of fractional transfer functions.
+
+Each function accepts :class:`~fotf.FOTF`, real numbers and SISO continuous-time
+``control.TransferFunction`` objects and returns an :class:`~fotf.FOTF` with like
+terms combined and common factors cancelled.
+"""
+
+from __future__ import annotations
+
+from functools import reduce
+from typing import Any
+
+from .core import FOTF, _convert
+
+__all__ = ["feedback", "parallel", "series"]
+
+
+def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
+    """Feedback connection ``sys1 / (1 - sign sys1 sys2)``.
+
+    Parameters
+    ----------
+    sys1 : FOTF, control.TransferFunction or float
+        Forward path ``G``.
+    sys2 : FOTF, control.TransferFunction or float, optional
+        Feedback path ``H`` (default 1).
+    sign : {-1, 1}, optional
+        -1 (default) for negative feedback, +1 for positive feedback.
+
+    Returns
+    -------
+    FOTF
+        The closed loop.
+
+    Raises
+    ------
+    ValueError
+        If the loop has a delay (not representable exactly) or `sign` is not +-1.
+
+    See Also
+    --------
+    FOTF.feedback
+
+    Examples
+    --------
+    >>> import fotf
+    >>> G = fotf.fotf("1/(s^1.5 + 1)")
+    >>> print(fotf.feedback(G, 2))
+        1
+    ---------
+    s^1.5 + 3
+    """
+    return _convert(sys1, "sys1").feedback(_convert(sys2, "sys2"), sign=sign)
+
+
+def series(*sys: Any) -> FOTF:
+    """Series connection: the product ``sys[0] * sys[1] * ...``.
+
+    Parameters
+    ----------
+    *sys : FOTF, control.TransferFunction or float
+        One or more systems; delays add up.
+
+    Returns
+    -------
+    FOTF
+        The product.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> print(fotf.series(fotf.fotf("1/s^0.5"), fotf.fotf("s^0.5/(s + 1)")))
+      1
+    -----
+    s + 1
+    """
+    if not sys:
+        raise ValueError("series needs at least one system, got none")
+    systems = [_convert(x, f"sys[{i}]") for i, x in enumerate(sys)]
+    return reduce(lambda a, b: a * b, systems)
+
+
+def parallel(*sys: Any) -> FOTF:
+    """Parallel connection: the sum ``sys[0] + sys[1] + ...``.
+
+    Parameters
+    ----------
+    *sys : FOTF, control.TransferFunction or float
+        One or more systems; their delays must be equal (or the system zero).
+
+    Returns
+    -------
+    FOTF
+        The sum.
+
+    Raises
+    ------
+    ValueError
+        If two non-zero systems have different delays.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> print(fotf.parallel(fotf.fotf("1/s^0.5"), 1))
+    s^0.5 + 1
+    ---------
+      s^0.5
+    """
+    if not sys:
+        raise ValueError("parallel needs at least one system, got none")
+    systems = [_convert(x, f"sys[{i}]") for i, x in enumerate(sys)]
+    return reduce(lambda a, b: a + b, systems)

@@ -1,0 +1,364 @@
+"""The :func:`fotf` factory and a small parser for transfer-function strings.
+
+Grammar (recursive descent, no ``eval``)::
+
+    expr    := term (("+" | "-") term)*
+    term    := unary (("*" | "/") unary | primary-starting-with-s-exp-or-paren)*
+    unary   := ("+" | "-") unary | power
+    power   := primary (("^" | "**") unary)?        # exponent: a real constant
+    primary := NUMBER | "s" | "exp" "(" expr ")" | "(" expr ")"
+
+Juxtaposition is multiplication (``2s``, ``2 s^0.5``, ``(s+1)(s+2)``), so ``-s^2``
+means ``-(s^2)`` and ``s^-0.5`` is allowed. ``exp(arg)`` is a delay: ``arg`` must
+be ``-tau*s`` with ``tau >= 0``. The two-line output of ``str(G)`` (numerator,
+a line of dashes with an optional ``exp(-tau*s) *`` prefix, denominator) is read
+back as well.
+"""
+
+from __future__ import annotations
+
+import numbers
+import re
+from dataclasses import dataclass
+from typing import Any
+
+import control
+import numpy as np
+
+from .core import FOTF, _convert, _from_transfer_function
+
+__all__ = ["FOTFParseError", "fotf", "parse"]
+
+
+class FOTFParseError(ValueError):
+    """A transfer-function string could not be parsed.
+
+    Parameters
+    ----------
+    message : str
+        What went wrong.
+    text : str
+        The text that was parsed.
+    position : int
+        Index of the offending character in `text`.
+
+    Attributes
+    ----------
+    text : str
+        The text that was parsed.
+    position : int
+        Index of the offending character (0-based).
+
+    Examples
+    --------
+    >>> from fotf import fotf, FOTFParseError
+    >>> try:
+    ...     fotf("1/(s^0.5 + x)")
+    ... except FOTFParseError as err:
+    ...     print(err.position)
+    11
+    """
+
+    def __init__(self, message: str, text: str, position: int) -> None:
+        self.text = text
+        self.position = position
+        self.message = message
+        super().__init__(f"{message} at position {position}:\n  {text}\n  {' ' * position}^")
+
+
+@dataclass(frozen=True)
+class _Token:
+    kind: str  # "num", "name", "op", "end"
+    text: str
+    pos: int
+
+
+_NUMBER = re.compile(r"(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
+_NAME = re.compile(r"[A-Za-z_][A-Za-z_0-9]*")
+_OPS = ("**", "+", "-", "*", "/", "^", "(", ")")
+
+
+def _tokenise(text: str) -> list[_Token]:
+    tokens: list[_Token] = []
+    i = 0
+    while i < len(text):
+        ch = text[i]
+        if ch.isspace():
+            i += 1
+            continue
+        m = _NUMBER.match(text, i)
+        if m:
+            tokens.append(_Token("num", m.group(), i))
+            i = m.end()
+            continue
+        m = _NAME.match(text, i)
+        if m:
+            tokens.append(_Token("name", m.group(), i))
+            i = m.end()
+            continue
+        for op in _OPS:
+            if text.startswith(op, i):
+                tokens.append(_Token("op", op, i))
+                i += len(op)
+                break
+        else:
+            raise FOTFParseError(
+                f"unexpected character {ch!r} (allowed: numbers, s, exp, + - * / ^ ** ( ))",
+                text,
+                i,
+            )
+    tokens.append(_Token("end", "", len(text)))
+    return tokens
+
+
+_ONE = FOTF([1.0], [0.0], [1.0], [0.0])
+_S = FOTF([1.0], [1.0], [1.0], [0.0])
+
+
+class _Parser:
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.tokens = _tokenise(text)
+        self.i = 0
+
+    # token helpers
+    def peek(self) -> _Token:
+        return self.tokens[self.i]
+
+    def take(self) -> _Token:
+        tok = self.tokens[self.i]
+        self.i += 1
+        return tok
+
+    def error(self, message: str, pos: int) -> FOTFParseError:
+        return FOTFParseError(message, self.text, pos)
+
+    def expect(self, op: str) -> _Token:
+        tok = self.peek()
+        if tok.kind != "op" or tok.text != op:
+            found = "end of input" if tok.kind == "end" else repr(tok.text)
+            raise self.error(f"expected {op!r}, found {found}", tok.pos)
+        return self.take()
+
+    def apply(self, func: Any, pos: int) -> FOTF:
+        """Run an arithmetic step, turning its errors into parse errors at `pos`."""
+        try:
+            return func()
+        except (ValueError, ZeroDivisionError) as err:
+            raise self.error(str(err), pos) from err
+
+    # grammar
+    def parse(self) -> FOTF:
+        value = self.expr()
+        tok = self.peek()
+        if tok.kind != "end":
+            raise self.error(f"unexpected {tok.text!r} after a complete expression", tok.pos)
+        return value
+
+    def expr(self) -> FOTF:
+        value = self.term()
+        while (tok := self.peek()).kind == "op" and tok.text in "+-":
+            self.take()
+            rhs = self.term()
+            if tok.text == "+":
+                value = self.apply(lambda a=value, b=rhs: a + b, tok.pos)
+            else:
+                value = self.apply(lambda a=value, b=rhs: a - b, tok.pos)
+        return value
+
+    def term(self) -> FOTF:
+        value = self.unary()
+        while True:
+            tok = self.peek()
+            if tok.kind == "op" and tok.text in ("*", "/"):
+                self.take()
+                rhs = self.unary()
+                if tok.text == "*":
+                    value = self.apply(lambda a=value, b=rhs: a * b, tok.pos)
+                else:
+                    value = self.apply(lambda a=value, b=rhs: a / b, tok.pos)
+            elif tok.kind == "name" or (tok.kind == "op" and tok.text == "("):
+                rhs = self.power()  # implicit multiplication: 2s, (s+1)(s+2)
+                value = self.apply(lambda a=value, b=rhs: a * b, tok.pos)
+            else:
+                return value
+
+    def unary(self) -> FOTF:
+        tok = self.peek()
+        if tok.kind == "op" and tok.text in "+-":
+            self.take()
+            operand = self.unary()
+            return -operand if tok.text == "-" else operand
+        return self.power()
+
+    def power(self) -> FOTF:
+        base = self.primary()
+        tok = self.peek()
+        if tok.kind == "op" and tok.text in ("^", "**"):
+            self.take()
+            exp_pos = self.peek().pos
+            exponent = self.unary()
+            if not exponent.is_static():
+                raise self.error(
+                    "the exponent must be a real constant (no s, no exp)", exp_pos
+                )
+            alpha = exponent.dcgain()
+            return self.apply(lambda: base**alpha, tok.pos)
+        return base
+
+    def primary(self) -> FOTF:
+        tok = self.take()
+        if tok.kind == "num":
+            return FOTF([float(tok.text)], [0.0], [1.0], [0.0])
+        if tok.kind == "name":
+            if tok.text == "s":
+                return _S
+            if tok.text == "exp":
+                self.expect("(")
+                arg_pos = self.peek().pos
+                arg = self.expr()
+                self.expect(")")
+                return self.delay_factor(arg, arg_pos)
+            raise self.error(
+                f"unknown name {tok.text!r} (allowed: the variable 's' and 'exp')", tok.pos
+            )
+        if tok.kind == "op" and tok.text == "(":
+            value = self.expr()
+            self.expect(")")
+            return value
+        found = "end of input" if tok.kind == "end" else repr(tok.text)
+        raise self.error(f"expected a number, 's', 'exp(' or '(', found {found}", tok.pos)
+
+    def delay_factor(self, arg: FOTF, pos: int) -> FOTF:
+        if arg.is_zero():
+            return _ONE
+        ok = (
+            arg.delay == 0.0
+            and arg.num.size == 1
+            and arg.den.size == 1
+            and arg.num_orders[0] == 1.0
+            and arg.den_orders[0] == 0.0
+            and arg.num[0] / arg.den[0] <= 0
+        )
+        if not ok:
+            raise self.error("the argument of exp must be -tau*s with tau >= 0", pos)
+        return FOTF([1.0], [0.0], [1.0], [0.0], delay=float(-arg.num[0] / arg.den[0]))
+
+
+_DASHES = re.compile(r"^(.*?)-+\s*$")
+
+
+def _join_fraction(text: str) -> str:
+    """Turn the three-line layout of ``str(G)`` into ``prefix (num)/(den)``."""
+    lines = [ln for ln in text.splitlines() if ln.strip()]
+    if len(lines) == 3:
+        m = _DASHES.match(lines[1].strip())
+        if m:
+            prefix = m.group(1).strip()
+            if prefix == "" or prefix.endswith("*"):
+                return f"{prefix} ({lines[0].strip()}) / ({lines[2].strip()})".strip()
+    return " ".join(ln.strip() for ln in lines)
+
+
+def parse(text: str) -> FOTF:
+    """Parse a transfer-function string into an :class:`FOTF`.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"(s^0.5+1)/(2s^1.3+0.5)"``, ``"1/(0.8*s**2.2 + 0.5*s**0.9 + 1)"``,
+        ``"exp(-0.5*s)/(s^0.5 + 1)"``, or the two-line output of ``str(G)``.
+
+    Returns
+    -------
+    FOTF
+        The normalised system.
+
+    Raises
+    ------
+    FOTFParseError
+        (a ``ValueError``) with the position of the offending character and a caret
+        line under the text.
+
+    Examples
+    --------
+    >>> from fotf import parse
+    >>> G = parse("2s^0.5/(s^1.5 + 1)")
+    >>> G.num.tolist(), G.num_orders.tolist()
+    ([2.0], [0.5])
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"text must be a string, got {type(text).__name__}")
+    joined = _join_fraction(text)
+    if not joined.strip():
+        raise FOTFParseError("empty expression", joined, 0)
+    return _Parser(joined).parse()
+
+
+def fotf(x: Any) -> FOTF:
+    """Create a fractional transfer function from a string, system or number.
+
+    Parameters
+    ----------
+    x : str, FOTF, control.TransferFunction, control.StateSpace or float
+        * a string in ``s`` (see :func:`fotf.parse`): ``^`` or ``**`` for powers with
+          any real exponent, implicit multiplication (``2s``), parentheses, unary
+          minus and a delay factor ``exp(-tau*s)``; ``"s"`` gives the Laplace
+          variable so that ``s = fotf("s"); 1/(s**0.5 + 1)`` works;
+        * a SISO continuous-time python-control ``TransferFunction`` or
+          ``StateSpace`` (integer orders);
+        * a real number (a static gain);
+        * an :class:`FOTF` (returned unchanged).
+
+    Returns
+    -------
+    FOTF
+        The normalised system.
+
+    Raises
+    ------
+    FOTFParseError
+        For a string that does not parse (a ``ValueError`` with the position).
+    ValueError
+        For a MIMO or discrete-time python-control system, or a non-finite number.
+    TypeError
+        For any other type.
+
+    Examples
+    --------
+    >>> import control
+    >>> from fotf import fotf
+    >>> print(fotf("(s^0.5+1)/(2s^1.3+0.5)"))
+      s^0.5 + 1
+    -------------
+    2 s^1.3 + 0.5
+    >>> s = fotf("s")
+    >>> print(1 / (s**0.5 + 1))
+        1
+    ---------
+    s^0.5 + 1
+    >>> print(fotf(control.tf([1], [1, 2])))
+      1
+    -----
+    s + 2
+    """
+    if isinstance(x, FOTF):
+        return x
+    if isinstance(x, str):
+        return parse(x)
+    if isinstance(x, control.TransferFunction):
+        return _from_transfer_function(x, "x")
+    if isinstance(x, control.StateSpace):
+        if not x.issiso():
+            raise ValueError(
+                f"x must be a SISO system, got {x.noutputs} outputs and {x.ninputs} inputs"
+            )
+        if control.isdtime(x, strict=True):
+            raise ValueError(f"x must be a continuous-time system (dt=0), got dt={x.dt}")
+        return _from_transfer_function(control.ss2tf(x), "x")
+    if isinstance(x, (numbers.Real, np.floating, np.integer)) and not isinstance(x, bool):
+        return _convert(x, "x")
+    raise TypeError(
+        "x must be a string, an FOTF, a SISO control.TransferFunction or StateSpace, or "
+        f"a real number, got {type(x).__name__}"
+    )
