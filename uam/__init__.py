@@ -6,6 +6,13 @@ trajectory control for an unmanned aerial robotic manipulator": a quadrotor
 """
 
 # --- model ------------------------------------------------------------------
+from . import ik as ik
+from . import kinematics as kinematics
+from .ik import IKResult as IKResult
+from .ik import SingularJacobianError as SingularJacobianError
+from .kinematics import UAM as UAM
+from .kinematics import compiled_kernels as compiled_kernels
+from .params import UAMParams as UAMParams
 # --- end model --------------------------------------------------------------
 
 # --- control and simulation -------------------------------------------------
