@@ -13,12 +13,34 @@ from .config import defaults, get_default, reset_defaults, set_defaults
 from .core import FOTF
 from .interconnect import feedback, parallel, series
 from .parse import FOTFParseError, fotf, parse
+from .stability import StabilityResult, commensurate_order, poles, stability, zeros
+from .symbolic import from_sympy, to_sympy
 # --- end core ---------------------------------------------------------------
 
 # --- frequency: margins and norms -------------------------------------------
+from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
 # --- end frequency ----------------------------------------------------------
 
 # --- approximations, FOPID, discretisation ----------------------------------
+from . import approx as _approx
+from .approx import (
+    ApproximationErrorData,
+    ApproximationInfo,
+    approximate,
+    approximation_error,
+    carlson,
+    crone,
+    matsuda,
+    oustaloup,
+    refined_oustaloup,
+    to_ss,
+)
+from .discretize import discretize
+from .fopid import FOPID
+
+# FOTF.approx / FOTF.to_ss live in fotf/approx.py (core.py is owned elsewhere)
+FOTF.approx = _approx._approx_method
+FOTF.to_ss = _approx._to_ss_method
 # --- end approximations -----------------------------------------------------
 
 # --- time domain: Mittag-Leffler, responses, FDEs, streaming operators ------

@@ -480,25 +480,18 @@ class FOTF:
             other = _convert(other, "other")
         except TypeError:
             return NotImplemented
-        return self * other._inverse()
+        return _divide(self, other)
 
     def __rtruediv__(self, other: Any) -> FOTF:
         try:
             other = _convert(other, "other")
         except TypeError:
             return NotImplemented
-        return other * self._inverse()
+        return _divide(other, self)
 
     def _inverse(self) -> FOTF:
         """``1/G``; only possible without delay and for a non-zero system."""
-        if self.is_zero():
-            raise ZeroDivisionError("division by the zero system")
-        if self.delay != 0.0:
-            raise ValueError(
-                f"cannot invert a system with delay={self.delay}: exp(+delay*s) is a "
-                "prediction, not representable (only delays >= 0 are allowed)"
-            )
-        return FOTF(self.den, self.den_orders, self.num, self.num_orders)
+        return _divide(FOTF([1.0], [0.0], [1.0], [0.0]), self)
 
     def __pow__(self, exponent: Any) -> FOTF:
         """``G**n`` for integer ``n``; ``G**alpha`` for real alpha on monomials."""
@@ -819,6 +812,25 @@ class FOTF:
 
     def _repr_latex_(self) -> str:
         return self._repr_html_()
+
+
+def _divide(a: FOTF, b: FOTF) -> FOTF:
+    """``a / b``; the delay ``a.delay - b.delay`` must not be negative."""
+    if b.is_zero():
+        raise ZeroDivisionError("division by the zero system")
+    delay = a.delay - b.delay
+    if _delays_equal(a.delay, b.delay):
+        delay = 0.0
+    elif delay < 0:
+        raise ValueError(
+            f"cannot divide a system with delay={a.delay} by one with delay={b.delay}: "
+            "the quotient would need exp(+tau*s), a prediction (delays must be >= 0)"
+        )
+    if a.is_zero():
+        return FOTF([0.0], [0.0], [1.0], [0.0])
+    num = _mul_terms(a.num, a.num_orders, b.den, b.den_orders)
+    den = _mul_terms(a.den, a.den_orders, b.num, b.num_orders)
+    return FOTF(*num, *den, delay=delay)
 
 
 def _from_transfer_function(sys: control.TransferFunction, name: str) -> FOTF:

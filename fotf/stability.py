@@ -1,0 +1,365 @@
+r"""Commensurate order, poles, zeros and Matignon's stability test.
+
+A fractional transfer function whose orders are all integer multiples of one
+*commensurate order* ``q`` becomes a rational function of ``w = s^q``: the
+denominator ``D(s) = sum_k a_k s^{n_k q}`` is the ordinary polynomial
+``P(w) = sum_k a_k w^{n_k}``. For ``0 < q <= 1`` the principal Riemann sheet of
+``s`` (``-pi < arg s <= pi``) maps one to one onto the sector ``|arg w| <= q pi``
+of the ``w`` plane, so
+
+* the poles of ``G`` on the principal sheet are ``s = w^{1/q}`` for the roots
+  ``w`` of ``P`` with ``|arg w| < q pi`` (roots outside that sector lie on other
+  sheets and are not poles of the function evaluated with the principal branch);
+* ``G`` is (BIBO) stable iff every root satisfies ``|arg w| > q pi / 2``
+  (Matignon 1996), the image of the open left half plane.
+
+Orders that are not exact multiples of a short rational (``sqrt(2)``) are
+approximated by rationals within ``stability.commensurate_tol``; the result says
+so in its ``reason``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .config import get_default, register_default
+from .core import FOTF, _convert
+
+__all__ = ["StabilityResult", "commensurate_order", "poles", "stability", "zeros"]
+
+register_default("stability.boundary_tol", 1e-9)
+
+
+def _rational(x: float, tol: float) -> Fraction:
+    """Simplest continued-fraction convergent within `tol` of `x`."""
+    x_frac = Fraction(x)
+    sign = -1 if x_frac < 0 else 1
+    rem = abs(x_frac)
+    # convergents h_k / k_k of the continued fraction of |x|
+    h_prev, h = 0, 1
+    k_prev, k = 1, 0
+    while True:
+        a = math.floor(rem)
+        h_prev, h = h, a * h + h_prev
+        k_prev, k = k, a * k + k_prev
+        approx = Fraction(h, k)
+        frac = rem - a
+        if abs(approx - abs(x_frac)) <= tol or frac == 0:
+            return sign * approx
+        rem = 1 / frac
+
+
+@dataclass(frozen=True)
+class _Commensurate:
+    q: float
+    q_frac: Fraction
+    approximated: bool
+    max_error: float
+
+
+def _commensurate(orders: NDArray, tol: float | None, max_degree: int | None) -> _Commensurate:
+    tol = float(get_default("stability.commensurate_tol", tol))
+    if not tol > 0 or not math.isfinite(tol):
+        raise ValueError(f"tol must be a finite number > 0, got {tol}")
+    max_degree = int(get_default("stability.max_degree", max_degree))
+    nonzero = [float(o) for o in orders if o != 0.0]
+    if not nonzero:
+        return _Commensurate(1.0, Fraction(1), False, 0.0)
+    fracs = [_rational(o, tol) for o in nonzero]
+    errors = [abs(o - float(f)) for o, f in zip(nonzero, fracs, strict=True)]
+    lcm_den = math.lcm(*(f.denominator for f in fracs))
+    gcd_num = math.gcd(*(abs(f.numerator) for f in fracs))
+    q_frac = Fraction(gcd_num, lcm_den)
+    if q_frac > 1:  # Matignon's theorem needs 0 < q <= 1: use the largest divisor <= 1
+        q_frac = q_frac / math.ceil(q_frac)
+    degree = max(abs(f) for f in fracs) / q_frac
+    if degree > max_degree:
+        raise ValueError(
+            f"the commensurate order q={float(q_frac):.6g} of the orders {nonzero} "
+            f"(tol={tol}) gives a polynomial of degree {int(degree)} in w = s^q, more than "
+            f"stability.max_degree={max_degree}; raise tol or max_degree"
+        )
+    max_error = max(errors)
+    approximated = any(
+        err > 1e-12 * max(1.0, abs(o)) for o, err in zip(nonzero, errors, strict=True)
+    )
+    return _Commensurate(float(q_frac), q_frac, approximated, max_error)
+
+
+def commensurate_order(G: Any, tol: float | None = None) -> float:
+    """Largest ``q`` in ``(0, 1]`` with every order an integer multiple of ``q``.
+
+    Each order is replaced by the first convergent of its continued fraction that
+    lies within `tol` (the simplest rational approximation at that accuracy; see
+    Khinchin, *Continued Fractions*, 1964); ``q`` is the gcd of the numerators over
+    the lcm of the denominators, divided by ``ceil(q)`` when it exceeds 1 (Matignon's
+    theorem and the pole mapping need ``q <= 1``).
+
+    Parameters
+    ----------
+    G : FOTF, control.TransferFunction or float
+        The system.
+    tol : float, optional
+        Largest allowed distance between an order and its rational approximation
+        (default ``stability.commensurate_tol``).
+
+    Returns
+    -------
+    float
+        The commensurate order (1 for a static gain).
+
+    Raises
+    ------
+    ValueError
+        If the degree ``max|order| / q`` exceeds ``stability.max_degree``.
+
+    Examples
+    --------
+    >>> from fotf import fotf, commensurate_order
+    >>> commensurate_order(fotf("1/(s + 3 + 0.1*s^-0.1 + s^0.8)"))
+    0.1
+    >>> commensurate_order(fotf("1/(s^2 + 1)"))
+    1.0
+    """
+    G = _convert(G, "G")
+    return _commensurate(G.orders(), tol, None).q
+
+
+def _shifted_poly(
+    coef: NDArray, orders: NDArray, shift: float, q_frac: Fraction
+) -> NDArray[np.float64]:
+    """Dense coefficients (highest power first) of ``sum c_k w^{(o_k + shift)/q}``."""
+    q = float(q_frac)
+    powers = [round((o + shift) / q) for o in orders]
+    if min(powers) < 0:
+        raise ValueError(f"internal: negative power in w for orders {orders} (shift {shift})")
+    deg = max(powers)
+    dense = np.zeros(deg + 1)
+    for c, n in zip(coef, powers, strict=True):
+        dense[deg - n] += c
+    return dense
+
+
+def _roots(dense: NDArray, what: str) -> NDArray[np.complex128]:
+    roots = np.roots(dense).astype(complex)
+    if not np.all(np.isfinite(roots)):
+        raise ArithmeticError(f"root finding for the {what} failed (non-finite roots)")
+    return roots
+
+
+def _w_roots(G: FOTF, which: str, tol: float | None) -> tuple[NDArray, _Commensurate]:
+    info = _commensurate(G.orders(), tol, None)
+    # multiply through by s^shift so that no order is negative (a pole at s = 0)
+    shift = -min(0.0, float(G.num_orders.min())) if G.num.size else 0.0
+    if which == "den":
+        dense = _shifted_poly(G.den, G.den_orders, shift, info.q_frac)
+    else:
+        if G.is_zero():
+            return np.zeros(0, dtype=complex), info
+        dense = _shifted_poly(G.num, G.num_orders, shift, info.q_frac)
+    return _roots(dense, "denominator" if which == "den" else "numerator"), info
+
+
+def _map_to_s(roots_w: NDArray, q: float) -> NDArray[np.complex128]:
+    """Roots ``w`` on the principal sheet (``|arg w| < q pi``) -> ``s = w^(1/q)``."""
+    if q == 1.0:
+        return np.sort_complex(roots_w)
+    on_sheet = np.abs(np.angle(roots_w)) < q * np.pi
+    w = roots_w[on_sheet]
+    s = np.abs(w) ** (1.0 / q) * np.exp(1j * np.angle(w) / q)
+    return np.sort_complex(s)
+
+
+def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
+    """Poles of ``G`` on the principal Riemann sheet.
+
+    With the commensurate order ``q`` (see :func:`commensurate_order`) the
+    denominator is a polynomial ``P(w)`` in ``w = s^q`` (after multiplying through
+    by ``s^m`` if the normalised numerator has negative orders, which puts the
+    poles at ``s = 0`` back in). A root ``w`` with ``|arg w| < q pi`` is the image
+    of exactly one ``s = |w|^{1/q} e^{j arg(w)/q}`` on the principal sheet; roots
+    with ``|arg w| >= q pi`` belong to other sheets and are not poles of ``G`` as
+    evaluated on the principal branch (for ``q = 1`` every root is a pole).
+
+    Parameters
+    ----------
+    G : FOTF, control.TransferFunction or float
+        The system.
+    tol : float, optional
+        Tolerance of the commensurate order (see :func:`commensurate_order`).
+
+    Returns
+    -------
+    ndarray of complex
+        Poles sorted by real part (then imaginary part).
+
+    Examples
+    --------
+    >>> from fotf import fotf, poles
+    >>> poles(fotf("1/(s^0.5 + 1)"))       # w = -1: |arg w| = pi > pi/2
+    array([], dtype=complex128)
+    >>> poles(fotf("1/(s^0.5 - 1)"))       # w = 1 -> s = 1
+    array([1.+0.j])
+    """
+    G = _convert(G, "G")
+    roots_w, info = _w_roots(G, "den", tol)
+    return _map_to_s(roots_w, info.q)
+
+
+def zeros(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
+    """Zeros of ``G`` on the principal Riemann sheet.
+
+    Same convention as :func:`poles`, for the numerator.
+
+    Parameters
+    ----------
+    G : FOTF, control.TransferFunction or float
+        The system.
+    tol : float, optional
+        Tolerance of the commensurate order (see :func:`commensurate_order`).
+
+    Returns
+    -------
+    ndarray of complex
+        Zeros sorted by real part (then imaginary part); empty for the zero system.
+
+    Examples
+    --------
+    >>> from fotf import fotf, zeros
+    >>> zeros(fotf("(s^0.5 - 2)/(s + 1)")).real.round(9).tolist()
+    [4.0]
+    """
+    G = _convert(G, "G")
+    roots_w, info = _w_roots(G, "num", tol)
+    return _map_to_s(roots_w, info.q)
+
+
+@dataclass(frozen=True)
+class StabilityResult:
+    """Outcome of :func:`stability` with the conditions that decided it.
+
+    Attributes
+    ----------
+    stable : bool
+        ``True`` if ``G`` is BIBO (asymptotically) stable.
+    q : float
+        Commensurate order used.
+    roots_w : ndarray of complex
+        Roots of the denominator polynomial in ``w = s^q``.
+    critical_arg : float
+        ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg``.
+    min_margin : float
+        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots).
+    reason : str
+        Plain-language explanation.
+    approximated : bool
+        Whether some order had to be approximated by a multiple of ``q``.
+    """
+
+    stable: bool
+    q: float
+    roots_w: NDArray[np.complex128] = field(repr=False)
+    critical_arg: float
+    min_margin: float
+    reason: str
+    approximated: bool = False
+
+    def __bool__(self) -> bool:
+        return self.stable
+
+
+def stability(
+    G: Any, tol: float | None = None, boundary_tol: float | None = None
+) -> StabilityResult:
+    r"""Matignon's stability test for a commensurate-order system.
+
+    ``G`` is BIBO stable iff it is proper and every root ``w`` of its denominator,
+    written as a polynomial in ``w = s^q``, satisfies ``|arg w| > q pi / 2``
+    (D. Matignon, "Stability results for fractional differential equations with
+    applications to control processing", Computational Engineering in Systems
+    Applications, IMACS/IEEE-SMC, 1996). A root ``w = 0`` (a pole at ``s = 0``)
+    or a root within `boundary_tol` of the boundary ``|arg w| = q pi / 2`` means
+    the system is not asymptotically stable. An improper system
+    (``relative_order() < 0``) is not BIBO stable either.
+
+    Parameters
+    ----------
+    G : FOTF, control.TransferFunction or float
+        The system.
+    tol : float, optional
+        Tolerance of the commensurate order (see :func:`commensurate_order`);
+        orders that are not multiples of a short rational (e.g. ``sqrt(2)``) are
+        approximated within it and the `reason` says so.
+    boundary_tol : float, optional
+        Roots with ``| |arg w| - q pi/2 | <= boundary_tol`` count as on the
+        boundary (default ``stability.boundary_tol``).
+
+    Returns
+    -------
+    StabilityResult
+        ``.stable``, ``.q``, ``.roots_w``, ``.critical_arg``, ``.min_margin``,
+        ``.reason``, ``.approximated``.
+
+    Examples
+    --------
+    >>> from fotf import fotf, stability
+    >>> res = stability(fotf("1/(s + 3 + 0.1*s^-0.1 + s^0.8)"))
+    >>> res.stable, res.q
+    (True, 0.1)
+    >>> stability(fotf("1/s^0.5")).reason
+    'not asymptotically stable: pole at s=0'
+    """
+    G = _convert(G, "G")
+    boundary_tol = float(get_default("stability.boundary_tol", boundary_tol))
+    if not boundary_tol >= 0:
+        raise ValueError(f"boundary_tol must be >= 0, got {boundary_tol}")
+    roots_w, info = _w_roots(G, "den", tol)
+    q = info.q
+    crit = q * np.pi / 2
+    margins = np.abs(np.angle(roots_w)) - crit
+    min_margin = float(margins.min()) if margins.size else float("inf")
+    note = ""
+    if info.approximated:
+        note = (
+            f"; orders approximated by multiples of q={q:.6g} within "
+            f"{info.max_error:.2g} (tol={get_default('stability.commensurate_tol', tol)})"
+        )
+    at_origin = roots_w == 0
+    stable = False
+    if np.any(at_origin):
+        reason = "not asymptotically stable: pole at s=0"
+    elif G.relative_order() < 0:
+        reason = f"not BIBO stable: improper (relative order {G.relative_order():.6g} < 0)"
+    elif margins.size and np.any(margins < -boundary_tol):
+        k = int(np.argmin(margins))
+        reason = (
+            f"unstable: root w={roots_w[k]:.6g} has |arg w|={abs(np.angle(roots_w[k])):.6g} "
+            f"< q*pi/2={crit:.6g}"
+        )
+    elif margins.size and np.any(np.abs(margins) <= boundary_tol):
+        k = int(np.argmin(np.abs(margins)))
+        reason = (
+            f"not asymptotically stable: root w={roots_w[k]:.6g} on the boundary "
+            f"|arg w| = q*pi/2={crit:.6g} (within {boundary_tol:g})"
+        )
+    else:
+        stable = True
+        reason = (
+            f"stable: all {roots_w.size} roots of the denominator in w=s^{q:.6g} have "
+            f"|arg w| > q*pi/2={crit:.6g} (min margin {min_margin:.3g} rad)"
+        )
+    return StabilityResult(
+        stable=stable,
+        q=q,
+        roots_w=roots_w,
+        critical_arg=float(crit),
+        min_margin=min_margin,
+        reason=reason + note,
+        approximated=info.approximated,
+    )
