@@ -1,0 +1,716 @@
+"""Stability margins and system norms on the exact frequency response.
+
+Every function here evaluates ``G(j omega)`` exactly (principal branch, exact delay)
+through :meth:`fotf.FOTF.__call__`; nothing is approximated by a rational model.
+
+How the frequency axis is searched
+----------------------------------
+A crossover is looked for on a logarithmic grid, refined by root finding. The grid
+starts from ``freq.omega_limits`` and is *extended* until both ends lie in the
+asymptotic regimes of ``G``. Write the numerator and denominator as sums of terms
+``c_k s^o_k``. For ``omega >= W_hi`` with
+
+.. math::
+
+    W_{hi} = \\max_{k \\ge 1}
+        \\left(\\frac{(n-1)\\,|c_k|}{\\varepsilon\\,|c_0|}\\right)^{1/(o_0 - o_k)}
+
+the leading term ``c_0 s^o_0`` outweighs the sum of all others by the factor
+``1/eps`` (``eps = margins.dominance_eps``), so ``G(j omega) = c s^{-r} e^{-tau s}
+(1 + delta)`` with ``|delta| <= 3 eps``: ``|G|`` follows its slope ``-20 r`` dB/decade
+and the phase its limit ``arg c - 90 r`` degrees to within ``0.2`` degree. The same
+bound with the lowest orders gives ``W_lo`` for ``omega -> 0``. The grid then reaches one
+decade past ``W_lo``, ``W_hi`` and past the frequency where the asymptote ``|c| omega^-r``
+(inflated by ``1 + 3 eps``) crosses the level of interest, so no crossover lies outside.
+
+The grid is refined adaptively: an interval is split whenever the phase of the rational
+part changes by more than 22.5 degrees across it, the delay adds more than that
+(``tau * d omega``), or ``|G|`` changes by more than a factor ``e^0.25``. Sign changes of
+``log|L|`` (gain crossovers) and of ``Im L / |L| = sin(arg L)`` (phase crossovers; no
+unwrapping is needed, the real-part test ``Re L < 0`` picks the ``-180 + k 360`` degree
+crossings, so unbounded delay phase is handled) are then refined with Brent's method on
+``log omega``.
+
+With a delay the phase crossovers never end. For a strictly proper loop only those at
+which ``|L| >= margins.delay_gain_floor`` are enumerated (beyond, the gain margin exceeds
+``1/floor`` and cannot be the one ``returnall=False`` returns). For a loop with delay
+that is not strictly proper they accumulate at infinity and are listed up to the upper
+grid limit (a warning says so).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import warnings
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import integrate, optimize
+
+from .config import get_default, register_default
+from .core import FOTF
+
+__all__ = [
+    "stability_margins",
+    "margin",
+    "bandwidth",
+    "hinf_norm",
+    "h2_norm",
+]
+
+register_default("margins.points_per_decade", 100)
+register_default("margins.dominance_eps", 1e-3)
+register_default("margins.delay_gain_floor", 1e-3)
+register_default("margins.max_points", 2_000_000)
+
+#: widest frequency range the automatic extension may reach
+_W_MIN, _W_MAX = 1e-20, 1e20
+#: refinement thresholds of the adaptive grid
+_MAX_DPHI = math.pi / 8
+_MAX_DLOGMAG = 0.25
+
+
+# ----------------------------------------------------------------- conversion
+def _as_fotf(sys: Any, name: str = "L") -> FOTF:
+    """Return `sys` as an :class:`FOTF` through :func:`fotf.fotf`."""
+    if isinstance(sys, FOTF):
+        return sys
+    from .parse import fotf
+
+    try:
+        return fotf(sys)
+    except TypeError as exc:
+        raise TypeError(
+            f"{name} must be an FOTF, a string, a SISO continuous-time "
+            f"control.TransferFunction/StateSpace or a real number, got "
+            f"{type(sys).__name__}"
+        ) from exc
+
+
+# ---------------------------------------------------------------- asymptotics
+def _hi_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
+    """Frequency above which the leading term outweighs the others by 1/eps."""
+    n = coef.size
+    if n <= 1:
+        return 0.0
+    ratios = (n - 1) * np.abs(coef[1:]) / (eps * abs(coef[0]))
+    return float(np.max(ratios ** (1.0 / (orders[0] - orders[1:]))))
+
+
+def _lo_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
+    """Frequency below which the lowest-order term outweighs the others by 1/eps."""
+    n = coef.size
+    if n <= 1:
+        return math.inf
+    ratios = eps * abs(coef[-1]) / ((n - 1) * np.abs(coef[:-1]))
+    return float(np.min(ratios ** (1.0 / (orders[:-1] - orders[-1]))))
+
+
+class _Asymptotes:
+    """``G ~ c_hi s^-r e^{-tau s}`` at infinity, ``G ~ c_lo s^p`` at zero."""
+
+    def __init__(self, G: FOTF, eps: float) -> None:
+        self.c_hi = G.num[0] / G.den[0]
+        self.r = G.relative_order()
+        self.c_lo = G.num[-1] / G.den[-1]
+        self.p = float(G.num_orders[-1] - G.den_orders[-1])
+        self.w_hi = max(
+            _hi_dominance(G.num, G.num_orders, eps), _hi_dominance(G.den, G.den_orders, eps)
+        )
+        self.w_lo = min(
+            _lo_dominance(G.num, G.num_orders, eps), _lo_dominance(G.den, G.den_orders, eps)
+        )
+        self.eps = eps
+
+    def hi_level(self, level: float) -> float:
+        """Frequency beyond which the asymptote cannot reach ``|G| = level``."""
+        c, r, e = abs(self.c_hi), self.r, 3 * self.eps
+        if r > 0:
+            return ((1 + e) * c / level) ** (1.0 / r)
+        if r < 0:
+            return ((1 - e) * c / level) ** (1.0 / r)
+        return 0.0
+
+    def lo_level(self, level: float) -> float:
+        """Frequency below which the asymptote cannot reach ``|G| = level``."""
+        c, p, e = abs(self.c_lo), self.p, 3 * self.eps
+        if p > 0:
+            return (level / ((1 + e) * c)) ** (1.0 / p)
+        if p < 0:
+            return (level / ((1 - e) * c)) ** (1.0 / p)
+        return math.inf
+
+
+def _limits(
+    G: FOTF,
+    omega_limits: Any,
+    levels: tuple[float, ...] = (1.0,),
+    delay_floor: float | None = None,
+) -> tuple[float, float]:
+    """Grid limits: the given ones, or the defaults extended past the asymptotes."""
+    if omega_limits is not None:
+        lim = np.asarray(omega_limits, dtype=float)
+        if lim.shape != (2,) or not np.all(np.isfinite(lim)) or not 0 < lim[0] < lim[1]:
+            raise ValueError(
+                f"omega_limits must be (low, high) with 0 < low < high, got {omega_limits!r}"
+            )
+        return float(lim[0]), float(lim[1])
+    lo, hi = get_default("freq.omega_limits")
+    eps = get_default("margins.dominance_eps")
+    if G.is_zero():
+        return lo, hi
+    a = _Asymptotes(G, eps)
+    hi_cands = [hi, 10 * a.w_hi]
+    lo_cands = [lo, a.w_lo / 10]
+    for level in levels:
+        if level > 0:
+            hi_cands.append(10 * a.hi_level(level))
+            lo_cands.append(a.lo_level(level) / 10)
+    if G.delay and a.r > 0 and delay_floor is not None:
+        # the delay crossings are enumerated down to |L| = floor and no further
+        hi_cands[0] = a.hi_level(delay_floor)
+    new_lo = max(min(c for c in lo_cands if c > 0), _W_MIN)
+    new_hi = min(max(hi_cands), _W_MAX)
+    if min(c for c in lo_cands if c > 0) < _W_MIN or max(hi_cands) > _W_MAX:
+        warnings.warn(
+            f"the asymptotic regimes of the system lie outside [{_W_MIN:g}, {_W_MAX:g}] "
+            "rad/s; the search is cut there (pass omega_limits to choose)",
+            UserWarning,
+            stacklevel=3,
+        )
+    return new_lo, new_hi
+
+
+# --------------------------------------------------------------- adaptive grid
+def _adaptive_grid(G: FOTF, lo: float, hi: float) -> tuple[NDArray, NDArray]:
+    """Log grid on ``[lo, hi]`` refined where the response moves fast."""
+    ppd = get_default("margins.points_per_decade")
+    max_points = get_default("margins.max_points")
+    n = max(int(math.ceil(math.log10(hi / lo) * ppd)) + 1, 3)
+    x = np.linspace(math.log(lo), math.log(hi), n)
+    tau = G.delay
+    for _ in range(12):
+        w = np.exp(x)
+        L = G(1j * w)
+        rational = L * np.exp(1j * tau * w) if tau else L
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dphi = np.abs(np.angle(rational[1:] / rational[:-1])) + tau * np.diff(w)
+            dmag = np.abs(np.diff(np.log(np.abs(rational))))
+        need = np.maximum(dphi / _MAX_DPHI, dmag / _MAX_DLOGMAG)
+        need = np.where(np.isfinite(need), np.ceil(need), 1.0).astype(np.int64)
+        need = np.minimum(need, 256)
+        if np.all(need <= 1):
+            return w, L
+        if int(need.sum()) + 1 > max_points:
+            raise ValueError(
+                f"resolving the response on [{lo:g}, {hi:g}] rad/s needs more than "
+                f"margins.max_points={max_points} points; pass narrower omega_limits"
+            )
+        pieces = [x[:1]]
+        for i in np.nonzero(need > 1)[0]:
+            pieces.append(np.linspace(x[i], x[i + 1], need[i] + 1)[1:-1])
+        x = np.sort(np.concatenate([x, *pieces[1:]]))
+    w = np.exp(x)
+    return w, G(1j * w)
+
+
+def _brent_log(func: Any, w0: float, w1: float) -> float:
+    """Root of ``func(omega)`` in ``[w0, w1]`` by Brent's method on ``log omega``."""
+    xtol = get_default("freq.rtol") * 1e-2
+    x = optimize.brentq(lambda x: func(math.exp(x)), math.log(w0), math.log(w1), xtol=xtol)
+    return math.exp(x)
+
+
+def _sign_brackets(f: NDArray) -> tuple[NDArray, NDArray]:
+    """Indices ``i`` with a strict sign change in ``[i, i+1]``, and exact zeros."""
+    ok = np.isfinite(f)
+    s = np.sign(f)
+    change = (s[:-1] * s[1:] < 0) & ok[:-1] & ok[1:]
+    zeros = np.nonzero((f == 0) & ok)[0]
+    return np.nonzero(change)[0], zeros
+
+
+# ------------------------------------------------------------------ crossings
+def _gain_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
+    with np.errstate(divide="ignore"):
+        g = np.log(np.abs(L))
+    idx, zeros = _sign_brackets(g)
+
+    def logmag(om: float) -> float:
+        return math.log(abs(complex(G(1j * om))))
+
+    roots = [_brent_log(logmag, w[i], w[i + 1]) for i in idx]
+    return np.sort(np.array(roots + list(w[zeros]), dtype=float))
+
+
+def _phase_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = L.imag / np.abs(L)
+    f[~np.isfinite(L) | (L == 0)] = np.nan
+    idx, zeros = _sign_brackets(f)
+
+    def sin_arg(om: float) -> float:
+        val = complex(G(1j * om))
+        return val.imag / abs(val)
+
+    found = []
+    for i in idx:
+        root = _brent_log(sin_arg, w[i], w[i + 1])
+        val = complex(G(1j * root))
+        # a jump of the phase (zero or pole on the axis) is not a crossing
+        if np.isfinite(val) and val != 0 and abs(val.imag) <= 1e-8 * abs(val):
+            if val.real < 0:
+                found.append(root)
+    found += [om for om in w[zeros] if L[w == om][0].real < 0]
+    out = sorted(found)
+    # the crossing at omega = 0 counted by python-control: L(0) real and <= 0
+    L0 = complex(G(0.0))
+    if np.isfinite(L0) and L0.real <= 0:
+        out.insert(0, 0.0)
+    return np.array(out, dtype=float)
+
+
+def _value_and_slope(G: FOTF, w: Any) -> tuple[NDArray, NDArray]:
+    """``L(j w)`` and ``d L(j w) / d w`` (exact: ``j L(s) (N'/N - D'/D - tau)``)."""
+    w = np.atleast_1d(np.asarray(w, dtype=float))
+    s = 1j * w
+    log_s = np.log(s)
+
+    def terms(coef: NDArray, orders: NDArray) -> tuple[NDArray, NDArray]:
+        powers = np.exp(np.outer(log_s, orders))
+        return powers @ coef, (powers / s[:, None]) @ (coef * orders)
+
+    n, dn = terms(G.num, G.num_orders)
+    d, dd = terms(G.den, G.den_orders)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = n / d * np.exp(-G.delay * s)
+        slope = 1j * (dn * d - n * dd) / d**2 * np.exp(-G.delay * s) - 1j * G.delay * value
+    return value, slope
+
+
+def _stationary(G: FOTF, w: NDArray, offset: float, kind: str) -> NDArray:
+    """Minima (``kind="min"``) of ``|offset + L|`` or maxima (``"max"``) of ``|L|``.
+
+    Brackets sign changes of ``d|offset + L(j w)|^2 / d w = 2 Re(conj(offset + L) dL/dw)``
+    on the grid and refines them with Brent's method on ``log w``.
+    """
+
+    def deriv(om: Any) -> Any:
+        value, slope = _value_and_slope(G, om)
+        return np.real(np.conj(offset + value) * slope)
+
+    value, slope = _value_and_slope(G, w)
+    f = np.real(np.conj(offset + value) * slope)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cosine = np.abs(f) / (np.abs(offset + value) * np.abs(slope))
+    # a sign change at rounding level (|offset + L| constant, as for an all-pass) is noise
+    real = np.isfinite(f[:-1]) & np.isfinite(f[1:]) & (np.fmax(cosine[:-1], cosine[1:]) > 1e-9)
+    if kind == "min":
+        idx = np.nonzero((f[:-1] < 0) & (f[1:] > 0) & real)[0]
+    else:
+        idx = np.nonzero((f[:-1] > 0) & (f[1:] < 0) & real)[0]
+    return np.array(
+        [_brent_log(lambda om: float(deriv(om)[0]), w[i], w[i + 1]) for i in idx],
+        dtype=float,
+    )
+
+
+def stability_margins(
+    L: Any, returnall: bool = False, omega_limits: Any = None
+) -> tuple[Any, Any, Any, Any, Any, Any]:
+    """Gain, phase and stability margins on the exact response.
+
+    Same contract as :func:`control.stability_margins`: the gain margin is the ratio
+    ``1/|L(j wpc)|`` at a phase crossover (``L`` real and ``<= 0``), the phase margin
+    ``(arg L(j wgc) mod 360) - 180`` degrees at a gain crossover (``|L| = 1``), the
+    stability margin the local minima of ``|1 + L(j omega)|`` at ``omega > 0``.
+    With ``returnall=False`` the gain margin closest to 1 (smallest ``|log gm|``),
+    the phase margin smallest in absolute value and the smallest stability margin are
+    returned, with ``inf`` (margin) and ``nan`` (frequency) when there is none.
+
+    Parameters
+    ----------
+    L : FOTF, control.TransferFunction, control.StateSpace or float
+        Loop transfer function (SISO, continuous time).
+    returnall : bool, optional
+        Return every crossover found (arrays sorted by frequency) instead of the
+        selected margins.
+    omega_limits : (float, float), optional
+        Search range in rad/s. By default ``freq.omega_limits`` extended past the
+        asymptotic regimes of `L` (see the module notes), so that no crossover is
+        missed. If given it is used as is, like python-control's FRD method.
+
+    Returns
+    -------
+    gm, pm, sm, wpc, wgc, wms : float or ndarray
+        Gain margin (ratio), phase margin (degrees), stability margin (distance of
+        the Nyquist curve to ``-1``), and the phase crossover, gain crossover and
+        stability-margin frequencies (rad/s).
+
+    Notes
+    -----
+    Crossovers are bracketed by sign changes on an adaptive logarithmic grid and
+    refined by Brent's method [1]_ on ``log omega`` to a relative frequency error
+    below ``freq.rtol`` (``1e-10``); minima of ``|1 + L|`` are the roots of the
+    exact derivative ``d|1 + L(j omega)|^2/d omega``, found the same way. The
+    selection among several crossovers follows python-control, which follows
+    Bavafi-Toosi [2]_. Like python-control, a phase crossover at ``omega = 0`` is
+    counted when ``L(0)`` is finite and ``<= 0``, a minimum of ``|1 + L|`` only
+    where it is stationary (not a limit at ``omega -> 0`` or ``omega -> inf``),
+    and a gain crossover only at a finite frequency: an improper or biproper loop
+    whose ``|L(j omega)|`` tends to 1 has no gain crossover "at infinity".
+    Crossings through a zero or pole of `L` on the imaginary axis other than the
+    origin are not counted.
+
+    References
+    ----------
+    .. [1] R. P. Brent, *Algorithms for Minimization without Derivatives*,
+       Prentice-Hall, 1973.
+    .. [2] Y. Bavafi-Toosi, "A note on the gain and phase margin concepts",
+       Journal of Control and Systems Engineering 3(1), 51-59, 2015.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fotf import FOTF, stability_margins
+    >>> L = FOTF([2.0], [0.0], [1.0], [1.5])          # 2 / s^1.5
+    >>> gm, pm, sm, wpc, wgc, wms = stability_margins(L)
+    >>> print(round(pm, 9), round(wgc, 9), gm, wpc)   # 180 - 90*1.5, 2**(1/1.5)
+    45.0 1.587401052 inf nan
+    """
+    G = _as_fotf(L)
+    floor = get_default("margins.delay_gain_floor")
+    lo, hi = _limits(G, omega_limits, levels=(1.0,), delay_floor=floor)
+    if G.is_zero():
+        w = np.array([lo, hi])
+        resp = np.zeros(2, dtype=complex)
+    else:
+        w, resp = _adaptive_grid(G, lo, hi)
+    if G.delay and omega_limits is None and G.relative_order() <= 0:
+        warnings.warn(
+            "phase crossovers of a loop with delay that is not strictly proper "
+            f"accumulate at infinity; only those below {hi:.3g} rad/s are returned",
+            UserWarning,
+            stacklevel=2,
+        )
+    wpc = _phase_crossings(G, w, resp)
+    if G.delay and omega_limits is None and G.relative_order() > 0 and wpc.size:
+        # enumerate delay crossings only down to the documented gain floor
+        with np.errstate(divide="ignore"):
+            wpc = wpc[np.abs(G(1j * wpc)) >= floor]
+    wgc = _gain_crossings(G, w, resp)
+    wms = _stationary(G, w, 1.0, "min") if not G.is_zero() else np.zeros(0)
+    if G.delay and omega_limits is None and G.relative_order() > 0 and wms.size:
+        wms = wms[np.abs(G(1j * wms)) >= floor]
+
+    Lpc = G(1j * wpc) if wpc.size else np.zeros(0, dtype=complex)
+    Lgc = G(1j * wgc) if wgc.size else np.zeros(0, dtype=complex)
+    Lms = G(1j * wms) if wms.size else np.zeros(0, dtype=complex)
+    with np.errstate(divide="ignore"):
+        gm = 1.0 / np.abs(Lpc)
+    pm = np.remainder(np.angle(Lgc, deg=True), 360.0) - 180.0
+    sm = np.abs(1.0 + Lms)
+    if returnall:
+        return gm, pm, sm, wpc, wgc, wms
+
+    if gm.size and not np.all(np.isinf(gm)):
+        with np.errstate(divide="ignore"):
+            gi = int(np.argmin(np.abs(np.log(gm))))
+        gm_s, wpc_s = float(gm[gi]), float(wpc[gi])
+    else:
+        gm_s, wpc_s = math.inf, math.nan
+    if pm.size:
+        pi = int(np.argmin(np.abs(pm)))
+        pm_s, wgc_s = float(pm[pi]), float(wgc[pi])
+    else:
+        pm_s, wgc_s = math.inf, math.nan
+    if sm.size:
+        si = int(np.argmin(sm))
+        sm_s, wms_s = float(sm[si]), float(wms[si])
+    else:
+        sm_s, wms_s = math.inf, math.nan
+    return gm_s, pm_s, sm_s, wpc_s, wgc_s, wms_s
+
+
+def margin(L: Any) -> tuple[float, float, float, float]:
+    """Gain and phase margins with their crossover frequencies.
+
+    The 4-tuple of :func:`control.margin`, computed by :func:`stability_margins`.
+
+    Parameters
+    ----------
+    L : FOTF, control.TransferFunction, control.StateSpace or float
+        Loop transfer function (SISO, continuous time).
+
+    Returns
+    -------
+    gm : float
+        Gain margin (ratio), ``inf`` if there is no phase crossover.
+    pm : float
+        Phase margin in degrees, ``inf`` if there is no gain crossover.
+    wcg : float
+        Phase crossover frequency (associated with `gm`), ``nan`` if none.
+    wcp : float
+        Gain crossover frequency (associated with `pm`), ``nan`` if none.
+
+    Examples
+    --------
+    >>> from fotf import fotf, margin
+    >>> gm, pm, wcg, wcp = margin(fotf("2*exp(-0.5*s)/(s + 1)"))
+    >>> print(round(wcp**2, 12), round(pm, 6))    # |L| = 1 at omega^2 = 3
+    3.0 70.380399
+    """
+    gm, pm, _, wpc, wgc, _ = stability_margins(L)
+    return gm, pm, wpc, wgc
+
+
+# ----------------------------------------------------------------- bandwidth
+def bandwidth(G: Any, dbdrop: float = -3) -> float:
+    """First frequency where the gain drops `dbdrop` dB below DC.
+
+    Parameters
+    ----------
+    G : FOTF, control.TransferFunction, control.StateSpace or float
+        SISO continuous-time system.
+    dbdrop : float, optional
+        Strictly negative drop in dB (default ``-3``).
+
+    Returns
+    -------
+    float
+        The first frequency (rad/s) at which ``|G(j omega)| = |G(0)| 10^(dbdrop/20)``,
+        found on the exact response and refined by Brent's method [1]_ to
+        ``freq.rtol``. As :func:`control.bandwidth`: ``nan`` if the DC gain is
+        infinite (pole at the origin), ``inf`` if the gain never drops that far
+        (including a DC gain of zero).
+
+    Raises
+    ------
+    ValueError
+        If `dbdrop` is not a strictly negative real scalar.
+
+    References
+    ----------
+    .. [1] R. P. Brent, *Algorithms for Minimization without Derivatives*,
+       Prentice-Hall, 1973.
+
+    Examples
+    --------
+    >>> import math
+    >>> from fotf import FOTF, bandwidth
+    >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [1.0, 0.0])      # 1/(s+1): |G|^2 = 1/2 at 1
+    >>> round(bandwidth(G, dbdrop=-10 * math.log10(2)), 10)
+    1.0
+    """
+    if (
+        not isinstance(dbdrop, numbers.Real)
+        or isinstance(dbdrop, bool)
+        or not np.isfinite(dbdrop)
+        or dbdrop >= 0
+    ):
+        raise ValueError(f"dbdrop must be a strictly negative number of dB, got {dbdrop!r}")
+    sys = _as_fotf(G, "G")
+    dc = abs(complex(sys(0.0)))
+    if not np.isfinite(dc):
+        return math.nan
+    level = dc * 10 ** (dbdrop / 20)
+    if level == 0:
+        return math.inf
+    lo, hi = _limits(sys, None, levels=(level,))
+    # the low end must be where |G| is within 3 eps of |G(0)|; tighten eps if the
+    # drop is so small that eps = margins.dominance_eps cannot resolve it
+    eps = min(get_default("margins.dominance_eps"), (1 - 10 ** (dbdrop / 20)) / 10)
+    lo = min(lo, _Asymptotes(sys, eps).w_lo / 10)
+    w, resp = _adaptive_grid(sys, max(lo, _W_MIN), hi)
+    below = np.nonzero(np.abs(resp) < level)[0]
+    if below.size == 0:
+        return math.inf
+    i = int(below[0])
+    if i == 0:
+        raise ValueError(
+            "the gain is already below the bandwidth level at the lowest grid frequency "
+            f"{w[0]:g} rad/s; the DC asymptote was not reached"
+        )
+    return _brent_log(lambda om: abs(complex(sys(1j * om))) - level, w[i - 1], w[i])
+
+
+# ---------------------------------------------------------------------- norms
+def _den_cancels(G: FOTF, om: float) -> bool:
+    """Whether the denominator vanishes at ``j om`` to rounding (a pole on the axis)."""
+    s = 1j * om
+    terms = G.den * np.exp(G.den_orders * np.log(s))
+    return bool(abs(terms.sum()) <= 1e-9 * np.abs(terms).sum())
+
+
+def hinf_norm(G: Any) -> tuple[float, float]:
+    """L-infinity norm of the frequency response and its frequency.
+
+    Parameters
+    ----------
+    G : FOTF, control.TransferFunction, control.StateSpace or float
+        SISO continuous-time system.
+
+    Returns
+    -------
+    norm : float
+        ``sup_omega |G(j omega)|``; ``inf`` if `G` is improper, has a pole at the
+        origin or a pole on the imaginary axis is detected (the denominator cancels
+        to rounding at a peak). For a stable `G` this is the H-infinity norm; like
+        :func:`control.norm` no stability check is made.
+    omega_peak : float
+        Frequency of the supremum (``0.0`` or ``inf`` when it is a limit).
+
+    Notes
+    -----
+    Global search: an adaptive dense logarithmic grid extended past the
+    asymptotic regimes; every local maximum is refined by Brent's method [1]_ on a
+    sign change of the exact derivative ``d|G(j omega)|^2/d omega``, and the limits
+    of ``|G|`` at ``omega -> 0`` and ``omega -> inf`` are taken from the lowest and
+    highest orders.
+
+    References
+    ----------
+    .. [1] R. P. Brent, *Algorithms for Minimization without Derivatives*,
+       Prentice-Hall, 1973.
+
+    Examples
+    --------
+    >>> from fotf import FOTF, hinf_norm
+    >>> zeta = 0.1
+    >>> G = FOTF([1.0], [0.0], [1.0, 2 * zeta, 1.0], [2.0, 1.0, 0.0])
+    >>> peak, w = hinf_norm(G)                       # 1/(2 zeta sqrt(1 - zeta^2))
+    >>> print(round(peak, 10), round(w, 8))          # at sqrt(1 - 2 zeta^2)
+    5.0251890763 0.98994949
+    """
+    sys = _as_fotf(G, "G")
+    if sys.is_zero():
+        return 0.0, 0.0
+    r = sys.relative_order()
+    if r < 0:
+        return math.inf, math.inf
+    p = float(sys.num_orders[-1])
+    if p < 0:
+        return math.inf, 0.0
+    lo, hi = _limits(sys, None, levels=())
+    w, resp = _adaptive_grid(sys, lo, hi)
+    mag = np.abs(resp)
+    if not np.all(np.isfinite(mag)):
+        return math.inf, float(w[np.nonzero(~np.isfinite(mag))[0][0]])
+    cands: list[tuple[float, float]] = [
+        (abs(sys.num[-1] / sys.den[-1]) if p == 0 else 0.0, 0.0),
+        (abs(sys.num[0] / sys.den[0]) if r == 0 else 0.0, math.inf),
+    ]
+    for om in _stationary(sys, w, 0.0, "max"):
+        if _den_cancels(sys, om):
+            return math.inf, float(om)
+        cands.append((abs(complex(sys(1j * om))), float(om)))
+    i = int(np.argmax(mag))
+    cands.append((float(mag[i]), float(w[i])))
+    value, om = max(cands, key=lambda c: c[0])
+    return float(value), float(om)
+
+
+def _log_abs(G: FOTF, t: float) -> float:
+    """``log |G(j e^t)|`` without overflow: the dominant term is factored out."""
+    hi = t >= 0
+
+    def part(coef: NDArray, orders: NDArray) -> tuple[float, float]:
+        k = 0 if hi else -1
+        rel = np.delete(orders - orders[k], k)
+        ratio = np.delete(coef / coef[k], k)
+        corr = 1 + np.sum(ratio * np.exp(rel * complex(t, math.pi / 2)))
+        return math.log(abs(coef[k])) + orders[k] * t, math.log(abs(corr))
+
+    n_lead, n_corr = part(G.num, G.num_orders)
+    d_lead, d_corr = part(G.den, G.den_orders)
+    return n_lead - d_lead + n_corr - d_corr
+
+
+def h2_norm(G: Any) -> float:
+    """H2 norm by quadrature of the exact response.
+
+    .. math::
+
+        \\|G\\|_2^2 = \\frac{1}{\\pi}\\int_0^\\infty |G(j\\omega)|^2 d\\omega
+        = \\frac{1}{\\pi}\\int_{-\\infty}^{\\infty} |G(j e^x)|^2 e^x dx
+
+    Parameters
+    ----------
+    G : FOTF, control.TransferFunction, control.StateSpace or float
+        SISO continuous-time system.
+
+    Returns
+    -------
+    float
+        The norm; ``inf`` when the integral diverges: at infinity
+        ``|G|^2 ~ omega^(-2r)`` is integrable iff the relative order ``r > 1/2``,
+        at zero ``|G|^2 ~ omega^(2p)`` (``p`` the lowest numerator order after the
+        normalisation that makes the lowest denominator order zero) iff
+        ``p > -1/2``, so a pole at the origin of order ``>= 1/2`` gives ``inf``.
+
+    Raises
+    ------
+    ValueError
+        If `G` is unstable (poles other than at the origin violate Matignon's
+        condition): its H2 norm is undefined.
+    RuntimeError
+        If the quadrature does not reach its tolerance.
+
+    Notes
+    -----
+    Parseval's identity (e.g. Doyle, Francis and Tannenbaum, *Feedback Control
+    Theory*, Macmillan, 1992, ch. 2). The integral on ``x = log omega`` is split at
+    every half decade of the adaptive grid and at each peak of ``|G|`` and summed
+    with adaptive Gauss-Kronrod quadrature (``scipy.integrate.quad``, QUADPACK:
+    Piessens et al., Springer, 1983); the tails beyond the asymptotic regimes are
+    integrated to infinity.
+
+    Examples
+    --------
+    >>> import math
+    >>> from fotf import FOTF, h2_norm
+    >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [1.0, 0.0])      # 1/(s+1)
+    >>> round(h2_norm(G) * math.sqrt(2), 12)
+    1.0
+    """
+    sys = _as_fotf(G, "G")
+    if sys.is_zero():
+        return 0.0
+    r = sys.relative_order()
+    p = float(sys.num_orders[-1])
+    if r <= 0.5 or p <= -0.5:
+        return math.inf
+    # stability of the poles away from the origin: remove s^p (p < 0) first
+    core = sys if p >= 0 else FOTF(sys.num, sys.num_orders - p, sys.den, sys.den_orders)
+    if not core.is_stable():
+        raise ValueError("G must be stable for its H2 norm to be defined, got an unstable G")
+    lo, hi = _limits(sys, None, levels=())
+    w, resp = _adaptive_grid(sys, lo, hi)
+    x = np.log(w)
+    mag = np.abs(resp)
+    peaks = np.nonzero((mag[1:-1] >= mag[:-2]) & (mag[1:-1] > mag[2:]))[0] + 1
+    step = math.log(10) / 2
+    breaks = set(np.arange(x[0], x[-1], step).tolist()) | {x[-1]}
+    for i in peaks:
+        breaks |= {x[i - 1], x[i], x[i + 1]}
+    pts = np.array(sorted(breaks))
+
+    def integrand(t: float) -> float:
+        return math.exp(2 * _log_abs(sys, t) + t)
+
+    total, err = 0.0, 0.0
+    segments = [(-math.inf, pts[0])] + list(zip(pts[:-1], pts[1:], strict=True))
+    segments.append((pts[-1], math.inf))
+    for a, b in segments:
+        val, e = integrate.quad(
+            integrand, a, b, epsabs=0.0, epsrel=1e-12, limit=200, full_output=1
+        )[:2]
+        total += val
+        err += e
+    if not err <= 1e-8 * total:
+        raise RuntimeError(
+            f"H2 quadrature did not converge: estimate {total:g}, error bound {err:g}"
+        )
+    return math.sqrt(total / math.pi)

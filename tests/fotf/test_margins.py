@@ -1,0 +1,263 @@
+"""Margins and norms on the exact response, against independent references.
+
+References: python-control's polynomial margins (integer systems), closed forms
+(``k/s^alpha``, ``k e^{-tau s}/s``, second-order resonance, ``1/(s^alpha + 1)``),
+brute force on a 2e6-point grid, and mpmath quadrature at 30 digits.
+"""
+
+import math
+
+import control as ct
+import mpmath
+import numpy as np
+import pytest
+
+import fotf
+from fotf import FOTF, bandwidth, h2_norm, hinf_norm, margin, stability_margins
+
+# integer-order loops with one or several crossovers, type 0/1/2, improper
+INTEGER_LOOPS = [
+    ct.tf([2], [1, 1, 0]),
+    ct.tf([10], [1, 1, 1, 0]),
+    ct.tf([1], [1, 2, 3, 4]),
+    ct.tf([-2], [1, 1]),
+    ct.tf([1, 3, 0.1], [1, 0, 0]),  # the ideal-PID loop (improper-limit |L| -> 1)
+    ct.tf([2, 3, 0.1], [1, 0, 0]),  # improper: |L| -> 2
+    ct.tf([20, 20], [1, 0.2, 4, 0]),  # lightly damped, several crossovers
+    ct.tf([50, 5], [1, 11, 10, 0, 0]),  # conditionally stable shape
+    ct.tf([4], [1, 2, 2, 1]),
+]
+
+
+def _same(a, b, rtol):
+    a, b = float(a), float(b)
+    if math.isnan(b):
+        return math.isnan(a)
+    if math.isinf(b):
+        return a == b
+    return abs(a - b) <= rtol * max(1.0, abs(b))
+
+
+@pytest.mark.parametrize("L", INTEGER_LOOPS, ids=lambda L: str(L.den[0][0]))
+def test_against_python_control(L):
+    ours = stability_margins(L)
+    ref = ct.stability_margins(L)
+    for name, a, b in zip(("gm", "pm", "sm", "wpc", "wgc", "wms"), ours, ref, strict=True):
+        assert _same(a, b, 1e-9), (name, a, b)
+    ours_all = stability_margins(L, returnall=True)
+    ref_all = ct.stability_margins(L, returnall=True)
+    for a, b in zip(ours_all, ref_all, strict=True):
+        assert a.shape == b.shape
+        for x, y in zip(a, b, strict=True):
+            assert _same(x, y, 1e-9)
+    assert margin(L) == pytest.approx(ct.margin(L), rel=1e-9, nan_ok=True)
+
+
+def test_state_space_and_fotf_input_agree():
+    G = ct.tf([10], [1, 1, 1, 0])
+    a = stability_margins(ct.ss(G))
+    b = stability_margins(fotf.fotf(G))
+    assert np.allclose(a, b, rtol=1e-9)
+
+
+@pytest.mark.parametrize("k", [0.5, 2.0, 10.0])
+@pytest.mark.parametrize("alpha", [0.4, 1.2, 1.7])
+def test_fractional_integrator_closed_form(k, alpha):
+    gm, pm, sm, wpc, wgc, wms = stability_margins(FOTF([k], [0.0], [1.0], [alpha]))
+    assert wgc == pytest.approx(k ** (1 / alpha), rel=1e-10)
+    assert pm == pytest.approx(180 - 90 * alpha, abs=1e-9)
+    # the phase -90 alpha never reaches -180
+    assert gm == math.inf and math.isnan(wpc)
+    # |1 + rho e^{-j theta}|^2 = 1 + 2 rho cos(theta) + rho^2, theta = alpha pi/2: a
+    # stationary minimum sin(theta) at rho = -cos(theta) only when alpha > 1
+    theta = alpha * math.pi / 2
+    if alpha > 1:
+        assert sm == pytest.approx(math.sin(theta), rel=1e-12)
+        assert wms == pytest.approx((k / -math.cos(theta)) ** (1 / alpha), rel=1e-9)
+    else:
+        assert sm == math.inf and math.isnan(wms)
+
+
+@pytest.mark.parametrize(("k", "tau"), [(1.0, 1.0), (2.0, 0.3), (0.5, 2.0)])
+def test_integrator_with_delay_closed_form(k, tau):
+    L = FOTF([k], [0.0], [1.0], [1.0], delay=tau)
+    gm, pm, sm, wpc, wgc, wms = stability_margins(L)
+    assert wgc == pytest.approx(k, rel=1e-10)
+    assert pm == pytest.approx(90 - math.degrees(k * tau), abs=1e-8)
+    # phase -90 - omega tau (deg) = -180 at omega = pi/(2 tau); gm = omega/k
+    assert wpc == pytest.approx(math.pi / (2 * tau), rel=1e-10)
+    assert gm == pytest.approx(math.pi / (2 * tau * k), rel=1e-10)
+    # every crossing -180 - 360 m with |L| >= the documented floor is listed
+    floor = fotf.get_default("margins.delay_gain_floor")
+    wpc_all = stability_margins(L, returnall=True)[3]
+    m = np.arange(0, 100000)
+    expected = (math.pi / 2 + 2 * math.pi * m) / tau
+    expected = expected[k / expected >= floor]
+    assert wpc_all.shape == expected.shape
+    assert np.allclose(wpc_all, expected, rtol=1e-10)
+
+
+def _brute_force(L, lo, hi, n=2_000_000):
+    """Crossovers by linear interpolation of sign changes on a dense log grid."""
+    x = np.linspace(np.log(lo), np.log(hi), n)
+    w = np.exp(x)
+    v = L(1j * w)
+    g = np.log(np.abs(v))
+    i = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
+    wgc = np.exp(x[i] - g[i] * (x[i + 1] - x[i]) / (g[i + 1] - g[i]))
+    f = v.imag / np.abs(v)
+    j = np.nonzero((np.sign(f[:-1]) != np.sign(f[1:])) & (v.real[:-1] < 0))[0]
+    wpc = np.exp(x[j] - f[j] * (x[j + 1] - x[j]) / (f[j + 1] - f[j]))
+    d = np.abs(1 + v)
+    k = int(np.argmin(d))
+    return wgc, wpc, d[k], w[k]
+
+
+def test_fractional_loop_against_brute_force():
+    # several gain and phase crossovers: a lightly damped fractional resonance
+    L = fotf.fotf("0.2/(s^0.7*(s^2 + 0.1*s + 1))")
+    gm, pm, sm, wpc, wgc, wms = stability_margins(L, returnall=True)
+    bwgc, bwpc, bsm, bwms = _brute_force(L, 1e-4, 1e4)
+    assert wgc.size == bwgc.size == 3
+    assert wpc.size == bwpc.size == 1
+    assert np.allclose(wgc, bwgc, rtol=1e-6)
+    assert np.allclose(wpc, bwpc, rtol=1e-6)
+    assert sm.min() == pytest.approx(bsm, rel=1e-8)
+    assert wms[np.argmin(sm)] == pytest.approx(bwms, rel=1e-4)
+    # the root-found crossovers are far more precise than the grid (|L| = 1, Im L = 0)
+    assert np.all(np.abs(np.abs(L(1j * wgc)) - 1) < 1e-12)
+    v = L(1j * wpc)
+    assert np.all(np.abs(v.imag) < 1e-12 * np.abs(v))
+    assert np.all(v.real < 0)
+
+
+def test_omega_limits_restrict_search():
+    L = ct.tf([2, 2], [1, 0.2, 4, 0])
+    wgc_all = stability_margins(L, returnall=True)[4]
+    cut = 0.5 * (wgc_all[0] + wgc_all[1])
+    wgc = stability_margins(L, returnall=True, omega_limits=(cut, 1e3))[4]
+    assert np.allclose(wgc, wgc_all[1:], rtol=1e-10)
+    with pytest.raises(ValueError, match="omega_limits"):
+        stability_margins(L, omega_limits=(1.0, 0.5))
+
+
+def test_bad_system_type():
+    with pytest.raises(TypeError, match="L must be"):
+        stability_margins([1, 2, 3])
+
+
+# ----------------------------------------------------------------- bandwidth
+@pytest.mark.parametrize(
+    "G",
+    [
+        ct.tf([1], [1, 1]),
+        ct.tf(0.1, [1, 0.1]) * ct.tf(1, [1, 0.002, 1]),
+        ct.tf([1, 2], [1, 3, 5, 1]),
+        ct.tf([1], [1, 0]),  # infinite DC gain -> nan
+        ct.tf([1, 0], [1, 1]),  # zero DC gain -> inf
+        ct.tf([2, 1], [1, 1]),  # gain rises -> inf
+    ],
+)
+@pytest.mark.parametrize("dbdrop", [-3, -1, -20])
+def test_bandwidth_against_python_control(G, dbdrop):
+    assert _same(bandwidth(G, dbdrop), ct.bandwidth(G, dbdrop), 1e-9)
+
+
+@pytest.mark.parametrize("alpha", [0.3, 0.8, 1.5])
+def test_bandwidth_fractional_closed_form(alpha):
+    # |1/(s^a + 1)|^2 = 1/2  <=>  u^2 + 2 cos(a pi/2) u - 1 = 0 with u = omega^a
+    c = math.cos(alpha * math.pi / 2)
+    u = -c + math.sqrt(c * c + 1)
+    drop = -10 * math.log10(2)
+    G = FOTF([1.0], [0.0], [1.0, 1.0], [alpha, 0.0])
+    assert bandwidth(G, dbdrop=drop) == pytest.approx(u ** (1 / alpha), rel=1e-10)
+
+
+@pytest.mark.parametrize("dbdrop", [0, 3, "x", float("nan"), [1.0]])
+def test_bandwidth_rejects_bad_dbdrop(dbdrop):
+    with pytest.raises(ValueError, match="dbdrop"):
+        bandwidth(ct.tf([1], [1, 1]), dbdrop)
+
+
+# --------------------------------------------------------------------- norms
+@pytest.mark.parametrize("zeta", [0.01, 0.1, 0.5])
+def test_hinf_resonance_closed_form(zeta):
+    G = FOTF([1.0], [0.0], [1.0, 2 * zeta, 1.0], [2.0, 1.0, 0.0])
+    peak, w = hinf_norm(G)
+    assert peak == pytest.approx(1 / (2 * zeta * math.sqrt(1 - zeta**2)), rel=1e-12)
+    assert w == pytest.approx(math.sqrt(1 - 2 * zeta**2), rel=1e-7)
+
+
+def test_hinf_limits_and_infinite_cases():
+    assert hinf_norm(fotf.fotf("1/(s^2 + 1.6*s + 1)")) == (pytest.approx(1.0), 0.0)
+    assert hinf_norm(fotf.fotf("(2*s + 1)/(s + 1)")) == (pytest.approx(2.0), math.inf)
+    assert hinf_norm(fotf.fotf("(s^2 + 1)/(s + 1)")) == (math.inf, math.inf)
+    assert hinf_norm(fotf.fotf("1/(s^0.5*(s + 1))")) == (math.inf, 0.0)
+    value, w = hinf_norm(fotf.fotf("1/(s^2 + 4)"))
+    assert value == math.inf and w == pytest.approx(2.0, rel=1e-8)
+
+
+@pytest.mark.parametrize(
+    "G", [ct.tf([1], [1, 2, 1]), ct.tf([3, 1], [1, 1.4, 2, 1]), ct.tf([1, -1], [1, 3, 3, 1])]
+)
+def test_norms_against_python_control(G):
+    assert hinf_norm(G)[0] == pytest.approx(ct.norm(G, "inf", tol=1e-10), rel=1e-8)
+    assert h2_norm(G) == pytest.approx(ct.norm(G, 2), rel=1e-10)
+
+
+def test_h2_first_order():
+    assert h2_norm(ct.tf([1], [1, 1])) == pytest.approx(1 / math.sqrt(2), rel=1e-12)
+
+
+def _h2_mpmath(G):
+    mpmath.mp.dps = 30
+
+    def terms(coef, orders, s):
+        return mpmath.fsum(
+            mpmath.mpf(c) * mpmath.power(s, mpmath.mpf(o))
+            for c, o in zip(coef, orders, strict=True)
+        )
+
+    def f(w):
+        s = mpmath.mpc(0, w)
+        return abs(terms(G.num, G.num_orders, s) / terms(G.den, G.den_orders, s)) ** 2
+
+    val = mpmath.quad(f, [0, 0.1, 1, 10, mpmath.inf])
+    return float(mpmath.sqrt(val / mpmath.pi))
+
+
+@pytest.mark.parametrize(
+    "expr",
+    [
+        "1/(s^1.5 + 0.5*s^0.5 + 1)",
+        "(s^0.3 + 2)/(s^1.8 + 2*s^0.9 + 3)",
+        "1/(s^0.3*(s + 1))",  # pole at the origin of order 0.3 < 1/2: finite
+    ],
+)
+def test_h2_fractional_against_mpmath(expr):
+    G = fotf.fotf(expr)
+    assert h2_norm(G) == pytest.approx(_h2_mpmath(G), rel=1e-9)
+
+
+@pytest.mark.parametrize("alpha", [0.55, 0.6, 0.8, 1.5, 1.9])
+def test_h2_fractional_closed_form(alpha):
+    # (1/pi) int_0^inf dw/(w^2a + 2 cos(phi) w^a + 1), u = w^a, mu = 1/a, phi = a pi/2:
+    # int_0^inf u^(mu-1)/(u^2 + 2u cos(phi) + 1) du = pi sin((1-mu) phi)/(sin(mu pi) sin(phi))
+    # (Gradshteyn & Ryzhik 3.252.12), finite iff the relative order a > 1/2
+    mu, phi = 1 / alpha, alpha * math.pi / 2
+    integral = math.pi * math.sin((1 - mu) * phi) / (math.sin(mu * math.pi) * math.sin(phi))
+    expected = math.sqrt(integral / (math.pi * alpha))
+    G = FOTF([1.0], [0.0], [1.0, 1.0], [alpha, 0.0])
+    assert h2_norm(G) == pytest.approx(expected, rel=1e-10)
+
+
+@pytest.mark.parametrize(
+    "expr", ["1/(s^0.5 + 1)", "(s + 1)/(s + 2)", "1/(s^0.5*(s + 1))", "1/(s*(s + 1))"]
+)
+def test_h2_divergent_is_inf(expr):
+    assert h2_norm(fotf.fotf(expr)) == math.inf
+
+
+def test_h2_unstable_raises():
+    with pytest.raises(ValueError, match="stable"):
+        h2_norm(ct.tf([1], [1, -1]))
