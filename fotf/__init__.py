@@ -44,6 +44,7 @@ FOTF.to_ss = _approx._to_ss_method
 # --- end approximations -----------------------------------------------------
 
 # --- time domain: Mittag-Leffler, responses, FDEs, streaming operators ------
+from .operator import FractionalOperator
 # --- end time domain --------------------------------------------------------
 
 __all__ = [name for name in dir() if not name.startswith("_")]
