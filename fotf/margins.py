@@ -65,8 +65,6 @@ register_default("margins.dominance_eps", 1e-3)
 register_default("margins.delay_gain_floor", 1e-3)
 register_default("margins.max_points", 2_000_000)
 
-#: widest frequency range the automatic extension may reach
-_W_MIN, _W_MAX = 1e-20, 1e20
 #: refinement thresholds of the adaptive grid
 _MAX_DPHI = math.pi / 8
 _MAX_DLOGMAG = 0.25
@@ -108,39 +106,73 @@ def _lo_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
     return float(np.min(ratios ** (1.0 / (orders[:-1] - orders[-1]))))
 
 
-class _Asymptotes:
-    """``G ~ c_hi s^-r e^{-tau s}`` at infinity, ``G ~ c_lo s^p`` at zero."""
+def _phase_eps(phase: float, default: float) -> float:
+    """Loosest dominance ``eps`` that keeps a phase near ``phase`` off -180 mod 360.
 
-    def __init__(self, G: FOTF, eps: float) -> None:
+    With ``|delta| <= 2 eps / (1 - eps)`` the phase deviates by at most
+    ``asin(2 eps / (1 - eps))``; half the distance of ``phase`` to the nearest
+    ``-pi + 2 pi k`` is allowed, and ``eps`` is kept below 0.2.
+    """
+    dist = abs(math.remainder(phase + math.pi, 2 * math.pi))
+    if dist < 1e-6:
+        return default
+    x = math.sin(min(dist / 2, math.pi / 2))  # 2 eps / (1 - eps) = x
+    return max(default, min(0.2, x / (2 + x)))
+
+
+class _Asymptotes:
+    """``G ~ c_hi s^-r e^{-tau s}`` at infinity, ``G ~ c_lo s^p`` at zero.
+
+    Beyond ``w_hi`` (below ``w_lo``) the leading (lowest) terms of numerator and
+    denominator outweigh the others by ``1/eps``, so ``|G|`` lies within the factor
+    ``(1 + eps)/(1 - eps)`` of its asymptote and the phase does not reach ``-180``.
+    """
+
+    def __init__(self, G: FOTF, eps: float, loose: bool = True) -> None:
         self.c_hi = G.num[0] / G.den[0]
         self.r = G.relative_order()
         self.c_lo = G.num[-1] / G.den[-1]
         self.p = float(G.num_orders[-1] - G.den_orders[-1])
+        phase_hi = math.atan2(0.0, self.c_hi) - self.r * math.pi / 2
+        phase_lo = math.atan2(0.0, self.c_lo) + self.p * math.pi / 2
+        # crossovers only need the phase kept off -180 (loose); norms need |G| (strict)
+        self.eps_hi = _phase_eps(phase_hi, eps) if loose and not G.delay else eps
+        self.eps_lo = _phase_eps(phase_lo, eps) if loose else eps
         self.w_hi = max(
-            _hi_dominance(G.num, G.num_orders, eps), _hi_dominance(G.den, G.den_orders, eps)
+            _hi_dominance(G.num, G.num_orders, self.eps_hi),
+            _hi_dominance(G.den, G.den_orders, self.eps_hi),
         )
         self.w_lo = min(
-            _lo_dominance(G.num, G.num_orders, eps), _lo_dominance(G.den, G.den_orders, eps)
+            _lo_dominance(G.num, G.num_orders, self.eps_lo),
+            _lo_dominance(G.den, G.den_orders, self.eps_lo),
         )
-        self.eps = eps
 
     def hi_level(self, level: float) -> float:
         """Frequency beyond which the asymptote cannot reach ``|G| = level``."""
-        c, r, e = abs(self.c_hi), self.r, 3 * self.eps
+        c, r = abs(self.c_hi), self.r
+        f = (1 + self.eps_hi) / (1 - self.eps_hi)
         if r > 0:
-            return ((1 + e) * c / level) ** (1.0 / r)
+            return (f * c / level) ** (1.0 / r)
         if r < 0:
-            return ((1 - e) * c / level) ** (1.0 / r)
+            return (c / (f * level)) ** (1.0 / r)
         return 0.0
 
     def lo_level(self, level: float) -> float:
         """Frequency below which the asymptote cannot reach ``|G| = level``."""
-        c, p, e = abs(self.c_lo), self.p, 3 * self.eps
+        c, p = abs(self.c_lo), self.p
+        f = (1 + self.eps_lo) / (1 - self.eps_lo)
         if p > 0:
-            return (level / ((1 + e) * c)) ** (1.0 / p)
+            return (level / (f * c)) ** (1.0 / p)
         if p < 0:
-            return (level / ((1 - e) * c)) ** (1.0 / p)
+            return (f * level / c) ** (1.0 / p)
         return math.inf
+
+
+def _range_cap(G: FOTF) -> tuple[float, float]:
+    """Widest search range: ``[1e-60, 1e60]``, narrowed so no ``omega^order`` overflows."""
+    top = float(np.max(np.abs(np.concatenate([G.num_orders, G.den_orders]))))
+    decades = 60.0 if top == 0 else min(60.0, 280.0 / top)
+    return 10.0**-decades, 10.0**decades
 
 
 def _limits(
@@ -148,6 +180,7 @@ def _limits(
     omega_limits: Any,
     levels: tuple[float, ...] = (1.0,),
     delay_floor: float | None = None,
+    loose: bool = True,
 ) -> tuple[float, float]:
     """Grid limits: the given ones, or the defaults extended past the asymptotes."""
     if omega_limits is not None:
@@ -161,7 +194,7 @@ def _limits(
     eps = get_default("margins.dominance_eps")
     if G.is_zero():
         return lo, hi
-    a = _Asymptotes(G, eps)
+    a = _Asymptotes(G, eps, loose)
     hi_cands = [hi, 10 * a.w_hi]
     lo_cands = [lo, a.w_lo / 10]
     for level in levels:
@@ -171,16 +204,17 @@ def _limits(
     if G.delay and a.r > 0 and delay_floor is not None:
         # the delay crossings are enumerated down to |L| = floor and no further
         hi_cands[0] = a.hi_level(delay_floor)
-    new_lo = max(min(c for c in lo_cands if c > 0), _W_MIN)
-    new_hi = min(max(hi_cands), _W_MAX)
-    if min(c for c in lo_cands if c > 0) < _W_MIN or max(hi_cands) > _W_MAX:
+    w_min, w_max = _range_cap(G)
+    want_lo = min(c for c in lo_cands if c > 0)
+    want_hi = max(hi_cands)
+    if want_lo < w_min or want_hi > w_max:
         warnings.warn(
-            f"the asymptotic regimes of the system lie outside [{_W_MIN:g}, {_W_MAX:g}] "
+            f"the asymptotic regimes of the system lie outside [{w_min:g}, {w_max:g}] "
             "rad/s; the search is cut there (pass omega_limits to choose)",
             UserWarning,
             stacklevel=3,
         )
-    return new_lo, new_hi
+    return max(want_lo, w_min), min(want_hi, w_max)
 
 
 # --------------------------------------------------------------- adaptive grid
@@ -518,12 +552,15 @@ def bandwidth(G: Any, dbdrop: float = -3) -> float:
     level = dc * 10 ** (dbdrop / 20)
     if level == 0:
         return math.inf
-    lo, hi = _limits(sys, None, levels=(level,))
+    lo, hi = _limits(sys, None, levels=(level,), loose=False)
     # the low end must be where |G| is within 3 eps of |G(0)|; tighten eps if the
     # drop is so small that eps = margins.dominance_eps cannot resolve it
     eps = min(get_default("margins.dominance_eps"), (1 - 10 ** (dbdrop / 20)) / 10)
-    lo = min(lo, _Asymptotes(sys, eps).w_lo / 10)
-    w, resp = _adaptive_grid(sys, max(lo, _W_MIN), hi)
+    w_lo = min(
+        _lo_dominance(sys.num, sys.num_orders, eps), _lo_dominance(sys.den, sys.den_orders, eps)
+    )
+    lo = max(min(lo, w_lo / 10), _range_cap(sys)[0])
+    w, resp = _adaptive_grid(sys, lo, hi)
     below = np.nonzero(np.abs(resp) < level)[0]
     if below.size == 0:
         return math.inf
@@ -593,7 +630,7 @@ def hinf_norm(G: Any) -> tuple[float, float]:
     p = float(sys.num_orders[-1])
     if p < 0:
         return math.inf, 0.0
-    lo, hi = _limits(sys, None, levels=())
+    lo, hi = _limits(sys, None, levels=(), loose=False)
     w, resp = _adaptive_grid(sys, lo, hi)
     mag = np.abs(resp)
     if not np.all(np.isfinite(mag)):
@@ -686,7 +723,7 @@ def h2_norm(G: Any) -> float:
     core = sys if p >= 0 else FOTF(sys.num, sys.num_orders - p, sys.den, sys.den_orders)
     if not core.is_stable():
         raise ValueError("G must be stable for its H2 norm to be defined, got an unstable G")
-    lo, hi = _limits(sys, None, levels=())
+    lo, hi = _limits(sys, None, levels=(), loose=False)
     w, resp = _adaptive_grid(sys, lo, hi)
     x = np.log(w)
     mag = np.abs(resp)
