@@ -35,7 +35,7 @@ from .approx import (
     refined_oustaloup,
     to_ss,
 )
-from .discretize import discretize
+from .discretize import discretize, discretize_ss
 from .fopid import FOPID
 
 # FOTF.approx / FOTF.to_ss live in fotf/approx.py (core.py is owned elsewhere)

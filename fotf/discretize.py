@@ -1,0 +1,479 @@
+r"""Discrete-time approximations of fractional systems.
+
+Three families, selected by ``method`` in :func:`discretize`:
+
+``"tustin"``
+    A continuous rational approximation (:func:`fotf.approximate`) mapped by the
+    bilinear transform, pole by pole (optional prewarping).
+``"pse_tustin"``, ``"pse_al_alaoui"``, ``"cfe_tustin"``, ``"cfe_al_alaoui"``
+    Direct discretisation: ``s^r`` is replaced by ``w(z^{-1})^r`` for a generating
+    operator ``w`` (Tustin or Al-Alaoui) and expanded in ``z^{-1}``: truncated power
+    series (FIR) or the ``[n/n]`` Pade approximant of that series (the even
+    convergents of the continued fraction expansion, IIR).
+``"gl"``
+    Grunwald-Letnikov: the power series of the backward difference
+    ``((1 - z^{-1})/T)^alpha`` truncated to a FIR of given length.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import control
+import numpy as np
+from numpy.typing import NDArray
+
+from .approx import (
+    _as_fotf,
+    _check_int,
+    _check_positive,
+    _fotf_zpk,
+    _prepare,
+    _split_trunc,
+    _symmetrise,
+    _Zpk,
+    _zpk_to_ss,
+)
+from .config import get_default, register_default
+
+__all__ = ["discretize", "discretize_ss"]
+
+register_default("discretize.method", "tustin")
+register_default("discretize.cfe_order", 5)
+register_default("discretize.series_order", 200)
+register_default("discretize.rtol", 1e-4)
+
+_DIRECT = {
+    # name: (operator, expansion); operator w = gain (1 - x)/(1 + a x), x = z^-1
+    "pse_tustin": ("tustin", "pse"),
+    "pse_al_alaoui": ("al_alaoui", "pse"),
+    "cfe_tustin": ("tustin", "cfe"),
+    "cfe_al_alaoui": ("al_alaoui", "cfe"),
+    "gl": ("backward", "pse"),
+}
+METHODS = ("tustin", *_DIRECT)
+
+
+def _operator(kind: str, dt: float) -> tuple[float, float]:
+    """``(gain, a)`` of ``w(x) = gain (1 - x) / (1 + a x)``."""
+    if kind == "tustin":
+        return 2.0 / dt, 1.0
+    if kind == "al_alaoui":
+        return 8.0 / (7.0 * dt), 1.0 / 7.0
+    return 1.0 / dt, 0.0
+
+
+def _binomial_series(r: float, a: float, n: int) -> NDArray[np.float64]:
+    """First ``n`` coefficients of ``(1 + a x)^r`` in powers of ``x``."""
+    c = np.empty(n)
+    c[0] = 1.0
+    for k in range(1, n):
+        c[k] = c[k - 1] * (r - k + 1) / k * a
+    return c
+
+
+def _operator_series(r: float, a: float, n: int) -> NDArray[np.float64]:
+    """First ``n`` coefficients of ``((1 - x)/(1 + a x))^r``."""
+    s = _binomial_series(r, -1.0, n)
+    if a != 0.0:
+        s = np.convolve(s, _binomial_series(-r, a, n))[:n]
+    return s
+
+
+def _pade(c: NDArray[np.float64], m: int) -> tuple[NDArray, NDArray]:
+    """``[m/m]`` Pade approximant ``p/q`` (ascending powers) of the series ``c``."""
+    # sum_j q_j c_{k-j} = 0 for k = m+1..2m, q_0 = 1
+    mat = np.array([[c[k - j] for j in range(1, m + 1)] for k in range(m + 1, 2 * m + 1)])
+    rhs = -c[m + 1 : 2 * m + 1]
+    if np.linalg.cond(mat) > 1e12:
+        raise ArithmeticError(
+            f"cfe: the Pade system of order {m} is singular to working precision; lower order"
+        )
+    q = np.r_[1.0, np.linalg.solve(mat, rhs)]
+    p = np.array([sum(q[j] * c[k - j] for j in range(min(k, m) + 1)) for k in range(m + 1)])
+    return p, q
+
+
+class _Rational:
+    """``num(x) / prod(factor_k(x)^mult_k)``: ascending polynomials in ``x = z^-1``."""
+
+    def __init__(self, num: NDArray, den: dict[Any, int]) -> None:
+        self.num = np.asarray(num, dtype=float)
+        self.den = den
+
+
+def _side_sum(terms: list[_Rational], factors: dict[Any, NDArray]) -> _Rational:
+    lcm: dict[Any, int] = {}
+    for t in terms:
+        for key, mult in t.den.items():
+            lcm[key] = max(lcm.get(key, 0), mult)
+    total = np.zeros(1)
+    for t in terms:
+        poly = t.num
+        for key, mult in lcm.items():
+            for _ in range(mult - t.den.get(key, 0)):
+                poly = np.convolve(poly, factors[key])
+        total = np.polynomial.polynomial.polyadd(total, poly)
+    return _Rational(total, lcm)
+
+
+def _expand(den: dict[Any, int], factors: dict[Any, NDArray]) -> NDArray:
+    out = np.ones(1)
+    for key, mult in den.items():
+        for _ in range(mult):
+            out = np.convolve(out, factors[key])
+    return out
+
+
+def _direct(G, dt: float, method: str, order: int, delay_steps: int) -> control.TransferFunction:
+    kind, expansion = _DIRECT[method]
+    gain, a = _operator(kind, dt)
+    one_minus = np.array([1.0, -1.0])
+    one_plus = np.array([1.0, a])
+    factors: dict[Any, NDArray] = {"1-x": one_minus, "1+ax": one_plus}
+    cache: dict[float, tuple[NDArray, Any]] = {}
+
+    def fractional(r: float) -> tuple[NDArray, Any]:
+        if r not in cache:
+            if expansion == "pse":
+                cache[r] = (_operator_series(r, a, order + 1), None)
+            else:
+                p, q = _pade(_operator_series(r, a, 2 * order + 1), order)
+                roots = np.polynomial.polynomial.polyroots(q)
+                if np.any(np.abs(roots) <= 1.0 + 1e-12):
+                    raise ArithmeticError(
+                        f"{method}: the [{order}/{order}] expansion of s^{r:g} has a pole "
+                        "on or outside the unit circle"
+                    )
+                factors[("cfe", r)] = q
+                cache[r] = (p, ("cfe", r))
+        return cache[r]
+
+    def term(c: float, alpha: float) -> _Rational:
+        if method == "gl":
+            n, r = 0, alpha
+        elif method == "pse_tustin":
+            # r in (-1, 0]: the Nyquist singularity of (1 + x)^(-r) becomes a zero
+            n, r = _split_trunc(alpha)
+            if r > 0:
+                n, r = n + 1, r - 1.0
+        else:
+            n, r = _split_trunc(alpha)
+        num = np.array([c * gain**alpha])
+        den: dict[Any, int] = {}
+        if n > 0:
+            for _ in range(n):
+                num = np.convolve(num, one_minus)
+            if a != 0.0:
+                den["1+ax"] = n
+        elif n < 0:
+            den["1-x"] = -n
+            if a != 0.0:
+                for _ in range(-n):
+                    num = np.convolve(num, one_plus)
+        if r != 0.0:
+            p, key = fractional(r)
+            num = np.convolve(num, p)
+            if key is not None:
+                den[key] = 1
+        return _Rational(num, den)
+
+    side_n = _side_sum([term(c, o) for c, o in zip(G.num, G.num_orders, strict=True)], factors)
+    side_d = _side_sum([term(c, o) for c, o in zip(G.den, G.den_orders, strict=True)], factors)
+    common = {k: min(side_n.den[k], side_d.den[k]) for k in side_n.den if k in side_d.den}
+    rest_n = {k: m - common.get(k, 0) for k, m in side_n.den.items()}
+    rest_d = {k: m - common.get(k, 0) for k, m in side_d.den.items()}
+    num_x = np.convolve(side_n.num, _expand(rest_d, factors))
+    den_x = np.convolve(side_d.num, _expand(rest_n, factors))
+    if delay_steps:
+        num_x = np.r_[np.zeros(delay_steps), num_x]
+    return _x_to_tf(num_x, den_x, dt, method)
+
+
+def _x_to_tf(num_x: NDArray, den_x: NDArray, dt: float, method: str) -> control.TransferFunction:
+    scale = np.max(np.abs(den_x))
+    if not np.all(np.isfinite(num_x)) or not np.all(np.isfinite(den_x)) or scale == 0:
+        raise ArithmeticError(f"{method}: non-finite or vanishing coefficients")
+    if abs(den_x[0]) <= 1e-14 * scale:
+        raise ValueError(
+            f"{method}: the discretisation is not causal (the denominator vanishes at "
+            "z = infinity); the system has more zeros than poles at high frequency"
+        )
+    num_x, den_x = num_x / den_x[0], den_x / den_x[0]
+    length = max(num_x.size, den_x.size)
+    num_z = np.r_[num_x, np.zeros(length - num_x.size)]
+    den_z = np.r_[den_x, np.zeros(length - den_x.size)]
+    return control.tf(num_z, den_z, dt)
+
+
+def _tustin_map(z: _Zpk, dt: float, prewarp: float | None) -> _Zpk:
+    """Bilinear map of each pole and zero: ``z = (c + s)/(c - s)``."""
+    c = 2.0 / dt if prewarp is None else prewarp / math.tan(prewarp * dt / 2.0)
+    for roots, what in ((z.zeros, "zero"), (z.poles, "pole")):
+        if np.any(np.abs(roots - c) <= 1e-12 * c):
+            raise ArithmeticError(f"tustin: a {what} at s = {c:g} maps to z = infinity")
+    zd = (c + z.zeros) / (c - z.zeros)
+    pd = (c + z.poles) / (c - z.poles)
+    gain = complex(z.gain * np.prod(c - z.zeros) / np.prod(c - z.poles))
+    if abs(gain.imag) > 1e-9 * abs(gain):
+        raise ArithmeticError("tustin: complex gain (unpaired complex roots)")
+    extra = z.poles.size - z.zeros.size
+    if extra > 0:
+        zd = np.r_[zd, -np.ones(extra)]
+    elif extra < 0:
+        pd = np.r_[pd, -np.ones(-extra)]
+    return _Zpk(_symmetrise(zd), _symmetrise(pd), gain.real)
+
+
+def _check_coefficient_form(
+    H: control.TransferFunction, zd: _Zpk, dt: float, band: tuple[float, float], rtol: float
+) -> None:
+    """Raise if the polynomial (coefficient) form lost the product form's accuracy."""
+    nyquist = math.pi / dt
+    lo = min(band[0], 1e-3 * nyquist)
+    w = np.geomspace(lo, 0.999 * nyquist, 200)
+    zz = np.exp(1j * w * dt)
+    exact = zd(zz)
+    got = H.frequency_response(w).complex.ravel()
+    ok = np.isfinite(exact) & (np.abs(exact) > 0)
+    err = np.max(np.abs(got[ok] / exact[ok] - 1)) if np.any(ok) else 0.0
+    if not err <= rtol:
+        raise ArithmeticError(
+            f"tustin: the discrete TransferFunction's coefficients cannot represent the "
+            f"{zd.poles.size} poles clustered near z = 1 (relative error {err:.2g} > "
+            f"rtol={rtol:g}); use fotf.discretize_ss (cascade of sections), a larger dt, "
+            "a lower order or a band whose lower edge is closer to Nyquist"
+        )
+
+
+def discretize(
+    G: Any,
+    dt: float,
+    method: str | None = None,
+    order: int | None = None,
+    prewarp_frequency: float | None = None,
+    approx_method: str | None = None,
+    band: tuple[float, float] | None = None,
+    pade_order: int | None = None,
+    rtol: float | None = None,
+) -> control.TransferFunction:
+    r"""Discrete-time approximation of a FOTF or FOPID.
+
+    Methods (``x = z^{-1}``, ``T = dt``, Nyquist ``omega_N = pi / T``):
+
+    ``"tustin"``
+        :func:`fotf.approximate` with `approx_method`, `band` and `order`, then
+        each pole and zero mapped by ``z = (c + s)/(c - s)``, ``c = 2/T`` (or
+        ``c = omega_p / tan(omega_p T / 2)`` with `prewarp_frequency`
+        ``omega_p``). Error: the continuous approximation's error at the warped
+        frequency ``(2/T) tan(omega T/2)``; the warp costs a relative frequency
+        error ``(omega T)^2 / 12``, i.e. ``O(T^2)`` at fixed ``omega``, exact at
+        ``omega_p``, and grows without bound toward Nyquist. Keep the band's
+        upper edge below ``omega_N``.
+    ``"pse_tustin"``, ``"pse_al_alaoui"``
+        Fractional part ``r`` of each order replaced by the power series of
+        ``w(x)^r`` truncated after ``x^order`` (FIR); ``w = (2/T)(1 - x)/(1 + x)``
+        (Tustin) or ``(8/(7T))(1 - x)/(1 + x/7)`` (Al-Alaoui 1993); integer parts
+        ``w^n`` exact. The Tustin series is singular at ``z = -1``: it converges
+        slowly near Nyquist (Gibbs-like ripple). Al-Alaoui's operator has the
+        singularity at ``x = -7``, the series converges geometrically, but the
+        operator itself deviates from ``s`` near Nyquist (magnitude within about
+        10 % up to ``0.5 omega_N``). Truncation (finite memory ``order * T``)
+        spoils frequencies below about ``1 / (order T)``.
+    ``"cfe_tustin"``, ``"cfe_al_alaoui"``
+        The ``[order/order]`` Pade approximant of the same series, i.e. the even
+        convergents of the continued fraction expansion of Chen & Moore (2002);
+        IIR, stable and accurate over roughly two decades below Nyquist for
+        ``order = 5``, but of fixed memory, so errors grow at frequencies far below
+        Nyquist (``omega T << 1``): convergence as ``T -> 0`` needs a growing
+        order, unlike ``"tustin"``.
+    ``"gl"``
+        Grunwald-Letnikov: ``T^{-alpha} sum_{k=0}^{order} (-1)^k binom(alpha, k)
+        x^k`` for the whole order (FIR of ``order + 1`` taps). First-order
+        accurate: the backward difference gives a relative error ``alpha omega
+        T / 2`` in magnitude and ``alpha omega T / 2`` rad in phase; plus the memory
+        truncation below ``1 / (order T)``.
+
+    A delay that is an integer number of samples is exact (``z^{-m}``); any other
+    delay is Pade-approximated in continuous time for ``"tustin"`` and rejected by
+    the direct methods.
+
+    Parameters
+    ----------
+    G : FOTF or FOPID
+        The system (converted with ``to_fotf()`` if needed).
+    dt : float
+        Sampling period (s), ``> 0``.
+    method : str, optional
+        One of ``"tustin"``, ``"pse_tustin"``, ``"pse_al_alaoui"``, ``"cfe_tustin"``,
+        ``"cfe_al_alaoui"``, ``"gl"``; default ``"discretize.method"``.
+    order : int, optional
+        ``"tustin"``: order of the continuous approximation (default from
+        ``fotf.config``); ``"cfe_*"``: Pade order (default
+        ``"discretize.cfe_order"``, 5); ``"pse_*"``, ``"gl"``: last power of the
+        series (default ``"discretize.series_order"``, 200).
+    prewarp_frequency : float, optional
+        ``"tustin"`` only: frequency (rad/s, below Nyquist) matched exactly.
+    approx_method : str, optional
+        ``"tustin"`` only: continuous approximation method (default
+        ``"approx.method"``).
+    band : (float, float), optional
+        ``"tustin"`` only: continuous approximation band (default ``"approx.band"``).
+    pade_order : int, optional
+        ``"tustin"`` only: Pade order for a delay that is not a whole number of
+        samples.
+    rtol : float, optional
+        ``"tustin"`` only: largest accepted relative difference between the
+        returned TransferFunction and the product form of its poles and zeros, up
+        to Nyquist (default ``"discretize.rtol"``, 1e-4). Multiplying out many
+        poles crowded near ``z = 1`` (band edges far below Nyquist) destroys the
+        coefficient form; this is detected and raised instead of returned.
+
+    Returns
+    -------
+    control.TransferFunction
+        Discrete-time system with sampling time `dt`.
+
+    Raises
+    ------
+    ArithmeticError
+        If the ``"tustin"`` TransferFunction is inaccurate (see `rtol`; use
+        :func:`discretize_ss`), or a Pade expansion is singular or unstable.
+
+    Notes
+    -----
+    Y. Q. Chen, K. L. Moore, "Discretization schemes for fractional-order
+    differentiators and integrators", IEEE Trans. Circuits and Systems I, 49(3),
+    363-367, 2002. M. A. Al-Alaoui, "Novel digital integrator and differentiator",
+    Electronics Letters, 29(4), 376-378, 1993. I. Podlubny, "Fractional
+    Differential Equations", Academic Press, 1999 (Grunwald-Letnikov).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fotf import FOTF, discretize
+    >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])        # 1 / (s^0.5 + 1)
+    >>> Hd = discretize(G, 0.01, "cfe_al_alaoui", order=5)
+    >>> bool(abs(Hd.frequency_response([10.0]).complex[0] / G(10j) - 1) < 0.02)
+    True
+    """
+    G = _as_fotf(G)
+    dt = _check_positive(dt, "dt")
+    method = get_default("discretize.method", method)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {list(METHODS)}, got {method!r}")
+    if method != "tustin":
+        for name, value in (
+            ("prewarp_frequency", prewarp_frequency),
+            ("approx_method", approx_method),
+            ("band", band),
+            ("pade_order", pade_order),
+            ("rtol", rtol),
+        ):
+            if value is not None:
+                raise ValueError(f"{name} applies to method 'tustin' only, got method={method!r}")
+    steps, whole = _delay_steps(G, dt)
+    if method == "tustin":
+        zd, bnd = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
+        Hd = control.zpk(zd.zeros, zd.poles, zd.gain, dt)
+        _check_coefficient_form(Hd, zd, dt, bnd, get_default("discretize.rtol", rtol))
+        return Hd
+    if not whole:
+        raise ValueError(
+            f"delay must be a whole number of samples for method {method!r}, got "
+            f"delay={G.delay} with dt={dt} ({G.delay / dt:g} samples)"
+        )
+    key = "discretize.cfe_order" if method.startswith("cfe") else "discretize.series_order"
+    order = _check_int(get_default(key, order), "order", 1)
+    return _direct(G, dt, method, order, steps)
+
+
+def _delay_steps(G: Any, dt: float) -> tuple[int, bool]:
+    """Delay in whole samples and whether it is (to 1e-9) a whole number of samples."""
+    steps = G.delay / dt
+    whole = abs(steps - round(steps)) <= 1e-9 * max(1.0, steps)
+    return round(steps), whole
+
+
+def _tustin(
+    G: Any,
+    dt: float,
+    order: int | None,
+    prewarp_frequency: float | None,
+    approx_method: str | None,
+    band: tuple[float, float] | None,
+    pade_order: int | None,
+) -> tuple[_Zpk, tuple[float, float]]:
+    """Discrete ZPK of the ``"tustin"`` method (a whole-sample delay as z^-m)."""
+    if prewarp_frequency is not None:
+        prewarp_frequency = _check_positive(prewarp_frequency, "prewarp_frequency")
+        if prewarp_frequency >= math.pi / dt:
+            raise ValueError(
+                f"prewarp_frequency must be below the Nyquist frequency {math.pi / dt:g}, "
+                f"got {prewarp_frequency}"
+            )
+    steps, whole = _delay_steps(G, dt)
+    Gc = G
+    if whole and G.delay > 0:
+        Gc = type(G)(G.num, G.num_orders, G.den, G.den_orders)
+    Gc, am, bnd, ordr, pade, opts = _prepare(Gc, approx_method, band, order, pade_order, {})
+    zd = _tustin_map(_fotf_zpk(Gc, am, bnd, ordr, pade, opts), dt, prewarp_frequency)
+    if whole and steps:
+        zd = zd * _Zpk(np.zeros(0, complex), np.zeros(steps, complex), 1.0)
+    return zd, bnd
+
+
+def discretize_ss(
+    G: Any,
+    dt: float,
+    order: int | None = None,
+    prewarp_frequency: float | None = None,
+    approx_method: str | None = None,
+    band: tuple[float, float] | None = None,
+    pade_order: int | None = None,
+) -> control.StateSpace:
+    """Tustin discretisation as a discrete StateSpace cascade of sections.
+
+    The poles and zeros of the ``"tustin"`` method of :func:`discretize` are
+    realised section by section (as :func:`fotf.to_ss` does in continuous time), so
+    the accuracy does not depend on multiplying out a polynomial whose roots crowd
+    ``z = 1``; use it when :func:`discretize` reports that the TransferFunction's
+    coefficients lost accuracy (small ``dt`` against a band reaching low
+    frequencies).
+
+    Parameters
+    ----------
+    G : FOTF or FOPID
+        The system; its approximation must be proper.
+    dt : float
+        Sampling period (s), ``> 0``.
+    order : int, optional
+        Order of the continuous approximation (default from ``fotf.config``).
+    prewarp_frequency : float, optional
+        Frequency (rad/s, below Nyquist) matched exactly.
+    approx_method : str, optional
+        Continuous approximation method (default ``"approx.method"``).
+    band : (float, float), optional
+        Continuous approximation band (default ``"approx.band"``).
+    pade_order : int, optional
+        Pade order for a delay that is not a whole number of samples.
+
+    Returns
+    -------
+    control.StateSpace
+        Discrete-time system with sampling time `dt`.
+
+    Examples
+    --------
+    >>> from fotf import FOTF, discretize_ss
+    >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])
+    >>> Sd = discretize_ss(G, 0.001, order=5)
+    >>> bool(abs(Sd.frequency_response([1.0]).complex[0] / G(1j) - 1) < 1e-2)
+    True
+    """
+    G = _as_fotf(G)
+    dt = _check_positive(dt, "dt")
+    zd, _ = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
+    S = _zpk_to_ss(zd)
+    return control.ss(S.A, S.B, S.C, S.D, dt)
