@@ -250,6 +250,8 @@ _DASHES = re.compile(r"^(.*?)-+\s*$")
 
 def _join_fraction(text: str) -> str:
     """Turn the three-line layout of ``str(G)`` into ``prefix (num)/(den)``."""
+    if "\n" not in text:
+        return text
     lines = [ln for ln in text.splitlines() if ln.strip()]
     if len(lines) == 3:
         m = _DASHES.match(lines[1].strip())

@@ -58,7 +58,6 @@ def _rational(x: float, tol: float) -> Fraction:
 @dataclass(frozen=True)
 class _Commensurate:
     q: float
-    q_frac: Fraction
     approximated: bool
     max_error: float
 
@@ -70,36 +69,41 @@ def _commensurate(orders: NDArray, tol: float | None, max_degree: int | None) ->
     max_degree = int(get_default("stability.max_degree", max_degree))
     nonzero = [float(o) for o in orders if o != 0.0]
     if not nonzero:
-        return _Commensurate(1.0, Fraction(1), False, 0.0)
-    fracs = [_rational(o, tol) for o in nonzero]
-    errors = [abs(o - float(f)) for o, f in zip(nonzero, fracs, strict=True)]
+        return _Commensurate(1.0, False, 0.0)
+    # ratios to the smallest order: a single order (or exact multiples) needs no
+    # approximation at all; |o - r p/d| <= tol  <=>  |o/r - p/d| <= tol/r
+    ref = min(abs(o) for o in nonzero)
+    fracs = [_rational(o / ref, tol / ref) for o in nonzero]
     lcm_den = math.lcm(*(f.denominator for f in fracs))
     gcd_num = math.gcd(*(abs(f.numerator) for f in fracs))
-    q_frac = Fraction(gcd_num, lcm_den)
-    if q_frac > 1:  # Matignon's theorem needs 0 < q <= 1: use the largest divisor <= 1
-        q_frac = q_frac / math.ceil(q_frac)
-    degree = max(abs(f) for f in fracs) / q_frac
-    if degree > max_degree:
+    q = ref * gcd_num / lcm_den
+    if q > 1.0:  # Matignon's theorem needs 0 < q <= 1: use the largest divisor <= 1
+        q = q / math.ceil(q)
+    degree = max(abs(o) for o in nonzero) / q
+    if degree > max_degree + 0.5:
         raise ValueError(
-            f"the commensurate order q={float(q_frac):.6g} of the orders {nonzero} "
-            f"(tol={tol}) gives a polynomial of degree {int(degree)} in w = s^q, more than "
+            f"the commensurate order q={q:.6g} of the orders {nonzero} (tol={tol}) gives a "
+            f"polynomial of degree {round(degree)} in w = s^q, more than "
             f"stability.max_degree={max_degree}; raise tol or max_degree"
         )
-    max_error = max(errors)
+    errors = [abs(o - ref * float(f)) for o, f in zip(nonzero, fracs, strict=True)]
     approximated = any(
         err > 1e-12 * max(1.0, abs(o)) for o, err in zip(nonzero, errors, strict=True)
     )
-    return _Commensurate(float(q_frac), q_frac, approximated, max_error)
+    return _Commensurate(q, approximated, max(errors))
 
 
 def commensurate_order(G: Any, tol: float | None = None) -> float:
     """Largest ``q`` in ``(0, 1]`` with every order an integer multiple of ``q``.
 
-    Each order is replaced by the first convergent of its continued fraction that
-    lies within `tol` (the simplest rational approximation at that accuracy; see
-    Khinchin, *Continued Fractions*, 1964); ``q`` is the gcd of the numerators over
-    the lcm of the denominators, divided by ``ceil(q)`` when it exceeds 1 (Matignon's
-    theorem and the pole mapping need ``q <= 1``).
+    The non-zero orders are divided by the smallest one, ``r``; each ratio is
+    replaced by the first convergent of its continued fraction within ``tol / r``
+    (the simplest rational approximation at that accuracy; A. Ya. Khinchin,
+    *Continued Fractions*, 1964), so every order is matched within `tol`. Then
+    ``q = r gcd(numerators) / lcm(denominators)``, divided by ``ceil(q)`` when it
+    exceeds 1 (Matignon's theorem and the pole mapping need ``q <= 1``). A single
+    order, or orders that are exact rational multiples of each other, need no
+    approximation.
 
     Parameters
     ----------
@@ -131,11 +135,8 @@ def commensurate_order(G: Any, tol: float | None = None) -> float:
     return _commensurate(G.orders(), tol, None).q
 
 
-def _shifted_poly(
-    coef: NDArray, orders: NDArray, shift: float, q_frac: Fraction
-) -> NDArray[np.float64]:
+def _shifted_poly(coef: NDArray, orders: NDArray, shift: float, q: float) -> NDArray[np.float64]:
     """Dense coefficients (highest power first) of ``sum c_k w^{(o_k + shift)/q}``."""
-    q = float(q_frac)
     powers = [round((o + shift) / q) for o in orders]
     if min(powers) < 0:
         raise ValueError(f"internal: negative power in w for orders {orders} (shift {shift})")
@@ -158,22 +159,31 @@ def _w_roots(G: FOTF, which: str, tol: float | None) -> tuple[NDArray, _Commensu
     # multiply through by s^shift so that no order is negative (a pole at s = 0)
     shift = -min(0.0, float(G.num_orders.min())) if G.num.size else 0.0
     if which == "den":
-        dense = _shifted_poly(G.den, G.den_orders, shift, info.q_frac)
+        dense = _shifted_poly(G.den, G.den_orders, shift, info.q)
     else:
         if G.is_zero():
             return np.zeros(0, dtype=complex), info
-        dense = _shifted_poly(G.num, G.num_orders, shift, info.q_frac)
+        dense = _shifted_poly(G.num, G.num_orders, shift, info.q)
     return _roots(dense, "denominator" if which == "den" else "numerator"), info
 
 
+#: roots with ``| |arg w| - q pi | <=`` this lie on the branch cut (negative real s)
+_CUT_TOL = 1e-9
+
+
 def _map_to_s(roots_w: NDArray, q: float) -> NDArray[np.complex128]:
-    """Roots ``w`` on the principal sheet (``|arg w| < q pi``) -> ``s = w^(1/q)``."""
+    """Roots ``w`` on the principal sheet (``-q pi < arg w <= q pi``) -> ``s = w^(1/q)``."""
     if q == 1.0:
         return np.sort_complex(roots_w)
-    on_sheet = np.abs(np.angle(roots_w)) < q * np.pi
-    w = roots_w[on_sheet]
-    s = np.abs(w) ** (1.0 / q) * np.exp(1j * np.angle(w) / q)
-    return np.sort_complex(s)
+    arg = np.angle(roots_w)
+    inside = np.abs(arg) < q * np.pi - _CUT_TOL
+    # arg w = +q pi is s on the negative real axis (arg s = pi, principal); the
+    # conjugate root at -q pi would need arg s = -pi, which is not on the sheet
+    on_cut = (np.abs(np.abs(arg) - q * np.pi) <= _CUT_TOL) & (roots_w.imag >= 0)
+    w = roots_w[inside]
+    s = np.abs(w) ** (1.0 / q) * np.exp(1j * arg[inside] / q)
+    s_cut = -np.abs(roots_w[on_cut]) ** (1.0 / q) + 0j
+    return np.sort_complex(np.concatenate([s, s_cut]))
 
 
 def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
