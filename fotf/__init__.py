@@ -45,6 +45,7 @@ FOTF.to_ss = _approx._to_ss_method
 
 # --- time domain: Mittag-Leffler, responses, FDEs, streaming operators ------
 from .operator import FractionalOperator
+from .timeresp import forced_response, impulse_response, step_response
 # --- end time domain --------------------------------------------------------
 
 __all__ = [name for name in dir() if not name.startswith("_")]

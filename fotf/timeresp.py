@@ -1,0 +1,623 @@
+r"""Time responses of fractional transfer functions.
+
+:func:`step_response`, :func:`impulse_response` and :func:`forced_response` return
+:class:`control.TimeResponseData`, like their python-control namesakes. Methods:
+
+``"flmm"``
+    Lubich's fractional BDF convolution quadrature of order 2 or 3 applied to the
+    integral form of the pseudo-polynomial equation ``A(D) y = B(D) u``. The
+    non-smooth start is treated exactly (see :func:`step_response`, Notes), and the
+    lower-triangular Toeplitz system is solved in ``O(N log N)`` by one power-series
+    reciprocal (Newton iteration with FFT products) and one FFT convolution.
+``"gl"``
+    First-order Grünwald–Letnikov: the same solver with ``delta(z) = 1 - z`` and no
+    start correction (the classical method, first order).
+``"laplace"``
+    Numerical inverse Laplace transform of ``G(s)/s`` or ``G(s)`` by
+    :func:`fotf.laplace.inverse_laplace_response` (step and impulse only, any
+    time points).
+``"approx"``
+    A rational approximation :func:`fotf.approximate` simulated by python-control.
+``"auto"``
+    ``"laplace"`` for step and impulse responses, ``"flmm"`` (order 3) for forced
+    responses.
+
+Grid methods (``"flmm"``, ``"gl"``) need ``timepts`` uniform and starting at 0. A
+delay ``tau`` that is a multiple of the step ``h`` is an exact shift. Otherwise the
+forced response shifts the *input* by linear interpolation (so its accuracy is that
+of the interpolation, ``O(h^2)`` for smooth inputs and first order near jumps), and
+step/impulse responses on a grid raise ``ValueError`` (use ``"laplace"``, which
+shifts exactly).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import control
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import fft as sfft
+from scipy.special import gamma as gamma_fn
+
+from .core import FOTF
+from .weights import lubich_weights
+
+__all__ = ["step_response", "impulse_response", "forced_response"]
+
+_METHODS = ("auto", "flmm", "gl", "laplace", "approx")
+#: exponents closer than this are merged in the series at s = infinity
+_EXP_TOL = 1e-9
+#: at most this many exponents in the start expansion
+_MAX_TERMS = 5000
+
+
+# ---------------------------------------------------------------- validation
+def _as_system(G: Any) -> FOTF:
+    if isinstance(G, FOTF):
+        return G
+    if hasattr(G, "to_fotf"):
+        return G.to_fotf()
+    if isinstance(G, control.TransferFunction) and G.ninputs == 1 and G.noutputs == 1:
+        if G.isdtime(strict=True):
+            raise ValueError("G must be a continuous-time system, got a discrete-time one")
+        num = np.atleast_1d(np.squeeze(G.num[0][0]))
+        den = np.atleast_1d(np.squeeze(G.den[0][0]))
+        return FOTF(num, np.arange(num.size - 1, -1, -1), den, np.arange(den.size - 1, -1, -1))
+    raise TypeError(
+        f"G must be an FOTF (or a SISO control.TransferFunction), got {type(G).__name__}"
+    )
+
+
+def _check_timepts(timepts: Any) -> NDArray[np.float64]:
+    if isinstance(timepts, str):
+        raise TypeError(f"timepts must be an array of times, got the string {timepts!r}")
+    t = np.asarray(timepts, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"timepts must be a 1-D array of at least 2 times, got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise ValueError("timepts must be finite, got NaN or inf")
+    if t[0] < 0:
+        raise ValueError(f"timepts must be >= 0, got timepts[0] = {t[0]}")
+    if np.any(np.diff(t) <= 0):
+        raise ValueError("timepts must be strictly increasing")
+    return t
+
+
+def _grid_step(t: NDArray[np.float64], method: str) -> float:
+    """Step of a uniform grid starting at 0 (grid methods), else ValueError."""
+    if t[0] != 0:
+        raise ValueError(
+            f"method {method!r} needs timepts starting at 0, got timepts[0] = {t[0]}"
+        )
+    n = t.size
+    h = t[-1] / (n - 1)
+    dev = np.max(np.abs(t - h * np.arange(n)))
+    if dev > 1e-6 * h:
+        raise ValueError(
+            f"method {method!r} needs uniform timepts (max deviation from a grid of step "
+            f"{h:.6g} is {dev:.3g}); use method='laplace' or resample the input"
+        )
+    return h
+
+
+def _check_method(method: Any, kind: str) -> str:
+    if method not in _METHODS:
+        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+    if method == "auto":
+        return "flmm" if kind == "forced" else "laplace"
+    if method == "laplace" and kind == "forced":
+        raise ValueError("method 'laplace' supports step and impulse responses, not forced")
+    return method
+
+
+def _check_order(order: Any, method: str) -> int:
+    if method == "gl":
+        if order not in (None, 1):
+            raise ValueError(f"order must be None or 1 for method 'gl', got {order!r}")
+        return 1
+    if order is None:
+        return 3
+    if order not in (2, 3) or isinstance(order, bool):
+        raise ValueError(f"order must be 2 or 3 for method 'flmm', got {order!r}")
+    return int(order)
+
+
+# ---------------------------------------------------------- series machinery
+def _conv(a: NDArray, b: NDArray, n: int) -> NDArray:
+    """First `n` coefficients of the product of two series."""
+    a, b = a[:n], b[:n]
+    if a.size * b.size <= 40000:
+        return np.convolve(a, b)[:n]
+    size = sfft.next_fast_len(a.size + b.size - 1, real=True)
+    return sfft.irfft(sfft.rfft(a, size) * sfft.rfft(b, size), size)[:n]
+
+
+def _series_reciprocal(c: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    """First `n` coefficients of ``1 / c(z)`` by Newton iteration.
+
+    ``g <- g - g (c g - 1)``, doubling the number of correct coefficients per step,
+    every product by FFT: ``O(n log n)`` (H. T. Kung, "On computing reciprocals of
+    power series", Numer. Math. 22, 341-348, 1974).
+    """
+    if c[0] == 0:
+        raise ValueError("the discretised system is singular (leading coefficient 0)")
+    g = np.array([1.0 / c[0]])
+    m = 1
+    while m < n:
+        m2 = min(2 * m, n)
+        e = _conv(c[:m2], g, m2)[m:m2]  # c g - 1 vanishes below z^m
+        g = np.concatenate([g, -_conv(g, e, m2 - m)])
+        m = m2
+    return g
+
+
+class _Series:
+    """Finite generalised series ``sum_e coef_e s^-e`` keyed by rounded exponent."""
+
+    def __init__(self) -> None:
+        self.terms: dict[int, list[float]] = {}
+
+    @staticmethod
+    def key(e: float) -> int:
+        return int(round(e / _EXP_TOL))
+
+    def add(self, e: float, c: float) -> None:
+        k = self.key(e)
+        if k in self.terms:
+            self.terms[k][1] += c
+        else:
+            self.terms[k] = [e, c]
+
+    def items(self) -> list[tuple[float, float]]:
+        return sorted((e, c) for e, c in self.terms.values())
+
+
+def _start_expansion(
+    c_orders: list[tuple[float, float]],
+    rhs: _Series,
+    e_max: float,
+) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """Expansion at ``s = inf`` of ``Y = rhs / (1 + sum c_k s^-nu_k)``.
+
+    Returns ``(kept, residual)``: the terms of ``Y`` with exponent ``< e_max`` and
+    the residual ``rhs - (1 + C) Y_kept`` (exponents ``>= e_max`` only).
+    """
+    rhs_items = rhs.items()
+    if not rhs_items:
+        return [], []
+    e_min = rhs_items[0][0]
+    # exponents of 1 / (1 + C): nonnegative integer combinations of the nu_k
+    bound = e_max - e_min
+    exps = {0: 0.0}
+    frontier = [0.0]
+    while frontier:
+        nxt = []
+        for e in frontier:
+            for nu, _ in c_orders:
+                f = e + nu
+                k = _Series.key(f)
+                if f < bound - _EXP_TOL and k not in exps:
+                    exps[k] = f
+                    nxt.append(f)
+        frontier = nxt
+        if len(exps) > _MAX_TERMS:
+            raise ValueError(
+                f"the start expansion needs more than {_MAX_TERMS} terms (orders too "
+                "small or too many); use method 'gl' or 'laplace'"
+            )
+    recip: dict[int, float] = {}
+    for e in sorted(exps.values()):
+        k = _Series.key(e)
+        if k == 0:
+            recip[k] = 1.0
+            continue
+        recip[k] = -sum(cc * recip.get(_Series.key(e - nu), 0.0) for nu, cc in c_orders)
+    Y = _Series()
+    for e1, c1 in rhs_items:
+        for k, e2 in exps.items():
+            if e1 + e2 < e_max - _EXP_TOL:
+                Y.add(e1 + e2, c1 * recip[k])
+    kept = [(e, c) for e, c in Y.items() if c != 0.0]
+    res = _Series()
+    for e, c in rhs_items:
+        res.add(e, c)
+    scale = max([abs(c) for _, c in rhs_items] + [1.0])
+    for e, c in kept:
+        res.add(e, -c)
+        for nu, cc in c_orders:
+            res.add(e + nu, -cc * c)
+    residual = []
+    for e, c in res.items():
+        if e < e_max - _EXP_TOL:
+            if abs(c) > 1e-8 * scale * max(1.0, max(abs(x) for _, x in kept + [(0, 1)])):
+                raise RuntimeError(f"start expansion did not cancel at exponent {e} ({c})")
+            continue
+        residual.append((e, c))
+    return kept, residual
+
+
+def _power_sum(terms: list[tuple[float, float]], t: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``sum_e c_e t^(e-1) / Gamma(e)`` (inverse Laplace of ``sum c_e s^-e``).
+
+    At ``t = 0`` the value is the limit: ``+-inf`` if the smallest exponent is
+    below 1 (sign of its coefficient), else the coefficient of ``e = 1``.
+    """
+    out = np.zeros_like(t)
+    pos = t > 0
+    for e, c in terms:
+        out[pos] += (c / gamma_fn(e)) * np.power(t[pos], e - 1.0)
+    if terms and not np.all(pos):
+        e0, c0 = min(terms)
+        if e0 < 1.0 - _EXP_TOL:
+            out[~pos] = math.copysign(math.inf, c0)
+        else:
+            out[~pos] = sum(c for e, c in terms if abs(e - 1.0) <= _EXP_TOL)
+    return out
+
+
+# ---------------------------------------------------------------- grid solver
+def _integral_form(G: FOTF) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """``y + sum c_k I^nu_k y = sum b_k I^nu'_k u`` from ``A(s) Y = B(s) U``."""
+    a_top, o_top = float(G.den[0]), float(G.den_orders[0])
+    c_orders = [(o_top - o, a / a_top) for a, o in zip(G.den[1:], G.den_orders[1:], strict=True)]
+    b_orders = [(o_top - o, b / a_top) for b, o in zip(G.num, G.num_orders, strict=True)]
+    return c_orders, b_orders
+
+
+def _weights(nu: float, n: int, h: float, order: int) -> NDArray[np.float64]:
+    """Weights of ``I^nu`` (``nu > 0``) or ``D^-nu`` on the grid, with ``h^nu``."""
+    if nu == 0.0:
+        w = np.zeros(n)
+        w[0] = 1.0
+        return w
+    return lubich_weights(-nu, n, order) * h**nu
+
+
+def _grid_solve(
+    G: FOTF, h: float, n: int, kind: str, order: int, u: NDArray[np.float64] | None
+) -> NDArray[np.float64]:
+    """Convolution-quadrature solution on ``t_k = k h``, ``k < n``.
+
+    ``order == 1``: plain Grünwald–Letnikov. ``order`` 2/3: Lubich BDF with the
+    start expansion subtracted exactly (see :func:`step_response`).
+    """
+    if G.is_zero():
+        return np.zeros(n)
+    c_orders, b_orders = _integral_form(G)
+    t = h * np.arange(n)
+    symbol = np.zeros(n)
+    symbol[0] = 1.0
+    for nu, c in c_orders:
+        symbol += c * _weights(nu, n, h, order)
+    g = _series_reciprocal(symbol, n)
+
+    # input: exact series part (Laplace sum mu_q s^-q) plus sampled remainder
+    u_series: list[tuple[float, float]] = []
+    u_rem = None
+    if kind == "step":
+        u_series = [(1.0, 1.0)]
+    elif kind == "impulse":
+        u_series = [(0.0, 1.0)]
+    else:
+        assert u is not None
+        if order == 1:
+            u_rem = u
+        else:
+            # Taylor part of degree order - 2 from one-sided differences
+            u_series = [(1.0, float(u[0]))]
+            poly = np.full(n, float(u[0]))
+            if order == 3:
+                d1 = (-3.0 * u[0] + 4.0 * u[1] - u[2]) / (2.0 * h)
+                u_series.append((2.0, float(d1)))
+                poly = poly + d1 * t
+            u_rem = u - poly
+
+    rhs_series = _Series()
+    for nu_b, b in b_orders:
+        for q, mu in u_series:
+            if mu != 0.0:
+                rhs_series.add(nu_b + q, b * mu)
+    for e, c in rhs_series.items():
+        if e <= 0 and c != 0.0:
+            what = "impulse" if kind == "impulse" else "response"
+            raise ValueError(
+                f"the {what} of G contains a Dirac impulse or its derivatives at t = 0 "
+                f"(term s^{-e:g} of G U is not strictly proper); grid methods cannot "
+                "represent it"
+            )
+
+    rhs = np.zeros(n)
+    y_start = np.zeros(n)
+    if order == 1:
+        # plain convolution quadrature of the exact input: for step/impulse the
+        # discrete input is the sampled step / a discrete unit impulse 1/h at t=0
+        if kind == "step":
+            u_rem = np.ones(n)
+        elif kind == "impulse":
+            u_rem = np.zeros(n)
+            u_rem[0] = 1.0 / h
+    else:
+        kept, residual = _start_expansion(c_orders, rhs_series, float(order) + 1.0)
+        y_start = _power_sum(kept, t)
+        rhs += _power_sum(residual, t)  # every residual exponent is >= order + 1
+    if u_rem is not None:
+        for nu_b, b in b_orders:
+            rhs += b * _conv(_weights(nu_b, n, h, order), u_rem, n)
+    v = _conv(g, rhs, n)
+    y = y_start + v
+    return y
+
+
+# ---------------------------------------------------------------- dispatchers
+def _undelayed(G: FOTF) -> FOTF:
+    return FOTF(G.num, G.num_orders, G.den, G.den_orders) if G.delay else G
+
+
+def _laplace(G: FOTF, t: NDArray[np.float64], kind: str) -> NDArray[np.float64]:
+    try:
+        from .laplace import inverse_laplace_response
+    except ImportError as exc:  # pragma: no cover - depends on the other module
+        raise ValueError(
+            "method 'laplace' needs fotf.laplace.inverse_laplace_response, which is not "
+            "available; use method='flmm'"
+        ) from exc
+    y = np.zeros_like(t)
+    mask = t >= G.delay
+    if np.any(mask):
+        y[mask] = np.asarray(
+            inverse_laplace_response(_undelayed(G), t[mask] - G.delay, kind=kind), dtype=float
+        )
+    return y
+
+
+def _approx_system(G: FOTF, options: dict[str, Any] | None) -> control.TransferFunction:
+    from .approx import approximate
+
+    opts = dict(options or {})
+    opts.setdefault("method", "oustaloup")
+    return approximate(_undelayed(G), **opts)
+
+
+def _approx(
+    G: FOTF, t: NDArray[np.float64], kind: str, u: NDArray | None, options: dict | None
+) -> NDArray[np.float64]:
+    H = _approx_system(G, options)
+    if kind == "forced":
+        assert u is not None
+        return np.asarray(control.forced_response(H, t, u).outputs, dtype=float)
+    y = np.zeros_like(t)
+    mask = t >= G.delay
+    ts = t[mask] - G.delay
+    if ts.size == 0:
+        return y
+    pad = ts[0] != 0.0
+    tt = np.concatenate([[0.0], ts]) if pad else ts
+    fun = control.step_response if kind == "step" else control.impulse_response
+    out = np.asarray(fun(H, tt).outputs, dtype=float)
+    y[mask] = out[1:] if pad else out
+    return y
+
+
+def _delay_steps(G: FOTF, h: float) -> int | None:
+    m = G.delay / h
+    k = round(m)
+    return int(k) if abs(m - k) <= 1e-6 * max(1.0, m) else None
+
+
+def _response(
+    G: Any,
+    timepts: ArrayLike,
+    kind: str,
+    U: ArrayLike | None,
+    method: str,
+    order: int | None,
+    approx_options: dict[str, Any] | None,
+) -> control.TimeResponseData:
+    sys = _as_system(G)
+    t = _check_timepts(timepts)
+    method = _check_method(method, kind)
+    u = None
+    if kind == "forced":
+        if U is None:
+            raise ValueError("U must be given for a forced response")
+        u = np.asarray(U, dtype=float)
+        if u.ndim == 0:
+            u = np.full(t.shape, float(u))
+        if u.shape != t.shape:
+            raise ValueError(f"U must have the shape of timepts {t.shape}, got {u.shape}")
+        if not np.all(np.isfinite(u)):
+            raise ValueError("U must be finite, got NaN or inf")
+    if method == "laplace":
+        y = _laplace(sys, t, kind)
+    elif method == "approx":
+        if kind == "forced" and sys.delay:
+            u = np.interp(t - sys.delay, t, u, left=0.0)
+        y = _approx(sys, t, kind, u, approx_options)
+    else:
+        p = _check_order(order, method)
+        h = _grid_step(t, method)
+        m = _delay_steps(sys, h) if sys.delay else 0
+        if m is None:
+            if kind != "forced":
+                raise ValueError(
+                    f"delay {sys.delay} is not a multiple of the step {h:.6g}; grid "
+                    "methods shift step/impulse responses only by whole steps (use "
+                    "method='laplace')"
+                )
+            # the delayed input, linearly interpolated between the samples
+            u, m = np.interp(t - sys.delay, t, u, left=0.0), 0
+        y = np.zeros(t.size)
+        if m < t.size:  # exact shift of the undelayed response by m steps
+            y[m:] = _grid_solve(
+                _undelayed(sys), h, t.size - m, kind, p, None if u is None else u[: t.size - m]
+            )
+    if np.any(np.isnan(y)):
+        raise RuntimeError(f"the {method!r} {kind} response produced NaN")
+    inputs = None
+    if kind == "forced":
+        inputs = np.asarray(U, dtype=float) * np.ones_like(t)  # as given (undelayed)
+    elif kind == "step":
+        inputs = (t >= sys.delay).astype(float)
+    return control.TimeResponseData(
+        t,
+        y,
+        inputs=inputs,
+        issiso=True,
+        title=f"{kind.capitalize()} response ({method})",
+        plot_inputs=kind == "forced",
+    )
+
+
+# ---------------------------------------------------------------- public API
+def step_response(
+    G: Any,
+    timepts: ArrayLike,
+    method: str = "auto",
+    order: int | None = None,
+    approx_options: dict[str, Any] | None = None,
+) -> control.TimeResponseData:
+    r"""Step response of a fractional transfer function.
+
+    Parameters
+    ----------
+    G : FOTF
+        The system (a FOPID or anything with ``to_fotf()`` is converted; a SISO
+        continuous :class:`control.TransferFunction` too).
+    timepts : array_like
+        Times ``>= 0``, increasing; uniform and starting at 0 for ``"flmm"`` and
+        ``"gl"``.
+    method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
+        See the module docstring; ``"auto"`` is ``"laplace"``.
+    order : {2, 3}, optional
+        Order of the ``"flmm"`` method (default 3).
+    approx_options : dict, optional
+        Keyword arguments for :func:`fotf.approximate` (``"approx"`` only; the
+        default approximation method is ``"oustaloup"``).
+
+    Returns
+    -------
+    control.TimeResponseData
+        ``time``, ``outputs`` (1-D), ``inputs`` (the step).
+
+    Notes
+    -----
+    With ``alpha`` the highest denominator order, the integral form
+    ``y + sum_k c_k I^{nu_k} y = sum_k b_k I^{nu'_k} u`` (``nu_k = alpha - alpha_k``,
+    ``nu'_k = alpha - beta_k``) is discretised by Lubich's convolution quadrature
+    (C. Lubich, "Discretized fractional calculus", SIAM J. Math. Anal. 17, 1986).
+    Its order ``p`` needs a correction of the non-smooth start: Lubich's starting
+    weights, solved from a Vandermonde-type system (R. Garrappa, "Trapezoidal
+    methods for fractional differential equations: theoretical and computational
+    aspects", Math. Comput. Simul. 110, 2015), are ill-conditioned and their
+    right-hand sides cancel catastrophically for long grids. Instead the exact
+    start expansion ``y_s(t) = sum_e Y_e t^{e-1}/Gamma(e)`` (all exponents
+    ``e - 1 < p``) is computed from the expansion of ``G(s) U(s)`` at
+    ``s = infinity``; ``v = y - y_s`` solves the same equation with the exact
+    residual as right-hand side and is smooth enough at ``t = 0`` for plain
+    quadrature of order ``p``. The Toeplitz system is solved by a series reciprocal
+    (Newton iteration), ``O(N log N)``. For ``method="gl"`` the same solver runs
+    with the Grünwald–Letnikov weights and no correction (first order).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.special import erfcx
+    >>> from fotf import FOTF, step_response
+    >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])       # 1 / (s^0.5 + 1)
+    >>> t = np.linspace(0, 10, 10001)
+    >>> r = step_response(G, t, method="flmm")
+    >>> bool(np.max(np.abs(r.outputs - (1 - erfcx(np.sqrt(t))))) < 1e-8)
+    True
+    """
+    return _response(G, timepts, "step", None, method, order, approx_options)
+
+
+def impulse_response(
+    G: Any,
+    timepts: ArrayLike,
+    method: str = "auto",
+    order: int | None = None,
+    approx_options: dict[str, Any] | None = None,
+) -> control.TimeResponseData:
+    r"""Impulse response of a strictly proper fractional transfer function.
+
+    Parameters
+    ----------
+    G : FOTF
+        The system; a relative order ``<= 0`` (a Dirac component) raises
+        ``ValueError`` for the grid methods.
+    timepts : array_like
+        Times ``>= 0``, increasing; uniform and starting at 0 for grid methods.
+    method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
+        ``"auto"`` is ``"laplace"``.
+    order : {2, 3}, optional
+        Order of the ``"flmm"`` method (default 3).
+    approx_options : dict, optional
+        Keyword arguments for :func:`fotf.approximate` (``"approx"`` only).
+
+    Returns
+    -------
+    control.TimeResponseData
+        ``time`` and ``outputs``. For a relative order below 1 the exact impulse
+        response is infinite at ``t = 0``; ``"flmm"`` returns ``inf`` there,
+        ``"gl"`` a finite first-order value.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fotf import FOTF, impulse_response
+    >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [1.0, 0.0])       # 1 / (s + 1)
+    >>> t = np.linspace(0, 5, 501)
+    >>> r = impulse_response(G, t, method="flmm")
+    >>> bool(np.max(np.abs(r.outputs - np.exp(-t))) < 1e-6)
+    True
+    """
+    return _response(G, timepts, "impulse", None, method, order, approx_options)
+
+
+def forced_response(
+    G: Any,
+    timepts: ArrayLike,
+    U: ArrayLike,
+    method: str = "auto",
+    order: int | None = None,
+    approx_options: dict[str, Any] | None = None,
+) -> control.TimeResponseData:
+    r"""Response of a fractional transfer function to a sampled input.
+
+    Parameters
+    ----------
+    G : FOTF
+        The system (proper or not: improper parts use derivative weights).
+    timepts : array_like
+        Uniform times starting at 0 (``"flmm"``, ``"gl"``; ``"approx"`` takes any
+        increasing times).
+    U : array_like
+        Input samples at `timepts` (a scalar is a constant input).
+    method : {"auto", "flmm", "gl", "approx"}, optional
+        ``"auto"`` is ``"flmm"``.
+    order : {2, 3}, optional
+        Order of ``"flmm"`` (default 3). Order ``p`` holds for inputs that are
+        smooth on ``[0, T]`` (a jump at ``t = 0`` is fine: ``u(0)`` and, for
+        ``p = 3``, ``u'(0)`` from one-sided differences are treated exactly).
+    approx_options : dict, optional
+        Keyword arguments for :func:`fotf.approximate` (``"approx"`` only).
+
+    Returns
+    -------
+    control.TimeResponseData
+        ``time``, ``outputs`` and ``inputs``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fotf import FOTF, forced_response
+    >>> G = FOTF([1.0], [0.0], [1.0], [1.0])                  # integrator
+    >>> t = np.linspace(0, 1, 101)
+    >>> r = forced_response(G, t, np.cos(t))
+    >>> bool(np.max(np.abs(r.outputs - np.sin(t))) < 1e-6)
+    True
+    """
+    return _response(G, timepts, "forced", U, method, order, approx_options)
