@@ -1,29 +1,41 @@
 """Conversion between :class:`~fotf.FOTF` and sympy expressions.
 
-Orders and coefficients that are short decimals (at most 12 significant digits,
-e.g. ``0.5``, ``0.1``, ``2.25``) become exact sympy ``Rational`` numbers, so
-``s**0.5`` is ``sqrt(s)`` and the expression can be manipulated exactly; other
-floats (``sqrt(2)`` as a double) stay ``Float`` with full precision.
+Orders and coefficients that are short decimals (``0.5``, ``0.1``, ``2.25``) or
+simple fractions within round-off (``0.1 + 0.2 -> 3/10``, ``1/3``) become exact
+sympy ``Rational`` numbers, so ``s**0.5`` is ``sqrt(s)`` and the expression can be
+manipulated exactly; other floats (``sqrt(2)`` as a double) stay ``Float`` with
+full precision.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import sympy
 
 from .core import FOTF, _convert
+from .stability import _rational
 
 __all__ = ["from_sympy", "to_sympy"]
 
 _MAX_DIGITS = 12
+_MAX_DENOMINATOR = 10**6
 
 
 def _number(x: float) -> sympy.Expr:
-    """Exact Rational for short decimals, else a 17-digit Float."""
+    """Exact Rational for short decimals and simple fractions, else a 17-digit Float.
+
+    ``x`` becomes ``p/q`` if a continued-fraction convergent with ``q <= 10^6``
+    matches it within 4 ulp (so ``0.1 + 0.2`` gives ``3/10`` and
+    ``1/3.`` gives ``1/3``), or if its shortest decimal has at most 12 digits.
+    """
     x = float(x)
     if x.is_integer() and abs(x) < 2.0**53:
         return sympy.Integer(int(x))
+    frac = _rational(x, 4 * np.finfo(float).eps * abs(x))
+    if frac.denominator <= _MAX_DENOMINATOR:
+        return sympy.Rational(frac.numerator, frac.denominator)
     text = repr(x)
     mantissa = text.lower().split("e")[0].lstrip("-").replace(".", "").strip("0")
     if len(mantissa) <= _MAX_DIGITS:

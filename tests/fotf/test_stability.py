@@ -19,10 +19,13 @@ from fotf import FOTF
 
 def _den_values(coef, orders, s):
     out = np.zeros(s.shape, dtype=complex)
-    with np.errstate(divide="ignore"):  # s = 0: log -> -inf, s^o -> 0 for o > 0
-        log_s = np.log(s)
+    nz = s != 0  # at s = 0 only the constant term remains (orders >= 0)
+    log_s = np.log(s[nz])
     for c, o in zip(coef, orders, strict=True):
-        out += c if o == 0 else c * np.exp(o * log_s)
+        if o == 0:
+            out += c
+        else:
+            out[nz] += c * np.exp(o * log_s)
     return out
 
 
