@@ -538,7 +538,7 @@ def refined_oustaloup(
     >>> H = fotf.refined_oustaloup(0.5, band=(1e-3, 1e3), order=5)
     >>> round(float(np.angle(H(1j), deg=True)), 1)      # exact: 45 degrees
     45.0
-    >>> round(abs(H(1j)) ** 2, 3)                       # mid-band bias (d/b)^(2r)
+    >>> round(float(abs(H(1j)) ** 2), 3)                # mid-band bias (d/b)^(2r)
     0.9
     """
     return _single("refined_oustaloup", alpha, band, order, {"b": b, "d": d})
@@ -644,7 +644,7 @@ def matsuda(
     --------
     >>> import fotf
     >>> H = fotf.matsuda(0.5, (1e-2, 1e2), 4)
-    >>> bool(abs(abs(H(1j)) - 1.0) < 1e-9)   # 1 rad/s is an interpolation point
+    >>> bool(abs(H(1.0) - 1.0) < 1e-12)      # s = 1 is an interpolation point
     True
     """
     return _single("matsuda", alpha, band, order, {})
