@@ -354,6 +354,7 @@ class FractionalOperator:
         """
         self._n = 0
         self._x0 = None
+        self._ybuf = np.zeros(self._nc)
         if self.method == "oustaloup":
             self._state = np.zeros((self._E.size, self._nc))
             self._zprev = np.zeros(self._nc)
@@ -361,7 +362,6 @@ class FractionalOperator:
         self._q = 0  # committed blocks
         self._i = 0  # samples in the pending block
         self._zb = np.zeros((self._B, self._nc))
-        self._ybuf = np.zeros(self._nc)
         self._fft_cache: dict[int, NDArray] = {}
         self._grow(max(self._cap, 8 * self._B))
         self._z[:] = 0.0
