@@ -181,8 +181,7 @@ def symbolic_model(convention: Convention = "paper") -> SymbolicUAM:
     rz = sp.Matrix([[sp.cos(psi), -sp.sin(psi), 0], [sp.sin(psi), sp.cos(psi), 0], [0, 0, 1]])
     T = sp.diag(rz, sp.eye(4))
     Jq = h.jacobian(sp.Matrix(q))
-    J = (Jq * T).applyfunc(lambda e: sp.simplify(sp.expand_trig(e)) if e.has(psi) else e)
-    J = J.applyfunc(sp.trigsimp)
+    J = Jq * T  # dh/dq[:, :3] is the identity, so no simplification is needed
     return SymbolicUAM(convention, tuple(q), tuple(lengths), h, T, Jq, J)
 
 
