@@ -1,0 +1,187 @@
+"""Time responses against closed forms, mpmath inverse Laplace and python-control."""
+
+import control
+import mpmath as mp
+import numpy as np
+import pytest
+import scipy.linalg as sl
+from scipy.special import erfcx
+
+import fotf
+from fotf import FOTF, forced_response, impulse_response, step_response
+from fotf.timeresp import _series_reciprocal
+
+HALF = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])  # 1 / (s^0.5 + 1)
+THREE = FOTF([1.0], [0.0], [0.8, 0.5, 1.0], [2.2, 0.9, 0.0])  # 1 / (0.8 s^2.2 + 0.5 s^0.9 + 1)
+
+
+def half_step(t):
+    return 1.0 - erfcx(np.sqrt(t))
+
+
+def talbot(F, times, dps=50):
+    """Reference values by mpmath's Talbot inversion at `dps` digits."""
+    with mp.workdps(dps):
+        return np.array([float(mp.invertlaplace(F, mp.mpf(x), method="talbot")) for x in times])
+
+
+def grid(T, h):
+    return h * np.arange(int(round(T / h)) + 1)
+
+
+def test_flmm_step_half_order_system_to_1e_8():
+    t = grid(60.0, 1e-3)
+    r = step_response(HALF, t, method="flmm")
+    assert isinstance(r, control.TimeResponseData)
+    assert np.max(np.abs(r.outputs - half_step(t))) < 1e-8
+    assert np.array_equal(r.time, t)
+
+
+def test_flmm_step_three_term_system_to_1e_7():
+    # reference: mpmath Talbot inversion of G(s)/s at 50 digits (independent of us)
+    t = grid(60.0, 1e-3)
+    r = step_response(THREE, t, method="flmm")
+    pts = [0.3, 1.0, 2.5, 7.0, 15.0, 33.0, 60.0]
+
+    def F(s):
+        a, b = mp.mpf("2.2"), mp.mpf("0.9")
+        return 1 / (s * (mp.mpf("0.8") * s**a + mp.mpf("0.5") * s**b + 1))
+
+    ref = talbot(F, pts)
+    idx = np.round(np.array(pts) / 1e-3).astype(int)
+    assert np.max(np.abs(r.outputs[idx] - ref)) < 1e-7
+
+
+@pytest.mark.parametrize("method,order,p", [("gl", None, 1), ("flmm", 2, 2), ("flmm", 3, 3)])
+def test_convergence_order(method, order, p):
+    errs = []
+    for h in (4e-3, 2e-3):
+        t = grid(20.0, h)
+        y = step_response(HALF, t, method=method, order=order).outputs
+        sel = t >= 1.0
+        errs.append(np.max(np.abs(y - half_step(t))[sel]))
+    assert 0.85 * 2**p < errs[0] / errs[1] < 1.2 * 2**p
+
+
+def test_impulse_response_half_order():
+    t = grid(10.0, 1e-3)
+    y = impulse_response(HALF, t, method="flmm").outputs
+    exact = 1.0 / np.sqrt(np.pi * t[1:]) - erfcx(np.sqrt(t[1:]))
+    assert y[0] == np.inf  # the exact value: t^-0.5 singularity
+    assert np.max(np.abs(y[1:] - exact)) < 1e-9
+
+
+def test_forced_response_against_inverse_laplace():
+    t = grid(10.0, 1e-3)
+    u = np.cos(2 * t) + 0.5
+    y = forced_response(HALF, t, u).outputs  # auto = flmm
+    def F(s):
+        return (s / (s**2 + 4) + 0.5 / s) / (mp.sqrt(s) + 1)
+
+    pts = [0.2, 1.0, 4.0, 10.0]
+    ref = talbot(F, pts, dps=30)
+    idx = np.round(np.array(pts) / 1e-3).astype(int)
+    assert np.max(np.abs(y[idx] - ref)) < 1e-8
+
+
+def test_integer_order_systems_match_python_control():
+    t = grid(10.0, 1e-3)
+    G = FOTF([2.0, 1.0], [1.0, 0.0], [1.0, 0.6, 2.0], [2.0, 1.0, 0.0])
+    H = control.tf([2.0, 1.0], [1.0, 0.6, 2.0])
+    ys = step_response(G, t, method="flmm").outputs
+    yi = impulse_response(G, t, method="flmm").outputs
+    u = np.sin(t) ** 2
+    yf = forced_response(G, t, u, method="flmm").outputs
+    assert np.max(np.abs(ys - control.step_response(H, t).outputs)) < 1e-8
+    assert np.max(np.abs(yi - control.impulse_response(H, t).outputs)) < 1e-8
+    assert np.max(np.abs(yf - control.forced_response(H, t, u).outputs)) < 1e-6
+
+
+def test_gl_step_response_is_first_order_quadrature():
+    # GL for the integrator 1/s with a step: rectangle rule including t_0, y_n = (n+1) h
+    t = grid(1.0, 0.01)
+    y = step_response(FOTF([1.0], [0.0], [1.0], [1.0]), t, method="gl").outputs
+    assert np.allclose(y, t + 0.01, atol=1e-13)
+
+
+def test_improper_system_step():
+    # step response of s^0.5 is t^-0.5 / Gamma(0.5)
+    t = grid(2.0, 1e-3)
+    y = step_response(FOTF([1.0], [0.5], [1.0], [0.0]), t, method="flmm").outputs
+    assert np.max(np.abs(y[1:] - 1 / np.sqrt(np.pi * t[1:]))) < 1e-12
+
+
+def test_delay_multiple_of_step_is_exact_shift():
+    Gd = FOTF(HALF.num, HALF.num_orders, HALF.den, HALF.den_orders, delay=0.5)
+    t = grid(5.0, 1e-3)
+    exact = np.where(t >= 0.5, half_step(np.maximum(t - 0.5, 0.0)), 0.0)
+    assert np.max(np.abs(step_response(Gd, t, method="flmm").outputs - exact)) < 1e-9
+    yf = forced_response(Gd, t, np.ones_like(t), method="flmm").outputs
+    assert np.max(np.abs(yf - exact)) < 1e-9
+
+
+def test_delay_not_multiple_of_step():
+    Gd = FOTF([1.0], [0.0], [1.0, 1.0], [1.0, 0.0], delay=0.0105)  # e^{-0.0105 s}/(s+1)
+    t = grid(5.0, 1e-2)
+    with pytest.raises(ValueError, match="not a multiple of the step"):
+        step_response(Gd, t, method="flmm")
+    # forced: the input is interpolated linearly, so a smooth input stays accurate
+    u = np.sin(t)
+    y = forced_response(Gd, t, u, method="flmm").outputs
+    td = np.maximum(t - 0.0105, 0.0)
+    exact = np.where(t >= 0.0105, (np.sin(td) - np.cos(td) + np.exp(-td)) / 2, 0.0)
+    assert np.max(np.abs(y - exact)) < 1e-4
+
+
+def test_approx_method_runs_python_control_on_oustaloup():
+    t = grid(10.0, 1e-2)
+    y = step_response(HALF, t, method="approx",
+                      approx_options={"band": (1e-4, 1e4), "order": 8}).outputs
+    sel = t >= 1.0
+    assert np.max(np.abs(y[sel] - half_step(t[sel]))) < 1e-2
+
+
+def test_series_reciprocal_equals_triangular_solve():
+    rng = np.random.default_rng(3)
+    c = rng.standard_normal(700) / np.arange(1, 701) ** 1.5
+    c[0] = 1.3
+    g = _series_reciprocal(c, 700)
+    T = sl.toeplitz(c, np.zeros(700))
+    ref = sl.solve_triangular(T, np.eye(700)[:, 0], lower=True)
+    assert np.max(np.abs(g - ref)) < 1e-13
+
+
+def test_zero_system():
+    t = grid(1.0, 0.1)
+    assert np.array_equal(step_response(FOTF([0.0], [0.0], [1.0], [0.0]), t,
+                                        method="flmm").outputs, np.zeros(t.size))
+
+
+def test_bad_input():
+    t = grid(1.0, 0.1)
+    with pytest.raises(ValueError, match="uniform"):
+        step_response(HALF, np.array([0.0, 0.1, 0.3, 0.4]), method="flmm")
+    with pytest.raises(ValueError, match="timepts must be >= 0"):
+        step_response(HALF, np.array([-0.1, 0.0, 0.1]), method="flmm")
+    with pytest.raises(ValueError, match="starting at 0"):
+        step_response(HALF, np.array([0.1, 0.2, 0.3]), method="gl")
+    with pytest.raises(ValueError, match="strictly increasing"):
+        step_response(HALF, np.array([0.0, 0.2, 0.1]), method="flmm")
+    with pytest.raises(ValueError, match="method must be one of"):
+        step_response(HALF, t, method="euler")
+    with pytest.raises(ValueError, match="order must be 2 or 3"):
+        step_response(HALF, t, method="flmm", order=5)
+    with pytest.raises(ValueError, match="U must be finite"):
+        forced_response(HALF, t, np.full(t.size, np.nan))
+    with pytest.raises(ValueError, match="U must have the shape"):
+        forced_response(HALF, t, np.ones(3))
+    with pytest.raises(ValueError, match="Dirac"):
+        impulse_response(FOTF([1.0, 1.0], [0.5, 0.0], [1.0, 1.0], [0.5, 0.0]), t, method="flmm")
+    with pytest.raises(ValueError, match="laplace"):
+        forced_response(HALF, t, np.ones(t.size), method="laplace")
+    with pytest.raises(TypeError, match="G must be"):
+        step_response("1/(s+1)", t)
+
+
+def test_exported_from_package():
+    assert fotf.step_response is step_response
