@@ -1,0 +1,200 @@
+"""Subcommands ``simulate`` and ``table1`` of the ``fopid-uam`` command.
+
+:func:`add_subcommands` registers them on the sub-parsers of the console script
+(``analysis.cli``); each sets a ``func`` default that runs it, prints the result
+and returns the exit status.
+
+Examples
+--------
+>>> import argparse
+>>> from uam.cli import add_subcommands
+>>> parser = argparse.ArgumentParser(prog="fopid-uam")
+>>> add_subcommands(parser.add_subparsers(dest="command"))
+>>> args = parser.parse_args(["table1", "--variant", "simulink"])
+>>> args.variant, args.func.__name__
+('simulink', 'run_table1')
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import paper
+
+__all__ = ["add_subcommands", "run_simulate", "run_table1"]
+
+_SOLVERS = ("rk4", "euler", "heun", "bogacki-shampine")
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from err
+    if not np.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def add_subcommands(subparsers: Any) -> None:
+    """Register ``simulate`` and ``table1`` on an argparse sub-parser set.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The object returned by ``ArgumentParser.add_subparsers()``.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> from uam.cli import add_subcommands
+    >>> parser = argparse.ArgumentParser()
+    >>> add_subcommands(parser.add_subparsers())
+    >>> parser.parse_args(["simulate", "--controller", "pid"]).controller
+    'pid'
+    """
+    sim = subparsers.add_parser(
+        "simulate",
+        help="simulate the paper's scenario with the PID or the FOPID",
+        description="Simulate §4 of the paper (helix with a +2 m pulse, 60 s).",
+    )
+    sim.add_argument("--controller", choices=("pid", "fopid"), default="fopid")
+    sim.add_argument("--variant", choices=list(paper.VARIANTS), default="exact")
+    sim.add_argument(
+        "--t-final", type=_positive_float, default=paper.T_FINAL, help="seconds (default 60)"
+    )
+    sim.add_argument("--dt", type=_positive_float, default=None, help="step (default: variant's)")
+    sim.add_argument("--solver", choices=_SOLVERS, default=None, help="default: variant's")
+    sim.add_argument("--out", default=None, help="save t, q, U, h, hd, e to FILE.npz or FILE.csv")
+    sim.add_argument("--plot", default=None, metavar="DIR", help="save fig6-8 PNGs into DIR")
+    sim.set_defaults(func=run_simulate)
+
+    tab = subparsers.add_parser(
+        "table1",
+        help="reproduce Table 1 (ISE per axis) beside the paper's",
+        description="ISE of the PID and the FOPID per axis, beside the paper's Table 1.",
+    )
+    tab.add_argument(
+        "--variant", choices=list(paper.VARIANTS) + ["all"], default="exact"
+    )
+    tab.add_argument("--markdown", action="store_true", help="print Markdown tables")
+    tab.set_defaults(func=run_table1)
+
+
+def _save(result: Any, path: Path) -> None:
+    t = np.asarray(result.t, dtype=float)
+    cols = {}
+    for name in ("q", "U", "h", "hd", "e"):
+        arr = np.asarray(getattr(result, name), dtype=float)
+        if arr.ndim == 2 and arr.shape[0] != t.size:
+            arr = arr.T
+        cols[name] = arr
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".npz":
+        np.savez(path, t=t, **cols)
+    elif path.suffix == ".csv":
+        header = ["t"]
+        for name, arr in cols.items():
+            header += [f"{name}{i}" for i in range(arr.shape[1])]
+        data = np.column_stack([t] + list(cols.values()))
+        np.savetxt(path, data, delimiter=",", header=",".join(header), comments="")
+    else:
+        raise ValueError(f"--out must end in .npz or .csv, got {str(path)!r}")
+
+
+def run_simulate(args: argparse.Namespace) -> int:
+    """Run the ``simulate`` subcommand: simulate, print the ISE, save.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options (``controller``, ``variant``, ``t_final``, ``dt``,
+        ``solver``, ``out``, ``plot``).
+
+    Returns
+    -------
+    int
+        Exit status (0).
+
+    Raises
+    ------
+    ValueError
+        If ``--out`` does not end in ``.npz`` or ``.csv``.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> from uam.cli import run_simulate
+    >>> ns = argparse.Namespace(controller="pid", variant="simulink", t_final=1.0,
+    ...                         dt=None, solver=None, out=None, plot=None)
+    >>> run_simulate(ns)  # doctest: +ELLIPSIS
+    PID, variant 'simulink', 1 s: ISE x ... y ... z ...
+    0
+    """
+    if args.out is not None and Path(args.out).suffix not in (".npz", ".csv"):
+        raise ValueError(f"--out must end in .npz or .csv, got {args.out!r}")
+    runs = paper.run(args.variant, t_final=args.t_final, dt=args.dt, solver=args.solver)
+    result = runs.pid if args.controller == "pid" else runs.fopid
+    ise = paper._ise(result)
+    print(
+        f"{args.controller.upper()}, variant {args.variant!r}, {args.t_final:g} s: "
+        f"ISE x {ise[0]:.4f} y {ise[1]:.4f} z {ise[2]:.4f}"
+    )
+    if args.out is not None:
+        _save(result, Path(args.out))
+        print(f"wrote {args.out}")
+    if args.plot is not None:
+        import matplotlib.pyplot as plt
+
+        from . import plots
+
+        folder = Path(args.plot)
+        folder.mkdir(parents=True, exist_ok=True)
+        both = {"PID": runs.pid, "FOPID": runs.fopid}
+        for name, fn in (
+            ("fig6.png", plots.trajectory_plot),
+            ("fig7.png", plots.error_plot),
+            ("fig8.png", plots.velocity_plot),
+        ):
+            out = fn(both)
+            out.figure.savefig(folder / name, dpi=120)
+            plt.close(out.figure)
+        print(f"wrote fig6.png, fig7.png, fig8.png into {folder}")
+    return 0
+
+
+def run_table1(args: argparse.Namespace) -> int:
+    """Run the ``table1`` subcommand: print our Table 1 beside the paper's.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options (``variant``: a variant name or ``"all"``; ``markdown``).
+
+    Returns
+    -------
+    int
+        Exit status (0).
+
+    Examples
+    --------
+    >>> import argparse
+    >>> from uam.cli import run_table1
+    >>> run_table1(argparse.Namespace(variant="nope", markdown=False))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: variant must be one of ['exact', 'simulink', ...], got 'nope'
+    """
+    names = list(paper.VARIANTS) if args.variant == "all" else [args.variant]
+    for name in names:
+        res = paper.table1(name)
+        if getattr(args, "markdown", False):
+            print(f"Variant `{name}`\n\n{res.to_markdown()}\n")
+        else:
+            print(res)
+            print()
+    return 0
