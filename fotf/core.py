@@ -283,7 +283,7 @@ class FOTF:
         return float(self.den_orders[0] - self.num_orders[0])
 
     def orders(self) -> NDArray[np.float64]:
-        """All orders of numerator and denominator, sorted, without repeats.
+        """Distinct orders of numerator and denominator, sorted.
 
         Examples
         --------
@@ -536,7 +536,7 @@ class FOTF:
 
     # ----------------------------------------------------------- connections
     def feedback(self, other: Any = 1, sign: int = -1) -> FOTF:
-        """Closed loop ``G / (1 - sign G H)`` with `other` in the feedback path.
+        """Closed loop ``G / (1 - sign G H)``, `other` as ``H``.
 
         Parameters
         ----------
@@ -592,7 +592,7 @@ class FOTF:
         return self.num / scale, self.den / scale
 
     def isclose(self, other: Any, rtol: float = 1e-9) -> bool:
-        """Whether two systems have the same terms within a relative tolerance.
+        """Whether two systems have the same terms within `rtol`.
 
         Both systems are scaled so that the leading denominator coefficient is one;
         then the number of terms must agree, orders must agree within
@@ -643,7 +643,7 @@ class FOTF:
 
     # --------------------------------------------------- stability and roots
     def commensurate_order(self, tol: float | None = None) -> float:
-        """Largest ``q`` such that every order is an integer multiple of ``q``.
+        """Commensurate order: largest ``q <= 1`` dividing every order.
 
         See :func:`fotf.commensurate_order` for the method and parameters.
 

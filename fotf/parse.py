@@ -298,7 +298,7 @@ def parse(text: str) -> FOTF:
 
 
 def fotf(x: Any) -> FOTF:
-    """Create a fractional transfer function from a string, system or number.
+    """Create an FOTF from a string, a system or a number.
 
     Parameters
     ----------

@@ -94,7 +94,7 @@ def _commensurate(orders: NDArray, tol: float | None, max_degree: int | None) ->
 
 
 def commensurate_order(G: Any, tol: float | None = None) -> float:
-    """Largest ``q`` in ``(0, 1]`` with every order an integer multiple of ``q``.
+    """Commensurate order: largest ``q <= 1`` dividing every order.
 
     The non-zero orders are divided by the smallest one, ``r``; each ratio is
     replaced by the first convergent of its continued fraction within ``tol / r``
@@ -252,9 +252,11 @@ def zeros(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
 
 @dataclass(frozen=True)
 class StabilityResult:
-    """Outcome of :func:`stability` with the conditions that decided it.
+    """Outcome of :func:`stability` and the conditions deciding it.
 
-    Attributes
+    Created by :func:`stability`; ``bool(result)`` is ``result.stable``.
+
+    Parameters
     ----------
     stable : bool
         ``True`` if ``G`` is BIBO (asymptotically) stable.
@@ -265,11 +267,19 @@ class StabilityResult:
     critical_arg : float
         ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg``.
     min_margin : float
-        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots).
+        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots); negative
+        means unstable.
     reason : str
         Plain-language explanation.
-    approximated : bool
+    approximated : bool, optional
         Whether some order had to be approximated by a multiple of ``q``.
+
+    Examples
+    --------
+    >>> from fotf import fotf
+    >>> res = fotf("1/(s^0.8 + 2)").stability()
+    >>> res.roots_w, round(res.min_margin, 6)       # w = -2, margin pi - 0.4 pi
+    (array([-2.+0.j]), 1.884956)
     """
 
     stable: bool
