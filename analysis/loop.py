@@ -46,7 +46,7 @@ __all__ = [
 class Margins:
     """The six values of :func:`fotf.stability_margins`.
 
-    Attributes
+    Parameters
     ----------
     gm : float
         Gain margin (ratio), ``inf`` without a phase crossover.
@@ -77,7 +77,7 @@ class Margins:
 class LoopReport:
     """Frequency and stability analysis of one loop (see :func:`loop_report`).
 
-    Attributes
+    Parameters
     ----------
     name : str
         Label of the loop.
@@ -106,6 +106,13 @@ class LoopReport:
     notes : list of str
         Plain-language remarks on margins that python-control's conventions report
         as ``inf``.
+
+    Examples
+    --------
+    >>> from analysis.loop import axis_loop, loop_report
+    >>> rep = loop_report(axis_loop("fopid"), "FOPID")
+    >>> round(rep.margins.pm, 2), rep.closed_loop.stable
+    (131.77, True)
     """
 
     name: str

@@ -1,27 +1,30 @@
-"""Stability margins and system norms on the exact frequency response.
+r"""Stability margins and system norms on the exact frequency response.
 
 Every function here evaluates ``G(j omega)`` exactly (principal branch, exact delay)
 through :meth:`fotf.FOTF.__call__`; nothing is approximated by a rational model.
 
-How the frequency axis is searched
-----------------------------------
-A crossover is looked for on a logarithmic grid, refined by root finding. The grid
-starts from ``freq.omega_limits`` and is *extended* until both ends lie in the
-asymptotic regimes of ``G``. Write the numerator and denominator as sums of terms
-``c_k s^o_k``. For ``omega >= W_hi`` with
+**How the frequency axis is searched.** A crossover is looked for on a logarithmic
+grid, refined by root finding. The grid starts from ``freq.omega_limits`` and is
+*extended* until both ends lie in the asymptotic regimes of ``G``. Write the numerator and denominator as sums of terms
+``c_k s^o_k`` (``n`` terms, leading term ``k = 0``). For ``omega >= W_hi`` with
 
 .. math::
 
-    W_{hi} = \\max_{k \\ge 1}
-        \\left(\\frac{(n-1)\\,|c_k|}{\\varepsilon\\,|c_0|}\\right)^{1/(o_0 - o_k)}
+    W_{hi} = \max_{k \ge 1}
+        \left(\frac{(n-1)\,|c_k|}{\varepsilon\,|c_0|}\right)^{1/(o_0 - o_k)}
 
-the leading term ``c_0 s^o_0`` outweighs the sum of all others by the factor
-``1/eps`` (``eps = margins.dominance_eps``), so ``G(j omega) = c s^{-r} e^{-tau s}
-(1 + delta)`` with ``|delta| <= 3 eps``: ``|G|`` follows its slope ``-20 r`` dB/decade
-and the phase its limit ``arg c - 90 r`` degrees to within ``0.2`` degree. The same
-bound with the lowest orders gives ``W_lo`` for ``omega -> 0``. The grid then reaches one
-decade past ``W_lo``, ``W_hi`` and past the frequency where the asymptote ``|c| omega^-r``
-(inflated by ``1 + 3 eps``) crosses the level of interest, so no crossover lies outside.
+the leading term outweighs the sum of all others by the factor ``1/eps``, so
+``G(j omega) = c (j omega)^{-r} e^{-j omega tau} (1 + delta)`` with ``|1 + delta|``
+within ``[(1-eps)/(1+eps), (1+eps)/(1-eps)]`` and ``|arg(1 + delta)| <= asin(2 eps/(1-eps))``.
+The same bound on the lowest orders gives ``W_lo`` for ``omega -> 0``. For the
+crossover search ``eps`` is the loosest value that keeps the asymptotic phase
+``arg c - 90 r`` (``arg c + 90 p`` at zero) off ``-180 mod 360`` (at most 0.2, at least
+``margins.dominance_eps``); for the norms and the bandwidth it is
+``margins.dominance_eps`` (``1e-3``). The grid then reaches one decade past ``W_lo``,
+``W_hi`` and past the frequency where the asymptote ``|c| omega^-r``, inflated by the
+bound on ``|1 + delta|``, reaches the level of interest (``|L| = 1``, the bandwidth
+level), so no crossover lies outside. The extension stops at ``1e-60`` and ``1e60`` rad/s
+(narrower if ``omega^order`` would overflow), with a warning if that cuts the range.
 
 The grid is refined adaptively: an interval is split whenever the phase of the rational
 part changes by more than 22.5 degrees across it, the delay adds more than that
@@ -29,13 +32,15 @@ part changes by more than 22.5 degrees across it, the delay adds more than that
 ``log|L|`` (gain crossovers) and of ``Im L / |L| = sin(arg L)`` (phase crossovers; no
 unwrapping is needed, the real-part test ``Re L < 0`` picks the ``-180 + k 360`` degree
 crossings, so unbounded delay phase is handled) are then refined with Brent's method on
-``log omega``.
+``log omega``. Stationary points of ``|1 + L|`` and ``|G|`` are sign changes of the exact
+derivative ``Re(conj(1 + L) dL/d omega)``, with ``dL/ds = L (N'/N - D'/D - tau)``.
 
 With a delay the phase crossovers never end. For a strictly proper loop only those at
-which ``|L| >= margins.delay_gain_floor`` are enumerated (beyond, the gain margin exceeds
-``1/floor`` and cannot be the one ``returnall=False`` returns). For a loop with delay
-that is not strictly proper they accumulate at infinity and are listed up to the upper
-grid limit (a warning says so).
+which ``|L| >= margins.delay_gain_floor`` (``1e-3``) are enumerated (beyond, the gain
+margin exceeds ``1/floor`` and cannot be the one ``returnall=False`` returns); the same
+cut applies to the minima of ``|1 + L|``. For a loop with delay that is not strictly
+proper they accumulate at infinity and are listed up to the upper grid limit (a warning
+says so).
 """
 
 from __future__ import annotations
@@ -294,14 +299,14 @@ def _phase_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
         root = _brent_log(sin_arg, w[i], w[i + 1])
         val = complex(G(1j * root))
         # a jump of the phase (zero or pole on the axis) is not a crossing
-        if np.isfinite(val) and val != 0 and abs(val.imag) <= 1e-8 * abs(val):
+        if np.isfinite(val) and val != 0 and abs(val.imag) <= 1e-6 * abs(val):
             if val.real < 0:
                 found.append(root)
     found += [om for om in w[zeros] if L[w == om][0].real < 0]
     out = sorted(found)
     # the crossing at omega = 0 counted by python-control: L(0) real and <= 0
     L0 = complex(G(0.0))
-    if np.isfinite(L0) and L0.real <= 0:
+    if np.isfinite(L0) and L0.real <= 0 and not G.is_zero():
         out.insert(0, 0.0)
     return np.array(out, dtype=float)
 

@@ -6,6 +6,7 @@ brute force on a 2e6-point grid, and mpmath quadrature at 30 digits.
 """
 
 import math
+import warnings
 
 import control as ct
 import mpmath
@@ -26,6 +27,9 @@ INTEGER_LOOPS = [
     ct.tf([20, 20], [1, 0.2, 4, 0]),  # lightly damped, several crossovers
     ct.tf([50, 5], [1, 11, 10, 0, 0]),  # conditionally stable shape
     ct.tf([4], [1, 2, 2, 1]),
+    ct.tf([1, 0], [1, 2, 1]),  # zero at the origin: python-control's crossing at 0
+    ct.tf([2], [1]),  # static gains, and the zero system
+    ct.tf([0], [1]),
 ]
 
 
@@ -139,6 +143,33 @@ def test_omega_limits_restrict_search():
     assert np.allclose(wgc, wgc_all[1:], rtol=1e-10)
     with pytest.raises(ValueError, match="omega_limits"):
         stability_margins(L, omega_limits=(1.0, 0.5))
+
+
+def test_close_orders_need_no_cut():
+    # orders 0.1 apart push the low-frequency asymptote below 1e-20 rad/s; the range
+    # is extended (no warning) and the result agrees with a direct evaluation
+    L = fotf.fotf("(s^0.9 + 3*s^0.1 + 0.1)/s^1.1")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gm, pm, sm, wpc, wgc, wms = stability_margins(L)
+    assert abs(abs(L(1j * wgc)) - 1) < 1e-12
+    assert pm == pytest.approx(180 + math.degrees(np.angle(L(1j * wgc))), abs=1e-12)
+
+
+def test_delay_on_biproper_loop_warns():
+    L = fotf.fotf("0.5*(s + 2)/(s + 1)*exp(-0.1*s)")
+    with pytest.warns(UserWarning, match="accumulate at infinity"):
+        gm, pm, sm, wpc, wgc, wms = stability_margins(L, returnall=True)
+    # |L| in [0.5, 1]: phase crossings at 180 deg of delay + rational phase
+    w = wpc[wpc > 0]
+    v = L(1j * w)
+    assert w.size > 100 and np.all(v.real < 0)
+    # relative frequency error = phase residual / (w dphi/dw), dphi/dw ~ -tau far out
+    dphi = 1 / (1 + (w / 2) ** 2) / 2 - 1 / (1 + w**2) - 0.1
+    assert np.all(np.abs(v.imag / np.abs(v)) / np.abs(w * dphi) < 1e-10)
+    # consecutive crossings are one turn (2 pi) of phase apart
+    phase = np.arctan(w / 2) - np.arctan(w) - 0.1 * w
+    assert np.allclose(np.diff(phase), -2 * np.pi, atol=1e-8)
 
 
 def test_bad_system_type():
