@@ -5,8 +5,9 @@ through :meth:`fotf.FOTF.__call__`; nothing is approximated by a rational model.
 
 **How the frequency axis is searched.** A crossover is looked for on a logarithmic
 grid, refined by root finding. The grid starts from ``freq.omega_limits`` and is
-*extended* until both ends lie in the asymptotic regimes of ``G``. Write the numerator and denominator as sums of terms
-``c_k s^o_k`` (``n`` terms, leading term ``k = 0``). For ``omega >= W_hi`` with
+*extended* until both ends lie in the asymptotic regimes of ``G``. Write the
+numerator and denominator as sums of terms ``c_k s^o_k`` (``n`` terms, leading term
+``k = 0``). For ``omega >= W_hi`` with
 
 .. math::
 
