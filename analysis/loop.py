@@ -316,9 +316,9 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
 
     Parameters
     ----------
-    L : FOTF
-        Loop transfer function (no delay: the closed loop must be a fractional
-        transfer function for Matignon's test).
+    L : FOTF, str or control.TransferFunction
+        Loop transfer function, anything :func:`fotf.fotf` accepts (no delay: the
+        closed loop must be a fractional transfer function for Matignon's test).
     name : str
         Label used in tables.
 

@@ -32,6 +32,16 @@ TITLE = "Per-axis loop: exact frequency analysis"
 PAPER_GAINS = {"kp": 3.0, "ki": 0.1, "kd": 1.0, "lam": 0.1, "mu": 0.8}
 
 
+def _poles_text(rep: LoopReport) -> str:
+    poles = rep.L.poles()
+    others = poles[np.abs(poles) > 1e-12]
+    text = f"s = 0 (order {rep.origin_pole_order:g})" if rep.origin_pole_order else ""
+    if others.size:
+        listed = ", ".join(f"{p.real:.4g}{p.imag:+.4g}j" for p in others)
+        text = f"{text}, {listed}" if text else listed
+    return text or "none"
+
+
 def _verdicts(rep: LoopReport) -> str:
     ol = rep.open_loop
     cl = rep.closed_loop
@@ -40,7 +50,7 @@ def _verdicts(rep: LoopReport) -> str:
         f"**{rep.name}**",
         "",
         f"- loop: L(s) = ({pseudo_polynomial(rep.L.num, rep.L.num_orders + k)}) / "
-        f"s^{k:g}, a pole of order {k:g} at the origin.",
+        f"s^{k:g}; open-loop poles: {_poles_text(rep)}.",
         f"- open loop (Matignon on L): {'stable' if ol.stable else 'not stable'} — {ol.reason}.",
         f"- closed loop T = L/(1+L), characteristic pseudo-polynomial "
         f"{pseudo_polynomial(rep.T.den, rep.T.den_orders)}: "

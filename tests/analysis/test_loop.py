@@ -198,3 +198,6 @@ def test_section_builder(tmp_path, fopid_brute):
     assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in sec.markdown
     assert "2 s^2 + 3 s + 0.1" in sec.markdown
     assert sec.markdown.count("**stable**") == 2
+    # open loop: L = C/s has its only poles at the origin, of order 2 (PID), 1 + lam
+    assert "open-loop poles: s = 0 (order 2)." in sec.markdown
+    assert f"open-loop poles: s = 0 (order {1 + LAM:g})." in sec.markdown
