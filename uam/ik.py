@@ -425,7 +425,9 @@ def _sym3_min_eig(a00, a01, a02, a11, a12, a22):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def pinv_nb(J, winv, lam2, out):  # pragma: no cover - compiled
+def pinv_nb(
+    J: NDArray[np.float64], winv: NDArray[np.float64], lam2: float, out: NDArray[np.float64]
+) -> float:  # pragma: no cover - compiled
     """Damped weighted pseudoinverse of a 3 x n matrix (numba kernel).
 
     Writes ``out = W^-1 J^T (J W^-1 J^T + lam2 I)^-1`` (shape ``(n, 3)``),
@@ -482,7 +484,15 @@ def pinv_nb(J, winv, lam2, out):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def resolve_nb(J, v, winv, u0, eps, lam_max, out):  # pragma: no cover - compiled
+def resolve_nb(
+    J: NDArray[np.float64],
+    v: NDArray[np.float64],
+    winv: NDArray[np.float64],
+    u0: NDArray[np.float64],
+    eps: float,
+    lam_max: float,
+    out: NDArray[np.float64],
+) -> float:  # pragma: no cover - compiled
     """Singularity-robust ``U = J^+ v + (I - J^+ J) u0`` (numba kernel).
 
     Same mathematics as :func:`resolve` for a ``3 x n`` ``J``, computed as
