@@ -23,6 +23,7 @@ from typing import Any
 import control
 import numpy as np
 from numpy.typing import NDArray
+from scipy.signal import fftconvolve
 
 from .approx import (
     _as_fotf,
@@ -77,7 +78,8 @@ def _operator_series(r: float, a: float, n: int) -> NDArray[np.float64]:
     """First ``n`` coefficients of ``((1 - x)/(1 + a x))^r``."""
     s = _binomial_series(r, -1.0, n)
     if a != 0.0:
-        s = np.convolve(s, _binomial_series(-r, a, n))[:n]
+        t = _binomial_series(-r, a, n)
+        s = (np.convolve(s, t) if n <= 512 else fftconvolve(s, t))[:n]
     return s
 
 

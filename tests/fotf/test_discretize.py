@@ -1,0 +1,185 @@
+"""Tests of fotf.discretize / fotf.discretize_ss.
+
+References: the exact FOTF response, python-control's own Tustin (sample_system),
+closed-form Grunwald-Letnikov weights (scipy.special.binom), and Taylor series of
+the generating operators computed by mpmath.
+"""
+
+from __future__ import annotations
+
+import math
+
+import control
+import mpmath
+import numpy as np
+import pytest
+from scipy.special import binom
+
+import fotf
+from fotf import FOTF, discretize, discretize_ss
+
+G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])  # 1 / (s^0.5 + 1)
+SQRT = FOTF([1.0], [0.5], [1.0], [0.0])  # s^0.5
+
+
+def _resp(H, w):
+    return np.asarray(H.frequency_response(w).complex).ravel()
+
+
+def _rel_err(H, Gx, w):
+    return np.max(np.abs(_resp(H, w) / Gx(1j * w) - 1))
+
+
+def _series(H, n):
+    """First n coefficients in x = z^-1 of a discrete TF (long division)."""
+    num = np.asarray(H.num[0][0], float)
+    den = np.asarray(H.den[0][0], float)
+    length = max(num.size, den.size)
+    num = np.r_[np.zeros(length - num.size), num]  # descending in z = ascending in x
+    den = np.r_[np.zeros(length - den.size), den]
+    out = np.zeros(n)
+    rem = np.r_[num, np.zeros(n)]
+    for k in range(n):
+        out[k] = rem[k] / den[0]
+        rem[k : k + length] -= out[k] * den
+    return out
+
+
+# ------------------------------------------------------------------- tustin
+def test_tustin_equals_python_control_sample_system():
+    band, order, dt = (1e-1, 1e2), 2, 0.01
+    Hc = fotf.approximate(G, "oustaloup", band, order)
+    Hd = discretize(G, dt, "tustin", order=order, band=band)
+    ref = control.sample_system(Hc, dt, method="tustin")
+    w = np.geomspace(1e-1, 0.9 * math.pi / dt, 50)
+    np.testing.assert_allclose(_resp(Hd, w), _resp(ref, w), rtol=1e-6)
+
+
+def test_tustin_prewarp_is_exact_at_the_prewarp_frequency():
+    band, order, dt, wp = (1e-1, 1e2), 2, 0.02, 40.0
+    Hc = fotf.approximate(G, "oustaloup", band, order)
+    Hd = discretize(G, dt, "tustin", order=order, band=band, prewarp_frequency=wp)
+    assert _resp(Hd, [wp])[0] == pytest.approx(Hc(1j * wp), rel=1e-9)
+    plain = discretize(G, dt, "tustin", order=order, band=band)
+    assert abs(_resp(plain, [wp])[0] / Hc(1j * wp) - 1) > 1e-3
+
+
+def test_tustin_coefficient_form_loss_is_detected():
+    with pytest.raises(ArithmeticError, match="discretize_ss"):
+        discretize(G, 1e-3, "tustin", order=5, band=(1e-3, 1e3))
+
+
+def test_discretize_ss_converges_as_dt_shrinks():
+    band, order = (1e-3, 1e3), 5
+    Hc = fotf.approximate(G, "oustaloup", band, order)
+    w = np.array([0.3, 1.0, 3.0])
+    errs = []
+    for dt in (0.02, 0.002):
+        Sd = discretize_ss(G, dt, order=order, band=band)
+        assert Sd.dt == dt
+        errs.append(np.max(np.abs(_resp(Sd, w) / Hc(1j * w) - 1)))
+    # O(dt^2) warping: a tenfold smaller step cuts the error about a hundredfold
+    assert errs[1] < errs[0] / 50
+    # and the discrete system tends to the exact one up to the continuous error
+    assert _rel_err(discretize_ss(G, 2e-4, order=order, band=band), G, w) < 0.01
+
+
+def test_delay_whole_samples_is_exact_shift():
+    dt = 0.01
+    Gd = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0], delay=3 * dt)
+    w = np.geomspace(0.1, 100, 20)
+    for method in ("cfe_al_alaoui", "gl"):
+        H0 = discretize(G, dt, method, order=6)
+        H3 = discretize(Gd, dt, method, order=6)
+        np.testing.assert_allclose(_resp(H3, w), _resp(H0, w) * np.exp(-3j * w * dt), rtol=1e-10)
+    S0 = discretize_ss(G, dt, order=3)
+    S3 = discretize_ss(Gd, dt, order=3)
+    np.testing.assert_allclose(_resp(S3, w), _resp(S0, w) * np.exp(-3j * w * dt), rtol=1e-9)
+
+
+# ----------------------------------------------------------- Grunwald-Letnikov
+@pytest.mark.parametrize("alpha", [0.5, -0.3, 1.4])
+def test_gl_taps_are_grunwald_letnikov_weights(alpha):
+    dt, L = 0.1, 30
+    H = discretize(FOTF([1.0], [alpha], [1.0], [0.0]), dt, "gl", order=L)
+    k = np.arange(L + 1)
+    taps = (-1.0) ** k * binom(alpha, k) / dt**alpha
+    num = np.asarray(H.num[0][0], float)
+    den = np.asarray(H.den[0][0], float)
+    np.testing.assert_allclose(num / den[0], taps, rtol=1e-12, atol=1e-14)
+    assert np.all(den[1:] == 0)  # FIR
+
+
+@pytest.mark.parametrize(("method", "Gx"), [("gl", SQRT), ("gl", G), ("pse_al_alaoui", G)])
+def test_series_methods_converge_as_dt_shrinks(method, Gx):
+    w = np.array([1.0, 3.0])
+    errs = [_rel_err(discretize(Gx, dt, method, order=round(200 / dt)), Gx, w) for dt in (0.02, 0.002)]
+    # first-order accurate operators: ~tenfold smaller error for a tenfold smaller step
+    assert errs[1] < errs[0] / 5
+    assert errs[1] < 2e-3
+
+
+# ---------------------------------------------------------- PSE / CFE expansions
+@pytest.mark.parametrize(("method", "a"), [("pse_al_alaoui", 1 / 7), ("cfe_al_alaoui", 1 / 7)])
+@pytest.mark.parametrize("r", [0.5, -0.4])
+def test_expansions_match_operator_taylor_series(method, a, r):
+    dt, n = 1.0, 4
+    H = discretize(FOTF([1.0], [r], [1.0], [0.0]), dt, method, order=n)
+    mpmath.mp.dps = 30
+    ref = mpmath.taylor(lambda x: ((1 - x) / (1 + a * x)) ** r, 0, 2 * n)
+    ref = np.array([float(c) for c in ref]) * (8 / 7) ** r
+    m = n + 1 if method.startswith("pse") else 2 * n + 1  # FIR: n+1 terms; [n/n]: 2n+1
+    np.testing.assert_allclose(_series(H, m), ref[:m], rtol=1e-9, atol=1e-12)
+
+
+def test_pse_tustin_matches_operator_series():
+    # alpha = 0.5 is split as w(z) * w(z)^(-0.5) (fractional part in (-1, 0])
+    dt, n = 1.0, 6
+    H = discretize(SQRT, dt, "pse_tustin", order=n)
+    mpmath.mp.dps = 30
+    part = mpmath.taylor(lambda x: ((1 - x) / (1 + x)) ** -0.5, 0, n)
+    part = np.array([float(c) for c in part])
+    # 2^0.5 (1 - x)/(1 + x) * part: the exact rational times the truncated series
+    num = np.r_[np.convolve([1.0, -1.0], part) * 2**0.5, np.zeros(n)]
+    expected = np.zeros(n + 1)
+    for k in range(n + 1):  # divide by (1 + x)
+        expected[k] = num[k] - (expected[k - 1] if k else 0.0)
+    np.testing.assert_allclose(_series(H, n + 1), expected, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("method", ["cfe_tustin", "cfe_al_alaoui"])
+def test_cfe_stable_minimum_phase_for_fractional_orders(method):
+    for r in np.linspace(-0.95, 0.95, 13):
+        H = discretize(FOTF([1.0], [float(r)], [1.0], [0.0]), 0.01, method, order=5)
+        assert np.all(np.abs(H.poles()) < 1), (method, r)
+        assert np.all(np.abs(H.zeros()) < 1), (method, r)
+
+
+def test_cfe_accuracy_in_its_band():
+    # order-5 CFE of s^0.5: within 10 % over [0.03, 0.3] of Nyquist, independent of dt
+    for dt in (0.1, 0.001):
+        wn = math.pi / dt
+        w = np.geomspace(0.03 * wn, 0.3 * wn, 30)
+        assert _rel_err(discretize(SQRT, dt, "cfe_tustin", order=5), SQRT, w) < 0.1
+
+
+# --------------------------------------------------------------- validation
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="dt must be"):
+        discretize(G, -1.0)
+    with pytest.raises(ValueError, match="method must be one of"):
+        discretize(G, 0.1, "zoh")
+    with pytest.raises(ValueError, match="applies to method 'tustin' only"):
+        discretize(G, 0.1, "gl", prewarp_frequency=1.0)
+    with pytest.raises(ValueError, match="below the Nyquist"):
+        discretize(G, 0.1, "tustin", prewarp_frequency=100.0)
+    with pytest.raises(ValueError, match="whole number of samples"):
+        discretize(FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0], delay=0.015), 0.01, "gl")
+
+
+def test_fopid_is_accepted():
+    C = fotf.FOPID(3.0, 0.1, 1.0, 0.1, 0.8)
+    H1 = discretize(C, 0.01, "cfe_al_alaoui", order=4)
+    H2 = discretize(C.to_fotf(), 0.01, "cfe_al_alaoui", order=4)
+    w = np.geomspace(1.0, 100.0, 10)
+    np.testing.assert_allclose(_resp(H1, w), _resp(H2, w), rtol=1e-12)
