@@ -113,7 +113,9 @@ def test_gl_taps_are_grunwald_letnikov_weights(alpha):
 @pytest.mark.parametrize(("method", "Gx"), [("gl", SQRT), ("gl", G), ("pse_al_alaoui", G)])
 def test_series_methods_converge_as_dt_shrinks(method, Gx):
     w = np.array([1.0, 3.0])
-    errs = [_rel_err(discretize(Gx, dt, method, order=round(200 / dt)), Gx, w) for dt in (0.02, 0.002)]
+    errs = [
+        _rel_err(discretize(Gx, dt, method, order=round(200 / dt)), Gx, w) for dt in (0.02, 0.002)
+    ]
     # first-order accurate operators: ~tenfold smaller error for a tenfold smaller step
     assert errs[1] < errs[0] / 5
     assert errs[1] < 2e-3
