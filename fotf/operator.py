@@ -91,7 +91,7 @@ __all__ = ["FractionalOperator", "direct_convolution"]
 _METHODS = ("gl", "flmm", "oustaloup")
 _DEFINITIONS = ("caputo", "riemann-liouville")
 #: squares up to this size (samples) are summed directly, larger ones by FFT
-_DIRECT_MAX = 256
+_DIRECT_MAX = 128
 
 
 # ----------------------------------------------------------------- numba kernels
@@ -363,6 +363,7 @@ class FractionalOperator:
         self._i = 0  # samples in the pending block
         self._zb = np.zeros((self._B, self._nc))
         self._fft_cache: dict[int, NDArray] = {}
+        self._pad: dict[int, NDArray] = {}  # zero-padded FFT work buffers
         self._grow(max(self._cap, 8 * self._B))
         self._z[:] = 0.0
         self._acc[:] = 0.0
@@ -492,8 +493,13 @@ class FractionalOperator:
             self._acc[:, n0 : n0 + m] += self._z[:, k0:n0] @ kernel
         else:
             # circular convolution of length 2m: outputs m..2m-1 see no wrap-around
-            zf = sfft.rfft(self._z[:, k0:n0], 2 * m, axis=1)
-            self._acc[:, n0 : n0 + m] += sfft.irfft(zf * kernel, 2 * m, axis=1)[:, m:]
+            buf = self._pad.get(m)
+            if buf is None:
+                buf = self._pad[m] = np.zeros((self._nc, 2 * m))
+            buf[:, :m] = self._z[:, k0:n0]
+            zf = sfft.rfft(buf, axis=1)
+            zf *= kernel
+            self._acc[:, n0 : n0 + m] += sfft.irfft(zf, axis=1)[:, m:]
         self._F = self._acc[:, n0 : n0 + B].T
 
     def _square_kernel(self, level: int, m: int) -> NDArray:

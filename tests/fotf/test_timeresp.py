@@ -185,3 +185,18 @@ def test_bad_input():
 
 def test_exported_from_package():
     assert fotf.step_response is step_response
+
+
+def test_gl_equals_the_classical_direct_gl_recursion():
+    # differential-form GL of Xue's fotf toolbox, solved step by step in O(N^2):
+    # (0.8 D^2.2 + 0.5 D^0.9 + 1) y = 1 on the grid; the FFT/Newton solver must agree
+    from fotf.weights import gl_weights
+
+    h, n = 1e-2, 800
+    terms = [(0.8, 2.2), (0.5, 0.9), (1.0, 0.0)]
+    w = sum(a * gl_weights(o, n) * h**-o for a, o in terms)
+    y = np.zeros(n)
+    for k in range(n):
+        y[k] = (1.0 - w[1 : k + 1] @ y[k - 1 :: -1][:k]) / w[0] if k else 1.0 / w[0]
+    r = step_response(THREE, h * np.arange(n), method="gl")
+    assert np.max(np.abs(r.outputs - y)) < 1e-12

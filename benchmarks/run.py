@@ -1,0 +1,95 @@
+"""Benchmark harness run by ``make bench``.
+
+Discovers every ``benchmarks/bench_*.py`` module, calls its ``run()`` and prints one
+table. ``run()`` returns a list of rows ``(name, seconds, baseline_seconds, ratio,
+error, target)``:
+
+``name``
+    What was timed (say the problem size).
+``seconds``
+    Wall-clock time of the timed code, after a warm-up run (numba compilation and
+    caches excluded).
+``baseline_seconds``
+    Time of the reference implementation measured in the same run, or ``None``.
+``ratio``
+    ``baseline_seconds / seconds`` (speed-up), or ``None``.
+``error``
+    Maximum error against the exact answer or the reference, or ``None``.
+``target``
+    Comma-separated conditions on the fields ``seconds``, ``ratio`` and ``error``,
+    e.g. ``"seconds <= 0.1, error <= 1e-8"`` (``""`` for an informational row).
+
+Each row is marked PASS or MISS (a condition on a missing value is a MISS). The
+exit status is 0 whenever every module ran, so that a slow shared machine does not
+break the build; a benchmark that raises is reported and the exit status is 1.
+Usage: ``python benchmarks/run.py [substring ...]`` runs the modules whose name
+contains one of the substrings (all by default).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import operator
+import os
+import sys
+import traceback
+from pathlib import Path
+
+_OPS = {"<=": operator.le, ">=": operator.ge, "<": operator.lt, ">": operator.gt}
+_FIELDS = ("seconds", "ratio", "error")
+
+
+def check(row: tuple) -> bool:
+    """Whether a row meets its target (see the module docstring)."""
+    values = dict(zip(("name", "seconds", "baseline", "ratio", "error"), row[:5], strict=True))
+    target = row[5] or ""
+    for cond in filter(None, (c.strip() for c in target.split(","))):
+        for sym in ("<=", ">=", "<", ">"):
+            if sym in cond:
+                field, bound = (p.strip() for p in cond.split(sym, 1))
+                break
+        else:
+            raise ValueError(f"cannot parse target condition {cond!r}")
+        if field not in _FIELDS:
+            raise ValueError(f"target field must be one of {_FIELDS}, got {field!r}")
+        value = values[field]
+        if value is None or value != value or not _OPS[sym](value, float(bound)):
+            return False
+    return True
+
+
+def _fmt(x: float | None, spec: str) -> str:
+    return "-" if x is None else format(x, spec)
+
+
+def main(argv: list[str]) -> int:
+    here = Path(__file__).resolve().parent
+    modules = sorted(here.glob("bench_*.py"))
+    if argv:
+        modules = [m for m in modules if any(a in m.stem for a in argv)]
+    rows, failed = [], False
+    for path in modules:
+        spec = importlib.util.spec_from_file_location(path.stem, path)
+        mod = importlib.util.module_from_spec(spec)
+        try:
+            spec.loader.exec_module(mod)
+            rows.extend((path.stem, *r) for r in mod.run())
+        except Exception:  # report and go on with the other modules
+            failed = True
+            print(f"benchmark {path.name} failed:\n{traceback.format_exc()}", file=sys.stderr)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"{os.cpu_count()} CPUs, load average {load:.1f} (timings are wall-clock, best of 3)")
+    header = f"{'module':<16} {'benchmark':<52} {'seconds':>9} {'baseline':>9} " \
+             f"{'speed-up':>9} {'error':>9}  status  target"
+    print(header)
+    print("-" * len(header))
+    for mod_name, *row in rows:
+        name, sec, base, ratio, err, target = row
+        status = "PASS" if check(tuple(row)) else "MISS"
+        print(f"{mod_name:<16} {name:<52} {_fmt(sec, '9.4f')} {_fmt(base, '9.3f')} "
+              f"{_fmt(ratio, '9.1f')} {_fmt(err, '9.1e')}  {status:<6}  {target}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
