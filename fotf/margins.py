@@ -100,7 +100,8 @@ def _hi_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
     if n <= 1:
         return 0.0
     ratios = (n - 1) * np.abs(coef[1:]) / (eps * abs(coef[0]))
-    return float(np.max(ratios ** (1.0 / (orders[0] - orders[1:]))))
+    with np.errstate(over="ignore", under="ignore"):
+        return float(np.max(ratios ** (1.0 / (orders[0] - orders[1:]))))
 
 
 def _lo_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
@@ -109,7 +110,13 @@ def _lo_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
     if n <= 1:
         return math.inf
     ratios = eps * abs(coef[-1]) / ((n - 1) * np.abs(coef[:-1]))
-    return float(np.min(ratios ** (1.0 / (orders[:-1] - orders[-1]))))
+    with np.errstate(over="ignore", under="ignore"):
+        return float(np.min(ratios ** (1.0 / (orders[:-1] - orders[-1]))))
+
+
+def _pow(base: float, exponent: float) -> float:
+    """``base ** exponent`` saturated to ``[0, 1e304]`` instead of overflowing."""
+    return math.exp(min(700.0, max(-745.0, math.log(base) * exponent)))
 
 
 def _phase_eps(phase: float, default: float) -> float:
@@ -158,9 +165,9 @@ class _Asymptotes:
         c, r = abs(self.c_hi), self.r
         f = (1 + self.eps_hi) / (1 - self.eps_hi)
         if r > 0:
-            return (f * c / level) ** (1.0 / r)
+            return _pow(f * c / level, 1.0 / r)
         if r < 0:
-            return (c / (f * level)) ** (1.0 / r)
+            return _pow(c / (f * level), 1.0 / r)
         return 0.0
 
     def lo_level(self, level: float) -> float:
@@ -168,9 +175,9 @@ class _Asymptotes:
         c, p = abs(self.c_lo), self.p
         f = (1 + self.eps_lo) / (1 - self.eps_lo)
         if p > 0:
-            return (level / (f * c)) ** (1.0 / p)
+            return _pow(level / (f * c), 1.0 / p)
         if p < 0:
-            return (f * level / c) ** (1.0 / p)
+            return _pow(f * level / c, 1.0 / p)
         return math.inf
 
 
@@ -211,7 +218,7 @@ def _limits(
         # the delay crossings are enumerated down to |L| = floor and no further
         hi_cands[0] = a.hi_level(delay_floor)
     w_min, w_max = _range_cap(G)
-    want_lo = min(c for c in lo_cands if c > 0)
+    want_lo = min(lo_cands)  # 0.0 when the bound underflows: then the cap applies
     want_hi = max(hi_cands)
     if want_lo < w_min or want_hi > w_max:
         warnings.warn(
