@@ -13,7 +13,14 @@ from .ik import SingularJacobianError as SingularJacobianError
 from .kinematics import UAM as UAM
 from .kinematics import compiled_kernels as compiled_kernels
 from .params import UAMParams as UAMParams
+
+# isort: split
 # --- end model --------------------------------------------------------------
 
 # --- control and simulation -------------------------------------------------
+from .controllers import FOPIDController, PIDController
+from .metrics import Metrics, compute_metrics
+from .simulate import SimulationDivergedError, SimulationResult, simulate, simulate_batch
+from .trajectory import Trajectory
+
 # --- end control and simulation ---------------------------------------------

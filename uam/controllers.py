@@ -1,0 +1,426 @@
+r"""Task-space PID and FOPID controllers of the aerial manipulator (eq. 5, 16).
+
+Both laws map the task-space error ``e = h_d - h`` to the inputs through the
+(pseudo)inverse of the Jacobian:
+
+.. math::
+
+    U = J^\#(q)\,\bigl(\dot h_d + k_p e + k_i\, \mathcal{I}[e] + k_d\, \mathcal{D}[e]\bigr),
+
+with ``I[e] = \int e`` and ``D[e] = de/dt`` for the PID (eq. 5) and the Caputo
+operators ``I[e] = D^{-lambda} e``, ``D[e] = D^{mu} e`` for the FOPID (eq. 16).
+Gains act per axis (a scalar is used for the three axes).
+
+The controller objects only hold and validate the law and how its operators
+are realised; :func:`uam.simulate` integrates them with the kinematics. Each
+realisation is a pair of *channels* (integral and derivative) of one of three
+kinds: a linear filter with continuous states (integrated by the ODE solver),
+a linear filter followed by a Simulink ``Derivative`` block (difference quotient
+over the last major step), or the exact fractional operator on the step grid
+(see :doc:`/uam_simulation`).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fotf.config import get_default, register_default
+
+__all__ = ["FOPIDController", "PIDController"]
+
+register_default("uam.control.dls_damping", 0.05)
+register_default("uam.control.filter_N", 100.0)
+
+PID_DERIVATIVES = ("ideal", "filtered", "simulink")
+FOPID_REALISATIONS = ("exact", "oustaloup", "simulink")
+IK_METHODS = ("pinv", "dls")
+FEEDFORWARDS = ("smooth", "impulsive")
+
+#: channel kinds understood by the simulation kernel
+LTI, LTI_SIMDERIV, EXACT = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class _Filter:
+    """``x' = A x + B u, y = C x + D u`` (SISO, one copy per axis)."""
+
+    A: NDArray[np.float64]
+    B: NDArray[np.float64]
+    C: NDArray[np.float64]
+    D: float
+
+    @property
+    def nx(self) -> int:
+        return self.A.shape[0]
+
+
+def _ss_filter(sys: Any) -> _Filter:
+    A = np.asarray(sys.A, dtype=float)
+    return _Filter(
+        A.reshape(A.shape[0], A.shape[0]),
+        np.asarray(sys.B, dtype=float).reshape(-1),
+        np.asarray(sys.C, dtype=float).reshape(-1),
+        float(np.asarray(sys.D, dtype=float).reshape(())),
+    )
+
+
+_INTEGRATOR = _Filter(np.zeros((1, 1)), np.ones(1), np.ones(1), 0.0)
+_IDENTITY = _Filter(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 1.0)
+_ZERO = _Filter(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 0.0)
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """What the simulation kernel needs to know about a controller.
+
+    Attributes
+    ----------
+    kp, ki, kd : numpy.ndarray
+        Effective per-axis gains, shape ``(3,)``.
+    i_kind, d_kind : int
+        Channel kinds (``LTI``, ``LTI_SIMDERIV``, ``EXACT``).
+    i_filter, d_filter : _Filter
+        Linear filters of the channels (unused for ``EXACT``).
+    i_order, d_order : float
+        Operator orders for ``EXACT`` (``-lambda`` and ``mu``).
+    lam2 : float
+        Squared damping of the inverse (``0`` for ``pinv``).
+    impulsive : bool
+        Whether the reference steps enter the feed-forward as impulses.
+    """
+
+    kp: NDArray[np.float64]
+    ki: NDArray[np.float64]
+    kd: NDArray[np.float64]
+    i_kind: int
+    d_kind: int
+    i_filter: _Filter = field(repr=False)
+    d_filter: _Filter = field(repr=False)
+    i_order: float
+    d_order: float
+    lam2: float
+    impulsive: bool
+
+
+def _gains(value: Any, name: str) -> NDArray[np.float64]:
+    if isinstance(value, str | bytes) or isinstance(value, bool):
+        raise TypeError(f"{name} must be a non-negative number or 3 of them, got {value!r}")
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{name} must hold real numbers, got {value!r}")
+    arr = arr.astype(float)
+    if arr.ndim == 0:
+        arr = np.full(3, float(arr))
+    if arr.shape != (3,):
+        raise ValueError(
+            f"{name} must be a scalar or have length 3 (one per axis), got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+        raise ValueError(f"{name} must be finite and >= 0, got {arr.tolist()}")
+    return arr
+
+
+def _real(value: Any, name: str, lo: float, hi: float, hi_open: bool = False) -> float:
+    if not isinstance(value, numbers.Real) or isinstance(value, bool):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    v = float(value)
+    ok = math.isfinite(v) and lo <= v and (v < hi if hi_open else v <= hi)
+    if not ok:
+        bracket = ")" if hi_open else "]"
+        raise ValueError(f"{name} must be in [{lo}, {hi}{bracket}, got {value!r}")
+    return v
+
+
+def _choice(value: Any, name: str, options: tuple[str, ...]) -> str:
+    if value not in options:
+        raise ValueError(f"{name} must be one of {options}, got {value!r}")
+    return value
+
+
+class _TaskSpaceController:
+    """Shared part of the task-space laws: gains, inverse and feed-forward."""
+
+    name: str = ""
+
+    def __init__(self, kp, ki, kd, ik, damping, feedforward) -> None:
+        self.kp = _gains(kp, "kp")
+        self.ki = _gains(ki, "ki")
+        self.kd = _gains(kd, "kd")
+        self.ik = _choice(ik, "ik", IK_METHODS)
+        damping = get_default("uam.control.dls_damping", damping)
+        self.damping = _real(damping, "damping", 0.0, math.inf, hi_open=True)
+        self.feedforward = _choice(feedforward, "feedforward", FEEDFORWARDS)
+
+    @property
+    def _lam2(self) -> float:
+        return self.damping**2 if self.ik == "dls" else 0.0
+
+    @property
+    def realisation(self) -> str:
+        """How the integral and derivative actions are realised."""
+        raise NotImplementedError
+
+    def _spec(self) -> ControllerSpec:
+        raise NotImplementedError
+
+
+class PIDController(_TaskSpaceController):
+    r"""Task-space PID law of eq. (5): ``U = J# (hd' + kp e + ki int e + kd e')``.
+
+    Parameters
+    ----------
+    kp, ki, kd : float or array_like
+        Non-negative gains, a scalar or one per axis (length 3).
+    derivative : {"ideal", "filtered", "simulink"}, default "ideal"
+        How ``e'`` is obtained:
+
+        ``"ideal"``
+            algebraic elimination (eq. 9): with ``e' = hd' - J U`` and
+            ``J J# = I`` the law is solved for ``e'``, giving
+            ``U = J# (hd' + (kp e + ki z) / (1 + kd))``, ``z' = e``. The
+            derivative of a reference *step* (an impulse) is not seen: after a
+            step the error starts from the full jump.
+        ``"filtered"``
+            ``kd N s / (s + N)`` acting on ``e``, one state per axis.
+        ``"simulink"``
+            a Simulink ``Derivative`` block: the difference quotient of ``e``
+            over the last major time step, held during the solver stages (a
+            reference step becomes a pulse of height ``jump / dt`` for one step).
+    N : float, optional
+        Filter bandwidth of ``"filtered"`` in rad/s; default
+        ``"uam.control.filter_N"`` (100).
+    ik : {"pinv", "dls"}, default "pinv"
+        ``J#``: Moore–Penrose pseudoinverse, or damped least squares
+        ``J^T (J J^T + damping^2 I)^-1`` (constant damping).
+    damping : float, optional
+        Damping of ``"dls"``; default ``"uam.control.dls_damping"`` (0.05).
+    feedforward : {"smooth", "impulsive"}, default "smooth"
+        ``hd'``: the analytic derivative of the smooth part of the trajectory,
+        or that plus the steps as Dirac impulses (the configuration is then
+        moved instantaneously so that ``h`` jumps with the reference; see
+        :func:`uam.simulate`).
+
+    Attributes
+    ----------
+    kp, ki, kd : numpy.ndarray
+        Gains, shape ``(3,)``.
+    derivative : str
+        The derivative realisation.
+    realisation : str
+        Same as `derivative`.
+
+    Notes
+    -----
+    The law and its Lyapunov analysis are those of Andaluz, Nazate, Leica and
+    Palacios-Navarro, "FOPID-based trajectory control for an unmanned aerial
+    robotic manipulator" (eq. 5-15).
+
+    Examples
+    --------
+    >>> from uam import PIDController
+    >>> c = PIDController(3.0, 0.1, 1.0)
+    >>> c.kp, c.realisation
+    (array([3., 3., 3.]), 'ideal')
+    >>> PIDController(3.0, 0.1, [1.0, 1.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: kd must be a scalar or have length 3 (one per axis), got shape (2,)
+    """
+
+    name = "PID"
+
+    def __init__(
+        self,
+        kp: ArrayLike,
+        ki: ArrayLike,
+        kd: ArrayLike,
+        derivative: Literal["ideal", "filtered", "simulink"] = "ideal",
+        N: float | None = None,
+        ik: Literal["pinv", "dls"] = "pinv",
+        damping: float | None = None,
+        feedforward: Literal["smooth", "impulsive"] = "smooth",
+    ) -> None:
+        super().__init__(kp, ki, kd, ik, damping, feedforward)
+        self.derivative = _choice(derivative, "derivative", PID_DERIVATIVES)
+        N = get_default("uam.control.filter_N", N)
+        if not isinstance(N, numbers.Real) or isinstance(N, bool):
+            raise TypeError(f"N must be a positive real number, got {N!r}")
+        if not (math.isfinite(float(N)) and float(N) > 0):
+            raise ValueError(f"N must be a positive finite number (rad/s), got {N!r}")
+        self.N = float(N)
+
+    @property
+    def realisation(self) -> str:
+        """How the derivative is realised (`derivative`)."""
+        return self.derivative
+
+    def __repr__(self) -> str:
+        return (
+            f"PIDController(kp={self.kp.tolist()}, ki={self.ki.tolist()}, "
+            f"kd={self.kd.tolist()}, derivative={self.derivative!r}, ik={self.ik!r})"
+        )
+
+    def _spec(self) -> ControllerSpec:
+        if self.derivative == "ideal":
+            scale = 1.0 / (1.0 + self.kd)
+            return ControllerSpec(
+                self.kp * scale, self.ki * scale, np.zeros(3), LTI, LTI,
+                _INTEGRATOR, _ZERO, -1.0, 1.0, self._lam2, self.feedforward == "impulsive",
+            )
+        if self.derivative == "filtered":
+            n = self.N
+            dfilt = _Filter(np.array([[-n]]), np.array([n]), np.array([-n]), n)
+            kind = LTI
+        else:
+            dfilt, kind = _IDENTITY, LTI_SIMDERIV
+        return ControllerSpec(
+            self.kp, self.ki, self.kd, LTI, kind, _INTEGRATOR, dfilt, -1.0, 1.0,
+            self._lam2, self.feedforward == "impulsive",
+        )
+
+
+class FOPIDController(_TaskSpaceController):
+    r"""Task-space FOPID law of eq. (16) with Caputo operators.
+
+    ``U = J# (hd' + kp e + ki D^-lam e + kd D^mu e)``.
+
+    Parameters
+    ----------
+    kp, ki, kd : float or array_like
+        Non-negative gains, a scalar or one per axis (length 3).
+    lam : float
+        Order of the integral, ``0 <= lam <= 1``.
+    mu : float
+        Order of the derivative, ``0 < mu < 1`` (``mu = 1`` is the PID; the
+        derivative of a reference step, an impulse, has no finite grid value).
+    realisation : {"exact", "oustaloup", "simulink"}, default "exact"
+        ``"exact"``
+            the Caputo operators evaluated on the step grid with full memory
+            (product integration of the piecewise-linear error with the
+            reference jumps treated analytically, FFT far field); the closed
+            loop is then a fractional ODE solved on the grid, see
+            :func:`uam.simulate`.
+        ``"oustaloup"``
+            ``s^-lam`` and ``s^mu`` replaced by Oustaloup filters
+            (:func:`fotf.oustaloup`, `band`, `order`), whose states are
+            integrated with the kinematics by the ODE solver.
+        ``"simulink"``
+            the usual Simulink/FOMCON block diagram:
+            ``ki Oust(s^-lam) + kd d/dt[Oust(s^(mu - 1))]``, ``d/dt`` a Simulink
+            ``Derivative`` block (difference quotient over the last major step).
+    band : (float, float), default (1e-2, 1e2)
+        Oustaloup band in rad/s.
+    order : int, default 5
+        Oustaloup order ``N`` (``2N + 1`` pole/zero pairs, FOMCON convention).
+    ik : {"pinv", "dls"}, default "pinv"
+        See :class:`PIDController`.
+    damping : float, optional
+        Damping of ``"dls"``; default ``"uam.control.dls_damping"``.
+    feedforward : {"smooth", "impulsive"}, default "smooth"
+        See :class:`PIDController`.
+
+    Attributes
+    ----------
+    kp, ki, kd : numpy.ndarray
+        Gains, shape ``(3,)``.
+    lam, mu : float
+        Fractional orders.
+    realisation : str
+        The operator realisation.
+
+    Notes
+    -----
+    Law (16) of Andaluz et al.; the Oustaloup filter is that of A. Oustaloup,
+    F. Levron, B. Mathieu, F. M. Nanot, IEEE Trans. Circuits Syst. I 47(1),
+    2000, in the FOMCON form (A. Tepljakov, E. Petlenkov, J. Belikov, "FOMCON:
+    a MATLAB toolbox for fractional-order system identification and control",
+    Int. J. Microelectronics and Computer Science 2(2), 2011).
+
+    Examples
+    --------
+    >>> from uam import FOPIDController
+    >>> c = FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8)
+    >>> c.realisation, c.mu
+    ('exact', 0.8)
+    >>> FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8, realisation="gl")
+    Traceback (most recent call last):
+    ...
+    ValueError: realisation must be one of ('exact', 'oustaloup', 'simulink'), got 'gl'
+    """
+
+    name = "FOPID"
+
+    def __init__(
+        self,
+        kp: ArrayLike,
+        ki: ArrayLike,
+        kd: ArrayLike,
+        lam: float,
+        mu: float,
+        realisation: Literal["exact", "oustaloup", "simulink"] = "exact",
+        band: tuple[float, float] = (1e-2, 1e2),
+        order: int = 5,
+        ik: Literal["pinv", "dls"] = "pinv",
+        damping: float | None = None,
+        feedforward: Literal["smooth", "impulsive"] = "smooth",
+    ) -> None:
+        super().__init__(kp, ki, kd, ik, damping, feedforward)
+        self.lam = _real(lam, "lam", 0.0, 1.0)
+        self.mu = _real(mu, "mu", 0.0, 1.0, hi_open=True)
+        if self.mu == 0.0:
+            raise ValueError("mu must be in (0, 1) (mu = 0 is a P term), got 0.0")
+        self._realisation = _choice(realisation, "realisation", FOPID_REALISATIONS)
+        try:
+            lo, hi = (float(b) for b in band)
+        except (TypeError, ValueError) as err:
+            raise TypeError(f"band must be a pair (omega_b, omega_h), got {band!r}") from err
+        if not (0 < lo < hi < math.inf):
+            raise ValueError(f"band must satisfy 0 < omega_b < omega_h < inf, got {band!r}")
+        self.band = (lo, hi)
+        if not isinstance(order, numbers.Integral) or isinstance(order, bool) or order < 0:
+            raise ValueError(f"order must be an integer >= 0, got {order!r}")
+        self.order = int(order)
+
+    @property
+    def realisation(self) -> str:
+        """How the fractional operators are realised."""
+        return self._realisation
+
+    def __repr__(self) -> str:
+        return (
+            f"FOPIDController(kp={self.kp.tolist()}, ki={self.ki.tolist()}, "
+            f"kd={self.kd.tolist()}, lam={self.lam}, mu={self.mu}, "
+            f"realisation={self._realisation!r}, ik={self.ik!r})"
+        )
+
+    def _oustaloup(self, alpha: float) -> _Filter:
+        from fotf import FOTF
+        from fotf.approx import to_ss
+
+        sys = to_ss(FOTF([1.0], [alpha], [1.0], [0.0]), method="oustaloup",
+                    band=self.band, order=self.order)
+        return _ss_filter(sys)
+
+    def _spec(self) -> ControllerSpec:
+        imp = self.feedforward == "impulsive"
+        if self._realisation == "exact":
+            return ControllerSpec(
+                self.kp, self.ki, self.kd, EXACT, EXACT, _ZERO, _ZERO, -self.lam, self.mu,
+                self._lam2, imp,
+            )
+        ifilt = self._oustaloup(-self.lam)
+        if self._realisation == "oustaloup":
+            return ControllerSpec(
+                self.kp, self.ki, self.kd, LTI, LTI, ifilt, self._oustaloup(self.mu),
+                -self.lam, self.mu, self._lam2, imp,
+            )
+        return ControllerSpec(
+            self.kp, self.ki, self.kd, LTI, LTI_SIMDERIV, ifilt,
+            self._oustaloup(self.mu - 1.0), -self.lam, self.mu, self._lam2, imp,
+        )
