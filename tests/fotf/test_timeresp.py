@@ -199,4 +199,5 @@ def test_gl_equals_the_classical_direct_gl_recursion():
     for k in range(n):
         y[k] = (1.0 - w[1 : k + 1] @ y[k - 1 :: -1][:k]) / w[0] if k else 1.0 / w[0]
     r = step_response(THREE, h * np.arange(n), method="gl")
-    assert np.max(np.abs(r.outputs - y)) < 1e-12
+    # round-off only (the method error is ~1e-2): the recursion itself loses digits
+    assert np.max(np.abs(r.outputs - y)) < 1e-9
