@@ -172,6 +172,14 @@ def test_delay_on_biproper_loop_warns():
     assert np.allclose(np.diff(phase), -2 * np.pi, atol=1e-8)
 
 
+def test_unreachable_asymptote_warns():
+    # orders 0.01 apart with a 1e6 coefficient: the low-frequency regime is beyond
+    # 1e-60 rad/s, so the search is cut and says so
+    with pytest.warns(UserWarning, match="outside"):
+        gm, pm, *_ = stability_margins(fotf.fotf("1e-8/(s^0.01 + 1e6)"))
+    assert gm == math.inf and pm == math.inf  # |L| < 1e-14 everywhere
+
+
 def test_bad_system_type():
     with pytest.raises(TypeError, match="L must be"):
         stability_margins([1, 2, 3])
