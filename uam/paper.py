@@ -717,21 +717,26 @@ class InitialErrorFit:
         ``e(0)`` per axis that makes our PID ISE equal the paper's (``nan`` on an
         axis where no real initial error can).
     pid : numpy.ndarray
-        Our PID ISE with those initial errors (equal to the paper's where fitted).
+        Our simulated PID ISE with those initial errors (``nan`` where no fit).
     fopid : numpy.ndarray
-        Our FOPID ISE with the same initial errors: the *prediction* to compare
-        with the paper's FOPID column.
+        Our simulated FOPID ISE with the same initial errors: the *prediction*
+        to compare with the paper's FOPID column (``nan`` where no fit).
     pid_coefficients : numpy.ndarray
-        ``(a, b, c)`` of ``ISE_PID(e0) = a e0^2 + b e0 + c``.
+        ``(a, b, c)`` of ``ISE_PID(e0) ~ a e0^2 + b e0 + c`` from probes
+        ``e0 = 0, +-1``.
     fopid_coefficients : numpy.ndarray
         The same for the FOPID.
+    converged : bool
+        Whether the refinement met the paper's PID values to ``rtol``.
+    iterations : int
+        Refinement runs used.
 
     Examples
     --------
     >>> import numpy as np
     >>> from uam.paper import InitialErrorFit
     >>> fit = InitialErrorFit("x", np.zeros(3), np.ones(3), np.ones(3),
-    ...                       np.array([1.0, 0, 1]), np.array([1.0, 0, 1]))
+    ...                       np.array([1.0, 0, 1]), np.array([1.0, 0, 1]), True, 0)
     >>> fit.variant
     'x'
     """
@@ -742,6 +747,8 @@ class InitialErrorFit:
     fopid: NDArray[np.float64]
     pid_coefficients: NDArray[np.float64]
     fopid_coefficients: NDArray[np.float64]
+    converged: bool
+    iterations: int
 
 
 def _quadratic(ise: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -752,23 +759,33 @@ def _quadratic(ise: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.array([a, b, c])
 
 
-def fit_initial_errors(variant: str = "exact", **run_options: Any) -> InitialErrorFit:
+def fit_initial_errors(
+    variant: str = "exact", *, rtol: float = 1e-4, max_iter: int = 8, **run_options: Any
+) -> InitialErrorFit:
     """Initial errors that turn our PID ISE into the paper's; predict the FOPID.
 
     With ``J J^# = I`` the closed loop is three identical, decoupled, linear
-    error loops, so each axis' ISE is a quadratic in its initial error,
-    ``a e0^2 + b e0 + c`` (``c`` from the reference pulse, ``a`` from the start
-    transient, ``b`` from their overlap). One run with ``e0 = (0, 1, -1)`` gives
-    the three coefficients of each controller; solving the PID quadratic for the
-    paper's PID column (the root of smaller magnitude) gives the initial errors,
-    and the FOPID quadratic evaluated there is a prediction of the paper's FOPID
-    column that uses no FOPID number of the paper. If it misses, initial errors
-    cannot explain the per-axis differences of Table 1 under this variant.
+    error loops, so in continuous time each axis' ISE is a quadratic in its
+    initial error, ``a e0^2 + b e0 + c`` (``c`` from the reference pulse, ``a``
+    from the start transient, ``b`` from their overlap). One run with
+    ``e0 = (0, 1, -1)`` gives the coefficients of each controller. Solving the
+    PID quadratic for the paper's PID column (the root of smaller magnitude)
+    gives a first guess of the initial errors; secant steps on direct runs then
+    correct it for what the discretisation adds (a large start error with a
+    filtered derivative kicks the arm by tens of rad/s for one step, and the
+    solver's error on the nonlinear kinematics is no longer negligible). The
+    FOPID run from the fitted start is a prediction of the paper's FOPID column
+    that uses no FOPID number of the paper: if it misses, initial errors cannot
+    explain the per-axis differences of Table 1 under this variant.
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "oustaloup"}, default "exact"
-        Reproduction variant.
+    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, optional
+        Reproduction variant (default ``"exact"``).
+    rtol : float, default 1e-4
+        Relative tolerance on the PID ISE.
+    max_iter : int, default 8
+        Maximum number of refinement runs.
     **run_options
         Passed to :func:`run` (not ``q0`` or ``initial_error``).
 
@@ -797,19 +814,47 @@ def fit_initial_errors(variant: str = "exact", **run_options: Any) -> InitialErr
     r = run(v, initial_error=(0.0, 1.0, -1.0), **run_options)
     cp = _quadratic(_ise(r.pid))
     cf = _quadratic(_ise(r.fopid))
+    a, b, c = cp
+    target = TABLE1.pid
     e0 = np.full(3, np.nan)
-    for i, target in enumerate(TABLE1.pid):
-        a, b, c = cp
-        disc = b * b - 4 * a * (c - target)
+    for i in range(3):
+        disc = b * b - 4 * a * (c - target[i])
         if a > 0 and disc >= 0:
             roots = [(-b + sgn * math.sqrt(disc)) / (2 * a) for sgn in (1.0, -1.0)]
             e0[i] = min(roots, key=abs)
-    poly = lambda co, x: co[0] * x * x + co[1] * x + co[2]  # noqa: E731
+    fitted = np.isfinite(e0)
+    if not fitted.any():
+        nan = np.full(3, np.nan)
+        return InitialErrorFit(v.name, e0, nan, nan.copy(), cp, cf, False, 0)
+    start = np.where(fitted, e0, 0.0)
+    prev_e, prev_ise = None, None
+    converged, iterations = False, 0
+    while True:
+        res = run(v, initial_error=start, **run_options)
+        ise = _ise(res.pid)
+        if np.all(np.abs(ise - target)[fitted] <= rtol * target[fitted]):
+            converged = True
+            break
+        if iterations >= max_iter:
+            break
+        iterations += 1
+        if prev_e is None:
+            slope = 2 * a * start + b
+        else:
+            de = start - prev_e
+            slope = np.where(np.abs(de) > 1e-12, (ise - prev_ise) / np.where(de == 0, 1, de),
+                             2 * a * start + b)
+        prev_e, prev_ise = start.copy(), ise
+        step = np.where(fitted & (slope != 0), (target - ise) / np.where(slope == 0, 1, slope), 0)
+        start = start + step
+    nan = np.where(fitted, 1.0, np.nan)
     return InitialErrorFit(
         variant=v.name,
-        initial_error=e0,
-        pid=poly(cp, e0),
-        fopid=poly(cf, e0),
+        initial_error=np.where(fitted, start, np.nan),
+        pid=ise * nan,
+        fopid=_ise(res.fopid) * nan,
         pid_coefficients=cp,
         fopid_coefficients=cf,
+        converged=converged,
+        iterations=iterations,
     )

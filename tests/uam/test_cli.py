@@ -1,0 +1,67 @@
+"""The simulate and table1 subcommands, through the fopid-uam entry point."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+import pytest
+
+from analysis.cli import main
+from uam import cli, paper
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="fopid-uam")
+    cli.add_subcommands(parser.add_subparsers(dest="command", required=True))
+    return parser
+
+
+def test_table1_prints_paper_beside_ours(capsys):
+    assert main(["table1", "--variant", "simulink"]) == 0
+    text = capsys.readouterr().out
+    ours = paper.table1("simulink")
+    assert "1.5526" in text and "21.27%" in text
+    assert f"{ours.pid[0]:.4f}" in text and f"{ours.fopid[2]:.4f}" in text
+
+
+def test_table1_markdown(capsys):
+    args = _parser().parse_args(["table1", "--variant", "simulink-derivative", "--markdown"])
+    assert args.func(args) == 0
+    out = capsys.readouterr().out
+    assert out.count("| x~ |") == 1 and "|---|" in out
+
+
+def test_simulate_writes_npz_csv_and_figures(tmp_path, capsys):
+    npz = tmp_path / "run.npz"
+    assert main(["simulate", "--controller", "pid", "--variant", "simulink",
+                 "--t-final", "25", "--out", str(npz), "--plot", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    data = np.load(npz)
+    np.testing.assert_allclose(data["e"], data["hd"] - data["h"], atol=1e-12)
+    assert data["q"].shape == (data["t"].size, 7) and data["t"][-1] == pytest.approx(25.0)
+    ise = np.trapezoid(data["e"][:, 0] ** 2, data["t"])
+    # printed ISE is the jump-aware one: within one jump-step trapezoid of the naive sum
+    printed = float(out.split("ISE x ")[1].split()[0])
+    assert abs(printed - ise) < 0.5 * 0.01 * 4 + 1e-3
+    for name in ("fig6.png", "fig7.png", "fig8.png"):
+        assert (tmp_path / name).stat().st_size > 1000
+    csv = tmp_path / "run.csv"
+    assert main(["simulate", "--controller", "fopid", "--variant", "simulink",
+                 "--t-final", "1", "--dt", "0.005", "--solver", "rk4", "--out", str(csv)]) == 0
+    table = np.genfromtxt(csv, delimiter=",", names=True)
+    assert table.dtype.names[:2] == ("t", "q0") and table["t"][1] == pytest.approx(0.005)
+
+
+def test_cli_rejects_bad_options(capsys):
+    for argv in (
+        ["table1", "--variant", "matlab"],
+        ["simulate", "--controller", "lqr"],
+        ["simulate", "--dt", "-1"],
+        ["simulate", "--solver", "ode45"],
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2
+    with pytest.raises(ValueError, match="npz or .csv"):
+        main(["simulate", "--out", "run.mat", "--t-final", "1"])
