@@ -18,8 +18,8 @@ its input samples are committed, and added to a far-field accumulator. The cost
 is ``O(N log^2 N)`` for ``N`` samples instead of ``O(N^2)``, and the result equals
 the direct sum to round-off.
 
-Using the operator inside compiled loops
-----------------------------------------
+.. rubric:: Using the operator inside compiled loops
+
 A numba (or any compiled) loop can use the same machinery block by block:
 
 * :attr:`FractionalOperator.weights` -- the scaled weights ``w_j`` (only
