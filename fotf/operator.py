@@ -84,7 +84,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 
 from .config import get_default
-from .weights import gl_weights, lubich_weights
+from .weights import _check_real, gl_weights, lubich_weights
 
 __all__ = ["FractionalOperator", "direct_convolution"]
 
@@ -166,15 +166,6 @@ def direct_convolution(weights: ArrayLike, x: ArrayLike) -> NDArray[np.float64]:
     for c in range(flat.shape[1]):
         out[:, c] = np.convolve(flat[:, c], w[:n])[:n]
     return out.reshape(xa.shape)
-
-
-def _check_real(value: Any, name: str) -> float:
-    if not isinstance(value, numbers.Real) or isinstance(value, bool):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value}")
-    return value
 
 
 def _oustaloup_zpk(r: float, band: tuple[float, float], order: int):

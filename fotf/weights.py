@@ -37,13 +37,14 @@ _BDF_Q = {
 }
 
 
-def _check_alpha(alpha: Any) -> float:
-    if not isinstance(alpha, numbers.Real) or isinstance(alpha, bool):
-        raise TypeError(f"alpha must be a real number, got {alpha!r}")
-    alpha = float(alpha)
-    if not math.isfinite(alpha):
-        raise ValueError(f"alpha must be finite, got {alpha}")
-    return alpha
+def _check_real(value: Any, name: str) -> float:
+    """A finite real number, else TypeError/ValueError naming the argument."""
+    if not isinstance(value, numbers.Real) or isinstance(value, bool):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value}")
+    return value
 
 
 def _check_n(n: Any) -> int:
@@ -98,7 +99,7 @@ def gl_weights(alpha: float, n: int) -> NDArray[np.float64]:
     >>> gl_weights(-1.0, 3).tolist()       # the rectangle rule for the integral
     [1.0, 1.0, 1.0]
     """
-    alpha = _check_alpha(alpha)
+    alpha = _check_real(alpha, "alpha")
     n = _check_n(n)
     return _binomial_series(alpha, n).real.astype(float)
 
@@ -160,7 +161,7 @@ def lubich_weights(alpha: float, n: int, order: int = 2) -> NDArray[np.float64]:
     >>> np.round(w, 12).tolist()
     [1.5, -2.0, 0.5, 0.0]
     """
-    alpha = _check_alpha(alpha)
+    alpha = _check_real(alpha, "alpha")
     n = _check_n(n)
     if order not in (1, 2, 3) or isinstance(order, bool):
         raise ValueError(f"order must be 1, 2 or 3, got {order!r}")
