@@ -107,6 +107,15 @@ def _near_step(w, zb, i, F, out):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
+def _near_step_scalar(w, zb, i, F):  # pragma: no cover - compiled
+    """F[i, 0] + sum_{j<=i} w[j] zb[i-j, 0] for a scalar signal."""
+    acc = F[i, 0]
+    for j in range(i + 1):
+        acc += w[j] * zb[i - j, 0]
+    return acc
+
+
+@numba.njit(cache=True)
 def _near_block(w, zb, F, out):  # pragma: no cover - compiled
     """out[i, c] = F[i, c] + sum_{j<=i} w[j] zb[i-j, c] for a whole block."""
     nb, nc = zb.shape
@@ -270,6 +279,7 @@ class FractionalOperator:
             raise ValueError(f"block must be a power of two >= 1, got {block!r}")
         self._B = int(block)
         self._subtract = definition == "caputo" and self.alpha > 0
+        self._scalar_fast = self.shape == () and method != "oustaloup" and self.alpha != 0.0
         if method == "oustaloup":
             if not 0.0 < abs(self.alpha) < 1.0:
                 raise ValueError(
@@ -526,6 +536,15 @@ class FractionalOperator:
         >>> [op.step(1.0) for _ in range(3)]
         [0.5, 1.0, 1.5]
         """
+        if self._scalar_fast and self._x0 is not None and isinstance(x, float | int):
+            # fast path for scalar signals: no array conversions
+            if not math.isfinite(x):
+                raise ValueError(f"x must be finite, got {x}")
+            i = self._i
+            self._zb[i, 0] = x - self._x0[0]
+            y = _near_step_scalar(self._w, self._zb, i, self._F)
+            self._advance()
+            return y
         xs = self._as_samples(x, "x", None)
         if self._x0 is None:
             self._x0 = xs.copy() if self._subtract else np.zeros(self._nc)

@@ -178,3 +178,19 @@ def test_bad_input():
         op.far_field()
     with pytest.raises(ValueError, match="oustaloup"):
         FractionalOperator(0.5, 0.1, method="oustaloup").weights
+
+
+@pytest.mark.parametrize("definition", ["caputo", "riemann-liouville"])
+def test_scalar_step_equals_direct_sum(definition):
+    n, alpha = 2000, 0.8
+    x = np.random.default_rng(5).standard_normal(n) + 2.0
+    op = FractionalOperator(alpha, 1e-3, method="flmm", definition=definition, block=16)
+    y = np.array([op.step(float(v)) for v in x])
+    ref = direct_convolution(_weights_flmm(alpha, 1e-3, n), _working(x, alpha, definition))
+    assert np.max(np.abs(y - ref)) <= 1e-10 * np.max(np.abs(ref))
+
+
+def _weights_flmm(alpha, dt, n):
+    op = FractionalOperator(alpha, dt, method="flmm")
+    op.reserve(n)
+    return op.weights[:n]
