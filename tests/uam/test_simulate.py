@@ -1,0 +1,351 @@
+"""Closed-loop simulation: compared with closed forms, python-control and mpmath."""
+
+import importlib
+import math
+
+import control
+import mpmath as mp
+import numpy as np
+import pytest
+import scipy.linalg
+
+import uam
+from uam import (
+    UAM,
+    FOPIDController,
+    PIDController,
+    SimulationDivergedError,
+    Trajectory,
+    simulate,
+    simulate_batch,
+)
+
+sim_mod = importlib.import_module("uam.simulate")
+
+
+def helix(steps=()):
+    return Trajectory(
+        lambda t: np.array([np.cos(t / 2) + 2, np.sin(t / 2) + 2, t / 2]),
+        lambda t: np.array([-np.sin(t / 2) / 2, np.cos(t / 2) / 2, 0.5 + 0 * t]),
+        steps=steps,
+        vectorized=True,
+    )
+
+
+@pytest.fixture(scope="module")
+def model():
+    return UAM()
+
+
+def start_with_error(model, traj, offset):
+    """q0 on the trajectory, then the quadrotor shifted: e(0) = -offset."""
+    q0 = model.qh.copy()
+    q0[:3] = traj.hd(0.0) - model.fkine(q0) + offset
+    return q0
+
+
+# ------------------------------------------------------------------ basic semantics
+def test_default_q0_starts_on_trajectory(model):
+    traj = helix()
+    res = simulate(model, PIDController(3, 0.1, 1), traj, 1.0, 0.01)
+    np.testing.assert_allclose(res.h[0], traj.hd(0.0), atol=1e-12)
+    # perfect feed-forward: the error stays at round-off level
+    assert np.max(np.abs(res.e)) < 1e-10
+
+
+@pytest.mark.parametrize(
+    ("solver", "order"), [("euler", 1), ("heun", 2), ("bogacki-shampine", 3), ("rk4", 4)]
+)
+def test_runge_kutta_orders(model, solver, order):
+    # P law with pinv: e' = -kp e exactly, whatever the configuration does
+    traj = helix()
+    kp = 2.0
+    q0 = start_with_error(model, traj, np.array([0.1, -0.2, 0.15]))
+    errs = []
+    for dt in (0.02, 0.01):
+        res = simulate(model, PIDController(kp, 0, 0), traj, 1.0, dt, solver=solver, q0=q0)
+        exact = res.e[0] * np.exp(-kp * res.t)[:, None]
+        errs.append(np.max(np.abs(res.e - exact)))
+    observed = math.log2(errs[0] / errs[1])
+    assert abs(observed - order) < 0.25, (errs, observed)
+
+
+def test_pid_ideal_matches_matrix_exponential(model):
+    kp, ki, kd = 3.0, 0.1, 1.0
+    traj = helix(steps=[(0.5, [2.0, -1.0, 0.5])])
+    res = simulate(model, PIDController(kp, ki, kd), traj, 4.0, 1e-3)
+    # eq. (9): [e, z]' = [[-kp, -ki], [1, 0]] / (1 + kd) ... with z' = e
+    Acl = np.array([[-kp / (1 + kd), -ki / (1 + kd)], [1.0, 0.0]])
+    k = np.searchsorted(res.t, 0.5)
+    for axis, a in enumerate([2.0, -1.0, 0.5]):
+        x = np.array([[scipy.linalg.expm(Acl * (t - 0.5)) @ np.array([a, 0.0])][0][0]
+                      for t in res.t[k::500]])
+        np.testing.assert_allclose(res.e[k::500, axis], x, atol=1e-10)
+
+
+def test_pid_filtered_matches_matrix_exponential(model):
+    kp, ki, kd, N = 3.0, 0.1, 1.0, 50.0
+    traj = helix(steps=[(0.2, 1.0)])
+    res = simulate(model, PIDController(kp, ki, kd, derivative="filtered", N=N), traj, 2.0,
+                   1e-3)
+    # states (e, z, x): e' = -kp e - ki z - kd N (e - x), z' = e, x' = N (e - x)
+    Acl = np.array([[-kp - kd * N, -ki, kd * N], [1, 0, 0], [N, 0, -N]])
+    k = np.searchsorted(res.t, 0.2)
+    ref = [(scipy.linalg.expm(Acl * (t - 0.2)) @ np.array([1.0, 0, 0]))[0] for t in res.t[k::100]]
+    np.testing.assert_allclose(res.e[k::100, 0], ref, atol=1e-8)
+
+
+def test_pid_simulink_derivative_matches_scalar_recursion(model):
+    # independent scalar model of the Simulink diagram: RK4 with the derivative
+    # block output held at (e_k - e_k-1)/dt over each major step
+    kp, ki, kd, dt = 3.0, 0.1, 0.5, 1e-2
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
+    res = simulate(model, PIDController(kp, ki, kd, derivative="simulink"), traj, 1.0, dt)
+    e0 = res.e[0, 0]
+    h, z, e_prev = traj.hd(0.0)[0] - e0, 0.0, e0
+    out = [e0]
+    for n in range(len(res.t) - 1):
+        hd = traj.hd(res.t[n])[0]
+        e_n = hd - h
+        d = 0.0 if n == 0 else (e_n - e_prev) / dt
+        e_prev = e_n
+
+        def f(y, hd=hd, d=d):
+            return np.array([kp * (hd - y[0]) + ki * y[1] + kd * d, hd - y[0]])
+
+        y = np.array([h, z])
+        k1 = f(y)
+        k2 = f(y + dt / 2 * k1)
+        k3 = f(y + dt / 2 * k2)
+        k4 = f(y + dt * k3)
+        h, z = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out.append(traj.hd(res.t[n + 1])[0] - h)
+    # (RK4 on q mapped through fkine vs RK4 on h: O(dt^4) apart; a wrong hold would
+    # differ by O(1) right after the step)
+    np.testing.assert_allclose(res.e[:, 0], out, atol=1e-5)
+
+
+def test_axes_decoupled(model):
+    # J J# = I: identical initial errors give identical error histories per axis
+    traj = helix(steps=[(0.3, 1.0)])
+    q0 = start_with_error(model, traj, np.full(3, -0.2))
+    for c in (PIDController(3, 0.1, 1, derivative="filtered"),
+              FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="oustaloup")):
+        res = simulate(model, c, traj, 1.0, 1e-3, q0=q0)
+        # equal up to the RK error of q mapped through fkine (a coupling would be O(0.1))
+        np.testing.assert_allclose(res.e[:, 1], res.e[:, 0], atol=1e-6)
+        np.testing.assert_allclose(res.e[:, 2], res.e[:, 0], atol=1e-6)
+
+
+# ------------------------------------------------------------------ fractional
+KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
+
+
+def _g_talbot(t):
+    """Impulse response of 1 / (s + C(s)), C the FOPID (mpmath Talbot)."""
+    mp.mp.dps = 25
+
+    def F(s):
+        return 1 / (s + KP + KI * s ** (-LAM) + KD * s**MU)
+
+    return float(mp.invertlaplace(F, t, method="talbot"))
+
+
+def test_fopid_exact_matches_laplace_inversion(model):
+    ts, amp, T = 0.5, 2.0, 4.0
+    traj = helix(steps=[(ts, amp)])
+    res = simulate(model, FOPIDController(KP, KI, KD, LAM, MU), traj, ts + T, 1e-3)
+    k = int(np.searchsorted(res.t, ts))
+    # (the first few steps after the jump sit in the t^(1 - mu) layer: 1% there)
+    np.testing.assert_allclose(res.e[k + 1, 0], amp * _g_talbot(1e-3), rtol=1e-2)
+    for tau in (0.01, 0.1, 0.5, 1.0, 2.0, 4.0):
+        np.testing.assert_allclose(res.e[k + int(round(tau / 1e-3)), 0],
+                                   amp * _g_talbot(tau), rtol=2e-3, atol=2e-4)
+    # ISE over [ts, ts + T]: Gauss-Legendre in u, t = u^5 (the t^0.2 layer)
+    u, w = np.polynomial.legendre.leggauss(40)
+    ub = T**0.2
+    uu = 0.5 * ub * (u + 1)
+    ise_ref = sum(0.5 * ub * wi * 5 * ui**4 * (amp * _g_talbot(ui**5)) ** 2
+                  for ui, wi in zip(uu, w, strict=True))
+    ise = res.metrics(t_start=ts).ise
+    np.testing.assert_allclose(ise, ise_ref, rtol=5e-3)
+
+
+def test_fopid_oustaloup_matches_python_control(model):
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
+    c = FOPIDController(KP, KI, KD, LAM, MU, realisation="oustaloup", band=(1e-2, 1e2), order=3)
+    res = simulate(model, c, traj, 2.1, 1e-3)
+    Ci = uam.controllers._ss_filter  # noqa: F841  (filters come from fotf.to_ss)
+    import fotf
+
+    s = control.tf("s")
+    C = KP + KI * fotf.oustaloup(-LAM, (1e-2, 1e2), 3) + KD * fotf.oustaloup(MU, (1e-2, 1e2), 3)
+    G = control.feedback(1 / s, C)
+    tt = np.linspace(0, 2.0, 21)
+    ref = control.impulse_response(G, tt).outputs
+    k = int(np.searchsorted(res.t, 0.1))
+    np.testing.assert_allclose(res.e[k::100, 0][:21], ref, atol=1e-6)
+
+
+def test_product_weights_exact_for_ramp_and_step():
+    dt = 0.01
+    for alpha in (-1.0, -0.3, 0.0, 0.4, 0.8):
+        w, v = sim_mod._product_weights(alpha, 200, dt)
+        n = np.arange(200)
+        # e(t) = t: slope 1 everywhere; interval average of D^alpha t
+        ramp = np.cumsum(w)
+        exact = ((n + 1.0) ** (2 - alpha) - n ** (2.0 - alpha)) * dt ** (1 - alpha) / math.gamma(
+            3 - alpha)
+        np.testing.assert_allclose(ramp, exact, rtol=1e-12)
+        # e(t) = H(t): average of t^-alpha / Gamma(1 - alpha), by mpmath
+        for k in (0, 3, 50):
+            # t = (k + s^5) dt removes the endpoint singularity for mpmath
+            ref = mp.quad(lambda s, a=alpha, k=k: 5 * s**4 * ((k + s**5) * dt) ** (-a)
+                          / mp.gamma(1 - a), [0, 1])
+            assert abs(v[k] - float(ref)) <= 1e-11 * abs(float(ref))
+
+
+def test_far_field_equals_direct_convolution():
+    rng = np.random.default_rng(1)
+    B, N, block = 2, 8 * 16, 16
+    w = {name: rng.standard_normal((B, 2 * N)) for name in ("kI", "jI", "kD", "jD")}
+    sig, jI, jD = (rng.standard_normal((B, 3, N)) for _ in range(3))
+    farI, farD = np.zeros((B, 3, N)), np.zeros((B, 3, N))
+    ff = sim_mod._FarField(w, block)
+    for k in range(1, N // block):
+        ff.update(k, sig, jI, jD, farI, farD)
+    for n in range(N):
+        n0 = (n // block) * block
+        ref = (np.einsum("bm,bim->bi", w["kI"][:, n - np.arange(n0)], sig[:, :, :n0])
+               + np.einsum("bm,bim->bi", w["jI"][:, n - np.arange(n0)], jI[:, :, :n0]))
+        np.testing.assert_allclose(farI[:, :, n], ref, atol=1e-11)
+
+
+def test_batch_equals_single_runs(model):
+    traj = helix(steps=[(0.3, 1.0)])
+    ctrls = [FOPIDController(kp, 0.1, kd, lam, mu)
+             for kp, kd, lam, mu in ((3, 1, 0.1, 0.8), (2, 0.5, 0.5, 0.3))]
+    batch = simulate_batch(model, ctrls, traj, 0.8, 1e-3)
+    for c, r in zip(ctrls, batch, strict=True):
+        single = simulate(model, c, traj, 0.8, 1e-3)
+        np.testing.assert_allclose(r.e, single.e, atol=1e-13)
+
+
+# ------------------------------------------------------------------ events
+def test_step_between_grid_points_is_split_or_held(model):
+    kp, ts, a = 2.0, 0.5005, 0.1
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(ts, a)])
+    split = simulate(model, PIDController(kp, 0, 0), traj, 1.0, 1e-3)
+    held = simulate(model, PIDController(kp, 0, 0), traj, 1.0, 1e-3, hold_steps_in_stages=True)
+    assert ts in split.t and ts not in held.t
+    assert np.isclose(split.e[-1, 0] - split.e[0, 0], a * math.exp(-kp * (1.0 - ts)), atol=1e-10)
+    assert np.isclose(held.e[-1, 0] - held.e[0, 0], a * math.exp(-kp * (1.0 - 0.501)), atol=1e-10)
+    with pytest.raises(ValueError, match="uniform grid"):
+        simulate(model, FOPIDController(1, 0, 1, 0.5, 0.5), traj, 1.0, 1e-3)
+
+
+def test_impulsive_feedforward_moves_with_reference(model):
+    traj = helix(steps=[(0.5, [2.0, 2.0, 2.0])])
+    for c in (PIDController(3, 0.1, 1, feedforward="impulsive"),
+              FOPIDController(3, 0.1, 1, 0.1, 0.8, feedforward="impulsive")):
+        res = simulate(model, c, traj, 1.0, 1e-3)
+        assert np.max(np.abs(res.e)) < 1e-7
+        smooth = simulate(model, PIDController(3, 0.1, 1), traj, 1.0, 1e-3)
+        assert np.max(np.abs(smooth.e)) > 1.0
+
+
+# ------------------------------------------------------------------ beyond the paper
+def test_velocity_lag_second_order_response(model):
+    # small step: the lagged loop is linear, tau e'' + e' + kp e = 0
+    kp, tau, a = 4.0, 0.1, 1e-4
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.0, 0.0)])
+    q0 = model.qh.copy()
+    q0[:3] = -model.fkine(q0) - a
+    res = simulate(model, PIDController(kp, 0, 0), traj, 2.0, 1e-3, q0=q0, velocity_lag=tau)
+    Acl = np.array([[0.0, 1.0], [-kp / tau, -1 / tau]])
+    # e(0) = a, U starts at the command: e'(0) = -kp a
+    ref = [(scipy.linalg.expm(Acl * t) @ np.array([a, -kp * a]))[0] for t in res.t[::100]]
+    np.testing.assert_allclose(res.e[::100, 0], ref, rtol=2e-3, atol=1e-9)
+
+
+def test_saturation_bounds_inputs(model):
+    traj = helix(steps=[(0.2, 2.0)])
+    lim = np.array([0.5, 0.5, 0.5, 1.0, 1.0, 1.0, 1.0])
+    res = simulate(model, PIDController(3, 0.1, 1), traj, 2.0, 1e-3, saturation=lim)
+    assert np.all(np.abs(res.U) <= lim + 1e-12)
+    free = simulate(model, PIDController(3, 0.1, 1), traj, 2.0, 1e-3)
+    assert np.max(np.abs(free.U)) > 2 * lim.max()
+    assert res.metrics().ise[0] > free.metrics().ise[0]
+
+
+def test_joint_limits_clamp_and_stop(model):
+    traj = helix(steps=[(0.2, [0.0, 0.0, 1.0])])
+    limits = [[-0.1, 0.1], [0.7, 0.9], [0.7, 0.9]]
+    res = simulate(model, PIDController(3, 0.1, 1), traj, 3.0, 1e-3, joint_limits=limits)
+    lo, hi = np.array(limits).T
+    assert np.all(res.q[:, 4:] >= lo - 1e-15) and np.all(res.q[:, 4:] <= hi + 1e-15)
+    at_hi = res.q[:, 4:] >= hi
+    assert np.any(at_hi)
+    assert np.all(res.U[:, 4:][at_hi] <= 0.0)
+    assert abs(res.e[-1]).max() < 0.05  # the quadrotor still tracks
+
+
+def test_divergence_is_reported_with_time(model):
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(1.0, 1.0)])
+    with pytest.raises(SimulationDivergedError) as info:
+        # explicit Euler with kp dt = 3: |1 - kp dt| = 2, the error doubles each step
+        simulate(model, PIDController(3, 0, 0), traj, 60.0, 1.0, solver="euler")
+    err = info.value
+    assert 20.0 < err.t < 60.0 and err.state.shape == (7,)
+    with pytest.raises(SimulationDivergedError):
+        # lag makes the PI loop unstable when kp < tau ki (Routh)
+        simulate(model, PIDController(0.5, 20.0, 0), traj, 40.0, 1e-2, velocity_lag=0.5)
+
+
+def test_dls_reduces_to_pinv_and_differs_when_damped(model):
+    traj = helix(steps=[(0.2, 1.0)])
+    pinv = simulate(model, PIDController(3, 0.1, 1), traj, 1.0, 1e-3)
+    tiny = simulate(model, PIDController(3, 0.1, 1, ik="dls", damping=1e-9), traj, 1.0, 1e-3)
+    damped = simulate(model, PIDController(3, 0.1, 1, ik="dls", damping=0.5), traj, 1.0, 1e-3)
+    np.testing.assert_allclose(tiny.e, pinv.e, atol=1e-9)
+    assert np.max(np.abs(damped.e - pinv.e)) > 1e-3
+
+
+# ------------------------------------------------------------------ result and input checks
+def test_result_to_timeresponse(model):
+    res = simulate(model, PIDController(1, 0, 0), helix(), 0.1, 0.01)
+    tr = res.to_timeresponse()
+    assert isinstance(tr, control.TimeResponseData)
+    np.testing.assert_array_equal(tr.outputs[3:], res.e.T)
+    assert tr.input_labels[0] == "Vx" and tr.state_labels[3] == "psi"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"t_final": 1.0, "dt": 0.3}, "integer multiple"),
+        ({"solver": "ode45"}, "solver must be one of"),
+        ({"q0": np.zeros(6)}, "q0 must have 7"),
+        ({"velocity_lag": [0.1, 0.2]}, "velocity_lag must be"),
+        ({"saturation": -1.0}, "saturation entries"),
+        ({"joint_limits": [[0, 1], [1, 0], [0, 1]]}, "joint_limits"),
+        ({"dt": -1e-3}, "dt must be positive"),
+    ],
+)
+def test_bad_arguments(model, kwargs, match):
+    args = {"t_final": 1.0, "dt": 0.01}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        simulate(model, PIDController(1, 0, 0), helix(), **args)
+
+
+def test_bad_combinations(model):
+    traj = helix(steps=[(0.5, 1.0)])
+    with pytest.raises(ValueError, match="impulsive"):
+        simulate(model, PIDController(1, 0, 0, feedforward="impulsive"), traj, 1.0, 0.01,
+                 velocity_lag=0.1)
+    with pytest.raises(ValueError, match="same type"):
+        simulate_batch(model, [PIDController(1, 0, 0), FOPIDController(1, 0, 1, 0.5, 0.5)],
+                       traj, 1.0, 0.01)
+    with pytest.raises(TypeError, match="model must be"):
+        simulate("uam", PIDController(1, 0, 0), traj, 1.0, 0.01)
