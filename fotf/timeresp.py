@@ -292,6 +292,12 @@ def _grid_solve(
     for nu, c in c_orders:
         symbol += c * _weights(nu, n, h, order)
     g = _series_reciprocal(symbol, n)
+    # an unstable system has an exponentially growing g; FFT products would then
+    # swamp the small early values. Weighting every sequence by exp(-sigma t_k)
+    # commutes with the convolutions and keeps them bounded.
+    weight = _exponential_weight(g, t)
+    if weight is not None:
+        g = _series_reciprocal(symbol * weight, n)
 
     # input: exact series part (Laplace sum mu_q s^-q) plus sampled remainder
     u_series: list[tuple[float, float]] = []
@@ -345,9 +351,30 @@ def _grid_solve(
     if u_rem is not None:
         for nu_b, b in b_orders:
             rhs += b * _conv(_weights(nu_b, n, h, order), u_rem, n)
-    v = _conv(g, rhs, n)
+    if weight is None:
+        v = _conv(g, rhs, n)
+    else:
+        with np.errstate(over="ignore"):
+            v = _conv(g, rhs * weight, n) / weight
     y = y_start + v
+    if not np.all(np.isfinite(y[1:])):
+        raise RuntimeError(
+            "the response overflows double precision on this time span (unstable system)"
+        )
     return y
+
+
+def _exponential_weight(g: NDArray[np.float64], t: NDArray[np.float64]) -> NDArray | None:
+    """``exp(-sigma t)`` if `g` grows exponentially (by more than 1e3 over the span)."""
+    n = g.size
+    if n < 16:
+        return None
+    head = np.max(np.abs(g[: n // 2]))
+    tail = np.max(np.abs(g[n // 2 :]))
+    if not tail > 1e3 * head:
+        return None
+    sigma = np.log(tail / head) / (t[-1] - t[n // 2 - 1])
+    return np.exp(-sigma * t)
 
 
 # ---------------------------------------------------------------- dispatchers

@@ -5,7 +5,7 @@ import mpmath as mp
 import numpy as np
 import pytest
 import scipy.linalg as sl
-from scipy.special import erfcx
+from scipy.special import erfc, erfcx
 
 import fotf
 from fotf import FOTF, forced_response, impulse_response, step_response
@@ -201,3 +201,13 @@ def test_gl_equals_the_classical_direct_gl_recursion():
     r = step_response(THREE, h * np.arange(n), method="gl")
     # round-off only (the method error is ~1e-2): the recursion itself loses digits
     assert np.max(np.abs(r.outputs - y)) < 1e-9
+
+
+def test_unstable_system_keeps_relative_accuracy():
+    # 1/(s^0.5 - 1): step response e^t erfc(-sqrt t) - 1 grows like 2 e^t; without the
+    # exponential weighting the FFT round-off of the late values swamps the early ones
+    G = FOTF([1.0], [0.0], [1.0, -1.0], [0.5, 0.0])
+    t = grid(30.0, 1e-3)
+    y = step_response(G, t, method="flmm").outputs
+    exact = np.exp(t) * erfc(-np.sqrt(t)) - 1.0
+    assert np.max(np.abs(y[1:] - exact[1:]) / np.abs(exact[1:])) < 1e-7
