@@ -253,3 +253,20 @@ def test_bad_input_surfaces():
         paper.trajectory(step_times=(40.0, 20.0))
     with pytest.raises(ValueError, match="q0 or initial_error"):
         paper.fit_initial_errors("simulink", q0=np.zeros(7))
+
+
+# ----------------------------------------------------------- report section
+def test_report_section_builds(tmp_path, simulink):
+    from analysis.report import write_report
+    from analysis.sections.uam_section import build
+
+    res = write_report(tmp_path, [build])
+    (section,) = res.sections
+    assert [p.name for p in section.figures] == ["fig6.png", "fig7.png", "fig8.png"]
+    for p in section.figures:
+        assert p.read_bytes()[:4] == b"\x89PNG" and f"]({p.name})" in section.markdown
+    for name in paper.VARIANTS:
+        assert f"Variant `{name}`" in section.markdown
+    assert simulink.to_markdown() in section.markdown
+    assert "nan" not in section.markdown.lower().replace("nanoseconds", "")
+    assert "data:image/png;base64," in res.html.read_text()
