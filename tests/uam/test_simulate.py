@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-import uam
 from uam import (
     UAM,
     FOPIDController,
@@ -175,7 +174,6 @@ def test_fopid_oustaloup_matches_python_control(model):
     traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
     c = FOPIDController(KP, KI, KD, LAM, MU, realisation="oustaloup", band=(1e-2, 1e2), order=3)
     res = simulate(model, c, traj, 2.1, 1e-3)
-    Ci = uam.controllers._ss_filter  # noqa: F841  (filters come from fotf.to_ss)
     import fotf
 
     s = control.tf("s")
