@@ -117,7 +117,7 @@ def _to_tf(z: _Zpk) -> control.TransferFunction:
     """A continuous-time TransferFunction from a :class:`_Zpk`."""
     if not (np.isfinite(z.gain) and np.all(np.isfinite(z.zeros)) and np.all(np.isfinite(z.poles))):
         raise ArithmeticError("approximation has non-finite poles, zeros or gain")
-    return control.zpk(z.zeros, z.poles, z.gain)
+    return control.zpk(z.zeros, z.poles, z.gain, dt=0)
 
 
 # --------------------------------------------------------------------- checking
@@ -708,7 +708,8 @@ def carlson(
     >>> [round(float(p.real), 12) for p in H.poles()]
     [-3.0]
     """
-    band = (omega_c, omega_c * 4.0)
+    omega_c = _check_positive(omega_c, "omega_c")
+    band = (omega_c, omega_c * 4.0)  # unused by the method; keeps the common checks
     options = {"omega_c": omega_c, "max_denominator": max_denominator}
     H = _single("carlson", alpha, band, order, options)
     H.fotf_info = ApproximationInfo("carlson", None, H.fotf_info.order, None, options)
@@ -815,10 +816,10 @@ def _fotf_zpk(
             cache[r] = f
         return cache[r]
 
-    en, pn, dn = _side(G.num, G.num_orders, kernel, spec.split, wc)
-    ed, pd, dd = _side(G.den, G.den_orders, kernel, spec.split, wc)
     if G.is_zero():
         return _zpk((), (), 0.0)
+    en, pn, dn = _side(G.num, G.num_orders, kernel, spec.split, wc)
+    ed, pd, dd = _side(G.den, G.den_orders, kernel, spec.split, wc)
     pn, pd = np.trim_zeros(pn, "f"), np.trim_zeros(pd, "f")
     if pd.size == 0:
         raise ArithmeticError("approximate: the approximated denominator vanished")
@@ -1020,7 +1021,7 @@ def _zpk_to_ss(z: _Zpk) -> control.StateSpace:
     """Cascade of first/second-order sections (block lower-triangular A)."""
     secs = _sections(z)
     if not secs:
-        return control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[z.gain]])
+        return control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[z.gain]], dt=0)
     # give each section unit magnitude at its natural frequency; spread the rest
     gains = []
     for poles, zeros in secs:
@@ -1043,7 +1044,7 @@ def _zpk_to_ss(z: _Zpk) -> control.StateSpace:
         B = np.vstack([B, b @ D])
         C = np.hstack([d @ C, c])
         D = d @ D
-    return control.ss(A, B, C, D)
+    return control.ss(A, B, C, D, dt=0)
 
 
 def to_ss(

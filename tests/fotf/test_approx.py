@@ -187,18 +187,13 @@ def test_carlson_stable_minimum_phase_sweep():
 
 
 # ------------------------------------------------------------- whole systems
-def _lhs(G):
-    return np.geomspace(1e-2, 1e2, 300)
-
-
 @pytest.mark.parametrize("method", ["oustaloup", "refined_oustaloup", "crone", "matsuda"])
 def test_approximate_equals_composition_of_power_approximations(method):
     G = FOTF([2.0, 1.0], [0.7, 0.0], [1.0, 0.5, 1.0], [1.6, 0.9, 0.0])
     f = getattr(fotf, method)
     band, order = (1e-3, 1e3), 5 if method != "crone" else 11
     H = fotf.approximate(G, method, band, order)
-    w = _lhs(G)
-    s = 1j * w
+    s = 1j * np.geomspace(1e-2, 1e2, 300)
     ref = (2 * f(0.7, band, order)(s) + 1) / (
         f(1.6, band, order)(s) + 0.5 * f(0.9, band, order)(s) + 1
     )
@@ -334,3 +329,11 @@ def test_bad_method_and_option():
         fotf.approximate(G, method="oustaloup", b=3.0)
     with pytest.raises(ValueError, match="b must be"):
         fotf.refined_oustaloup(0.5, b=-1.0)
+
+
+def test_zero_system_and_timebase():
+    Z = FOTF([0.0], [0.0], [1.0], [0.0])
+    H = fotf.approximate(Z)
+    assert H(1j) == 0 and H.isctime(strict=True)
+    assert fotf.to_ss(Z).D[0, 0] == 0 and fotf.to_ss(Z).isctime(strict=True)
+    assert fotf.oustaloup(0.5).isctime(strict=True)
