@@ -890,13 +890,12 @@ def approximate(
     TransferFunction cannot carry a delay).
 
     Conditioning: the root finder sees polynomials of degree up to the sum of the
-    degrees of the distinct powers (``2N + 1`` each for Oustaloup), whose roots
-    span the band; in the scaled variable their coefficients stay within a few
-    decades of the band's width to the power of the degree. For bands up to
-    ``1e6`` wide and a few distinct powers the frequency response matches the
-    exact composition to about ``1e-6`` relative (tested); very wide bands or many
-    distinct powers lose accuracy. Approximating on a commensurate base would not
-    help: the sums have the same degree.
+    degrees of the distinct powers (``2N + 1`` each for Oustaloup) whose roots span
+    the band, symmetric about 1 in the scaled variable. The result matches the
+    composition of the power approximations to about ``1e-12`` relative up to
+    degree 79 (seven distinct powers, six decades; tested to ``1e-9``); extremely
+    wide bands or many more powers eventually lose digits. Approximating on a
+    commensurate base would not help: the sums have the same degree.
 
     Parameters
     ----------

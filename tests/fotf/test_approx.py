@@ -201,6 +201,18 @@ def test_approximate_equals_composition_of_power_approximations(method):
     assert H.fotf_info.band == band and H.fotf_info.method == method
 
 
+def test_approximate_many_distinct_powers_stays_accurate():
+    orders = np.linspace(0.15, 2.85, 7)
+    coefs = np.linspace(1.0, 2.0, 7)
+    G = FOTF([1.0], [0.0], [*coefs, 1.0], [*orders, 0.0])
+    H = fotf.approximate(G, "oustaloup", BAND, 5)
+    assert len(H.poles()) == 79
+    s = 1j * np.geomspace(*BAND, 400)
+    terms = [c * fotf.oustaloup(o, BAND, 5)(s) for c, o in zip(coefs, orders, strict=True)]
+    ref = 1 / (sum(terms) + 1)
+    np.testing.assert_allclose(H(s), ref, rtol=1e-9)
+
+
 def test_approximate_close_to_exact_in_band():
     C = fotf.FOPID(3.0, 0.1, 1.0, 0.1, 0.8).to_fotf()
     err = fotf.approximation_error(C, fotf.approximate(C, "oustaloup", BAND, 5), (1e-1, 1e1))
