@@ -40,7 +40,7 @@ from .config import get_default, register_default
 
 __all__ = ["discretize", "discretize_ss"]
 
-register_default("discretize.method", "tustin")
+register_default("discretize.method", "pse_al_alaoui")
 register_default("discretize.cfe_order", 5)
 register_default("discretize.series_order", 200)
 register_default("discretize.rtol", 1e-4)
@@ -309,7 +309,9 @@ def discretize(
         Sampling period (s), ``> 0``.
     method : str, optional
         One of ``"tustin"``, ``"pse_tustin"``, ``"pse_al_alaoui"``, ``"cfe_tustin"``,
-        ``"cfe_al_alaoui"``, ``"gl"``; default ``"discretize.method"``.
+        ``"cfe_al_alaoui"``, ``"gl"``; default ``"discretize.method"``
+        (``"pse_al_alaoui"``: the ``"tustin"`` TransferFunction is accurate only when
+        few poles approach ``z = 1``, see `rtol`; the Al-Alaoui series is robust).
     order : int, optional
         ``"tustin"``: order of the continuous approximation (default from
         ``fotf.config``); ``"cfe_*"``: Pade order (default
