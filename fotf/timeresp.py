@@ -33,6 +33,7 @@ shifts exactly).
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Any
 
 import control
@@ -334,8 +335,6 @@ def _grid_solve(
                 "represent it"
             )
 
-    rhs = np.zeros(n)
-    y_start = np.zeros(n)
     if order == 1:
         # plain convolution quadrature of the exact input: for step/impulse the
         # discrete input is the sampled step / a discrete unit impulse 1/h at t=0
@@ -344,19 +343,51 @@ def _grid_solve(
         elif kind == "impulse":
             u_rem = np.zeros(n)
             u_rem[0] = 1.0 / h
-    else:
-        kept, residual = _start_expansion(c_orders, rhs_series, float(order) + 1.0)
-        y_start = _power_sum(kept, t)
-        rhs += _power_sum(residual, t)  # every residual exponent is >= order + 1
+    rhs_sampled = np.zeros(n)
     if u_rem is not None:
         for nu_b, b in b_orders:
-            rhs += b * _conv(_weights(nu_b, n, h, order), u_rem, n)
-    if weight is None:
-        v = _conv(g, rhs, n)
-    else:
+            rhs_sampled += b * _conv(_weights(nu_b, n, h, order), u_rem, n)
+
+    def solve(rhs: NDArray[np.float64]) -> NDArray[np.float64]:
+        if weight is None:
+            return _conv(g, rhs, n)
         with np.errstate(over="ignore"):
-            v = _conv(g, rhs * weight, n) / weight
-    y = y_start + v
+            return _conv(g, rhs * weight, n) / weight
+
+    if order == 1:
+        y = solve(rhs_sampled)
+    else:
+        # subtract the start expansion up to t^(p-1); if its terms grow so large on
+        # [0, T] that the subtraction would cancel digits, keep fewer terms (warned)
+        cut, truncated = float(order) + 1.0, False
+        kept, residual = _start_expansion(c_orders, rhs_series, cut)
+        with np.errstate(over="ignore", invalid="ignore"):
+            y_start = _power_sum(kept, t)
+            y = y_start + solve(rhs_sampled + _power_sum(residual, t))
+        size = np.max(np.abs(y_start[1:])) if n > 1 else 0.0
+        scale = np.max(np.abs(y[1:])) if n > 1 else 0.0
+        if kept and not (np.isfinite(size) and size <= 1e6 * max(scale, 1e-300)):
+            # the scale of y from the uncorrected quadrature, then the longest
+            # prefix of the expansion whose partial sums stay below 1e6 x scale
+            _, plain_res = _start_expansion(c_orders, rhs_series, -math.inf)
+            scale = np.max(np.abs(solve(rhs_sampled + _power_sum(plain_res, t))[1:]))
+            tc = t[1 :: max(1, n // 256)]
+            with np.errstate(over="ignore", invalid="ignore"):
+                terms = np.array([c / gamma_fn(e) * tc ** (e - 1.0) for e, c in kept])
+                partial = np.max(np.abs(np.cumsum(terms, axis=0)), axis=1)
+            ok = np.isfinite(partial) & (partial <= 1e6 * max(scale, 1e-300))
+            k = int(np.argmin(ok)) if not np.all(ok) else len(kept)
+            cut, truncated = kept[k][0], True
+            kept, residual = _start_expansion(c_orders, rhs_series, cut)
+            y = _power_sum(kept, t) + solve(rhs_sampled + _power_sum(residual, t))
+        if truncated:
+            warnings.warn(
+                f"the start expansion of the response grows too fast on [0, {t[-1]:g}]; "
+                f"only terms t^(e-1) with e < {cut:g} are subtracted, so the order is "
+                f"reduced near t = 0 (a shorter time span restores it)",
+                UserWarning,
+                stacklevel=4,
+            )
     if not np.all(np.isfinite(y[1:])):
         raise RuntimeError(
             "the response overflows double precision on this time span (unstable system)"

@@ -211,3 +211,20 @@ def test_unstable_system_keeps_relative_accuracy():
     y = step_response(G, t, method="flmm").outputs
     exact = np.exp(t) * erfc(-np.sqrt(t)) - 1.0
     assert np.max(np.abs(y[1:] - exact[1:]) / np.abs(exact[1:])) < 1e-7
+
+
+def test_fast_growing_start_expansion_is_truncated_with_a_warning():
+    # s + 5 s^0.99: the expansion at s = inf has ~300 terms with coefficients ~5^k;
+    # subtracting all of them on [0, 20] would cancel every digit
+    G = FOTF([1.0], [0.0], [1.0, 5.0, 1.0], [1.0, 0.99, 0.0])
+    t = grid(20.0, 1e-3)
+    with pytest.warns(UserWarning, match="start expansion"):
+        y = step_response(G, t, method="flmm").outputs
+
+    def F(s):
+        return 1 / (s * (s + 5 * s ** mp.mpf("0.99") + 1))
+
+    pts = [0.5, 5.0, 20.0]
+    ref = talbot(F, pts, dps=30)
+    idx = np.round(np.array(pts) / 1e-3).astype(int)
+    assert np.max(np.abs(y[idx] - ref)) < 2e-4
