@@ -277,25 +277,30 @@ def discretize(
         Fractional part ``r`` of each order replaced by the power series of
         ``w(x)^r`` truncated after ``x^order`` (FIR); ``w = (2/T)(1 - x)/(1 + x)``
         (Tustin) or ``(8/(7T))(1 - x)/(1 + x/7)`` (Al-Alaoui 1993); integer parts
-        ``w^n`` exact. The Tustin series is singular at ``z = -1``: it converges
-        slowly near Nyquist (Gibbs-like ripple). Al-Alaoui's operator has the
-        singularity at ``x = -7``, the series converges geometrically, but the
-        operator itself deviates from ``s`` near Nyquist (magnitude within about
-        10 % up to ``0.5 omega_N``). Truncation (finite memory ``order * T``)
-        spoils frequencies below about ``1 / (order T)``.
+        ``w^n`` exact. Operator error (``theta = omega T / 2``): Tustin's
+        ``w = j (2/T) tan(theta)`` has no phase error and a magnitude factor
+        ``(tan(theta)/theta)^r``; Al-Alaoui's has a magnitude within 2 % of
+        ``omega`` up to ``0.8 omega_N`` and a phase lag of about ``0.38 r omega T``
+        rad (``6.8 r`` degrees at ``0.1 omega_N``). Truncation (finite memory
+        ``order * T``) spoils frequencies below about ``1 / (order T)``; for Tustin,
+        whose series is singular at ``z = -1``, the fractional part is taken in
+        ``(-1, 0]`` and the truncation error decays only as
+        ``(omega order T)^-(1 + r)`` (ripple).
     ``"cfe_tustin"``, ``"cfe_al_alaoui"``
         The ``[order/order]`` Pade approximant of the same series, i.e. the even
         convergents of the continued fraction expansion of Chen & Moore (2002);
-        IIR, stable and accurate over roughly two decades below Nyquist for
-        ``order = 5``, but of fixed memory, so errors grow at frequencies far below
-        Nyquist (``omega T << 1``): convergence as ``T -> 0`` needs a growing
+        IIR, stable and minimum phase, accurate over about a decade and a half
+        below Nyquist for ``order = 5`` (10 % over ``[0.03, 0.3] omega_N`` for
+        ``s^0.5``, Tustin), but of fixed memory, so errors grow at frequencies far
+        below Nyquist (``omega T << 1``): convergence as ``T -> 0`` needs a growing
         order, unlike ``"tustin"``.
     ``"gl"``
         Grunwald-Letnikov: ``T^{-alpha} sum_{k=0}^{order} (-1)^k binom(alpha, k)
-        x^k`` for the whole order (FIR of ``order + 1`` taps). First-order
-        accurate: the backward difference gives a relative error ``alpha omega
-        T / 2`` in magnitude and ``alpha omega T / 2`` rad in phase; plus the memory
-        truncation below ``1 / (order T)``.
+        x^k`` for the whole order (FIR of ``order + 1`` taps). The backward
+        difference ``(1 - e^{-j omega T})/T = j omega (sin(theta)/theta)
+        e^{-j theta}`` gives exactly a phase lag ``alpha omega T / 2`` rad and a
+        magnitude factor ``(sin(theta)/theta)^alpha`` (first order in ``T``); plus
+        the memory truncation below ``1 / (order T)``.
 
     A delay that is an integer number of samples is exact (``z^{-m}``); any other
     delay is Pade-approximated in continuous time for ``"tustin"`` and rejected by

@@ -185,3 +185,18 @@ def test_fopid_is_accepted():
     H2 = discretize(C.to_fotf(), 0.01, "cfe_al_alaoui", order=4)
     w = np.geomspace(1.0, 100.0, 10)
     np.testing.assert_allclose(_resp(H1, w), _resp(H2, w), rtol=1e-12)
+
+
+@pytest.mark.parametrize("method", ["gl", "pse_al_alaoui"])
+@pytest.mark.parametrize("alpha", [0.5, -0.3])
+def test_long_series_converge_to_the_operator_power(method, alpha):
+    # with a long memory the truncated series sums to w(exp(-j omega T))^alpha
+    dt, L = 0.01, 20000
+    H = discretize(FOTF([1.0], [alpha], [1.0], [0.0]), dt, method, order=L)
+    w = np.array([0.05, 0.2, 0.6]) * math.pi / dt
+    x = np.exp(-1j * w * dt)
+    op = (1 - x) / dt if method == "gl" else 8 / (7 * dt) * (1 - x) / (1 + x / 7)
+    np.testing.assert_allclose(_resp(H, w), op**alpha, rtol=2e-3)
+    if method == "gl":  # exact phase lag alpha omega T / 2
+        lag = np.angle(op**alpha / (1j * w) ** alpha)
+        np.testing.assert_allclose(lag, -alpha * w * dt / 2, rtol=1e-12)
