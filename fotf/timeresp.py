@@ -559,6 +559,13 @@ def step_response(
     control.TimeResponseData
         ``time``, ``outputs`` (1-D), ``inputs`` (the step).
 
+    Warns
+    -----
+    UserWarning
+        ``"flmm"``: when the start expansion grows so fast on ``[0, T]`` that
+        subtracting all of it would cancel digits; fewer terms are used and the
+        order near ``t = 0`` drops (same for the other responses).
+
     Notes
     -----
     With ``alpha`` the highest denominator order, the integral form
@@ -575,7 +582,9 @@ def step_response(
     ``s = infinity``; ``v = y - y_s`` solves the same equation with the exact
     residual as right-hand side and is smooth enough at ``t = 0`` for plain
     quadrature of order ``p``. The Toeplitz system is solved by a series reciprocal
-    (Newton iteration), ``O(N log N)``. For ``method="gl"`` the same solver runs
+    (Newton iteration), ``O(N log N)``. For an unstable system every sequence is
+    weighted by ``exp(-sigma t)`` (``sigma`` the observed growth rate) so that FFT
+    round-off stays relative to the local size of the solution. For ``method="gl"`` the same solver runs
     with the Grünwald–Letnikov weights and no correction (first order).
 
     Examples
