@@ -52,6 +52,26 @@ def _tail(result) -> tuple[float, float]:
     return last, float(e[w].min())
 
 
+def _printed_jacobian_coupling(result) -> float:
+    """Largest entry of ``J(q) J_p(q)^# - I`` along a run, ``J_p`` eq. (4) as printed.
+
+    ``J_p`` differs from the derivative of eq. (2) in the two entries listed in
+    docs/paper_departures.rst: ``(z, theta1dot)`` printed 0, and ``(y, theta3dot)``
+    printed ``-l3 sin(theta1 + psi) cos(theta2 + theta3)``.
+    """
+    from uam import UAM
+
+    model = UAM()
+    worst = 0.0
+    for q in np.asarray(result.q)[::20]:
+        J = model.jacobian(q)
+        Jp = J.copy()
+        Jp[2, 4] = 0.0
+        Jp[1, 6] = -model.params.l3 * np.sin(q[4] + q[3]) * np.cos(q[5] + q[6])
+        worst = max(worst, float(np.abs(J @ np.linalg.pinv(Jp) - np.eye(3)).max()))
+    return worst
+
+
 def _diverges(variant) -> str:
     from uam import UAM, FOPIDController, paper, simulate
     from uam.simulate import SimulationDivergedError
@@ -207,6 +227,16 @@ def build(outdir: Path) -> Section:
         f"{_diverges(paper.VARIANTS['simulink'])}; the `simulink` variant therefore "
         "uses 1e-2..1e2 rad/s.\n"
     )
+    coupling = _printed_jacobian_coupling(sk.run.pid)
+    md.append(
+        "**6. The printed Jacobian.** A controller built on eq. (4) as printed (two "
+        "entries differ from the derivative of eq. 2, see the docs page on departures "
+        "from the paper) driving a plant that follows eq. (2) would couple the axes "
+        "through ``J J_p^# - I``. Along the `simulink` PID run, with our link lengths "
+        f"(`uam.UAMParams()`), its largest entry is {coupling:.3f}: a coupling of about "
+        f"{100 * coupling:.0f}%, far too small for the paper's axis-to-axis "
+        "differences of 25-66% (longer links would enlarge it; the paper gives none).\n"
+    )
     md.append(
         "**Summary.** What reproduces: the scenario, the controllers, the stability "
         "of both loops, the qualitative shape of Figures 6-8 (fast FOPID recovery, the "
@@ -216,9 +246,10 @@ def build(outdir: Path) -> Section:
         "on the trajectory; the plausible unstated assumptions we tried (discretised "
         "derivative, Oustaloup realisations, initial errors, no feed-forward) move the "
         "level and the ratio of the ISE but none yields the paper's three columns "
-        "together. Untested: the paper's printed Jacobian (eq. 4 has typos and does not "
-        "match eq. 2; a plant integrating eq. 2 under a controller built on eq. 4 "
-        "would couple the axes), and its unstated link lengths and start pose.\n"
+        f"together, and the printed Jacobian couples the axes by about {100 * coupling:.0f}% "
+        "only. Not "
+        "tested: link lengths and a start pose of the paper's own, which it does not "
+        "give.\n"
     )
     return Section(
         title="Reproducing the paper's Table 1 and Figures 6-8",
