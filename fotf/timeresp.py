@@ -19,8 +19,10 @@ r"""Time responses of fractional transfer functions.
 ``"approx"``
     A rational approximation :func:`fotf.approximate` simulated by python-control.
 ``"auto"``
-    ``"laplace"`` for step and impulse responses, ``"flmm"`` (order 3) for forced
-    responses.
+    ``"flmm"`` (order 3) whenever ``timepts`` is a uniform grid from 0 (and a delay
+    is a whole number of steps): it handles any set of orders, to about ``1e-9`` or
+    better at ``h = 1e-3``, in ``O(N log N)``. Otherwise ``"laplace"`` (step and
+    impulse responses only), which accepts any time points.
 
 Grid methods (``"flmm"``, ``"gl"``) need ``timepts`` uniform and starting at 0. A
 delay ``tau`` that is a multiple of the step ``h`` is an exact shift. Otherwise the
@@ -86,28 +88,39 @@ def _check_timepts(timepts: Any) -> NDArray[np.float64]:
     return t
 
 
+def _uniform_step(t: NDArray[np.float64]) -> float | None:
+    """Step ``h`` if `t` is ``k h``, ``k = 0..n-1`` (to 1e-6 h), else ``None``."""
+    if t[0] != 0:
+        return None
+    n = t.size
+    h = t[-1] / (n - 1)
+    return h if np.max(np.abs(t - h * np.arange(n))) <= 1e-6 * h else None
+
+
 def _grid_step(t: NDArray[np.float64], method: str) -> float:
     """Step of a uniform grid starting at 0 (grid methods), else ValueError."""
     if t[0] != 0:
         raise ValueError(
             f"method {method!r} needs timepts starting at 0, got timepts[0] = {t[0]}"
         )
-    n = t.size
-    h = t[-1] / (n - 1)
-    dev = np.max(np.abs(t - h * np.arange(n)))
-    if dev > 1e-6 * h:
+    h = _uniform_step(t)
+    if h is None:
         raise ValueError(
-            f"method {method!r} needs uniform timepts (max deviation from a grid of step "
-            f"{h:.6g} is {dev:.3g}); use method='laplace' or resample the input"
+            f"method {method!r} needs uniform timepts (a grid k h); use "
+            "method='laplace' or resample the input"
         )
     return h
 
 
-def _check_method(method: Any, kind: str) -> str:
+def _check_method(method: Any, kind: str, G: FOTF, t: NDArray[np.float64]) -> str:
     if method not in _METHODS:
         raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
     if method == "auto":
-        return "flmm" if kind == "forced" else "laplace"
+        if kind == "forced":
+            return "flmm"
+        h = _uniform_step(t)
+        on_grid = h is not None and (not G.delay or _delay_steps(G, h) is not None)
+        return "flmm" if on_grid else "laplace"
     if method == "laplace" and kind == "forced":
         raise ValueError("method 'laplace' supports step and impulse responses, not forced")
     return method
@@ -475,7 +488,7 @@ def _response(
 ) -> control.TimeResponseData:
     sys = _as_system(G)
     t = _check_timepts(timepts)
-    method = _check_method(method, kind)
+    method = _check_method(method, kind, sys, t)
     u = None
     if kind == "forced":
         if U is None:
@@ -547,7 +560,8 @@ def step_response(
         Times ``>= 0``, increasing; uniform and starting at 0 for ``"flmm"`` and
         ``"gl"``.
     method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
-        See the module docstring; ``"auto"`` is ``"laplace"``.
+        See the module docstring; ``"auto"`` is ``"flmm"`` on a uniform grid from
+        0, else ``"laplace"``.
     order : {2, 3}, optional
         Order of the ``"flmm"`` method (default 3).
     approx_options : dict, optional
@@ -584,8 +598,9 @@ def step_response(
     quadrature of order ``p``. The Toeplitz system is solved by a series reciprocal
     (Newton iteration), ``O(N log N)``. For an unstable system every sequence is
     weighted by ``exp(-sigma t)`` (``sigma`` the observed growth rate) so that FFT
-    round-off stays relative to the local size of the solution. For ``method="gl"`` the same solver runs
-    with the Grünwald–Letnikov weights and no correction (first order).
+    round-off stays relative to the local size of the solution. For
+    ``method="gl"`` the same solver runs with the Grünwald–Letnikov weights and no
+    correction (first order).
 
     Examples
     --------
@@ -618,7 +633,7 @@ def impulse_response(
     timepts : array_like
         Times ``>= 0``, increasing; uniform and starting at 0 for grid methods.
     method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
-        ``"auto"`` is ``"laplace"``.
+        ``"auto"`` is ``"flmm"`` on a uniform grid from 0, else ``"laplace"``.
     order : {2, 3}, optional
         Order of the ``"flmm"`` method (default 3).
     approx_options : dict, optional

@@ -228,3 +228,21 @@ def test_fast_growing_start_expansion_is_truncated_with_a_warning():
     ref = talbot(F, pts, dps=30)
     idx = np.round(np.array(pts) / 1e-3).astype(int)
     assert np.max(np.abs(y[idx] - ref)) < 2e-4
+
+
+def test_laplace_method_any_timepts_and_delay():
+    # the other inversion path: non-uniform times and a delay that is not a grid
+    # multiple; compared with the closed form
+    t = np.sort(np.concatenate([[0.0], np.random.default_rng(4).uniform(0, 20, 200)]))
+    Gd = FOTF(HALF.num, HALF.num_orders, HALF.den, HALF.den_orders, delay=0.3333)
+    exact = np.where(t >= 0.3333, half_step(np.maximum(t - 0.3333, 0.0)), 0.0)
+    r = step_response(Gd, t)  # auto: not a uniform grid -> laplace
+    assert r.title.endswith("(laplace)")
+    assert np.max(np.abs(r.outputs - exact)) < 1e-10
+
+
+def test_auto_uses_flmm_on_uniform_grids():
+    t = grid(5.0, 1e-3)
+    r = step_response(HALF, t)
+    assert r.title.endswith("(flmm)")
+    assert np.max(np.abs(r.outputs - half_step(t))) < 1e-9
