@@ -171,22 +171,18 @@ def _check_stable_minphase(z: _Zpk, what: str) -> None:
 
 def _split_trunc(alpha: float) -> tuple[int, float]:
     """``alpha = n + r`` with ``n = trunc(alpha)`` and ``r`` in ``(-1, 1)``."""
+    if abs(alpha - round(alpha)) < 1e-12:  # integer to rounding: exact
+        return int(round(alpha)), 0.0
     n = int(math.trunc(alpha))
-    r = alpha - n
-    if abs(r) < 1e-12:
-        r = 0.0
-    return n, r
+    return n, alpha - n
 
 
 def _split_floor(alpha: float) -> tuple[int, float]:
     """``alpha = n + r`` with ``n = floor(alpha)`` and ``r`` in ``[0, 1)``."""
+    if abs(alpha - round(alpha)) < 1e-12:  # integer to rounding: exact
+        return int(round(alpha)), 0.0
     n = int(math.floor(alpha))
-    r = alpha - n
-    if r < 1e-12:
-        r = 0.0
-    elif 1.0 - r < 1e-12:
-        n, r = n + 1, 0.0
-    return n, r
+    return n, alpha - n
 
 
 def _integer_power(n: int) -> _Zpk:

@@ -349,3 +349,12 @@ def test_zero_system_and_timebase():
     assert H(1j) == 0 and H.isctime(strict=True)
     assert fotf.to_ss(Z).D[0, 0] == 0 and fotf.to_ss(Z).isctime(strict=True)
     assert fotf.oustaloup(0.5).isctime(strict=True)
+
+
+@pytest.mark.parametrize("method", ["oustaloup", "refined_oustaloup", "crone", "matsuda"])
+@pytest.mark.parametrize("alpha", [1 - 1e-14, -2 + 1e-14])
+def test_orders_integer_to_rounding_are_exact(method, alpha):
+    H = getattr(fotf, method)(alpha, (1e-3, 1e3), 7)
+    n = round(alpha)
+    w = 1j * np.geomspace(1e-2, 1e2, 20)
+    np.testing.assert_allclose(H(w), w**n, rtol=1e-12)
