@@ -41,7 +41,7 @@ __all__ = ["Metrics", "compute_metrics"]
 class Metrics:
     """Performance indices per axis (x, y, z) of one run.
 
-    Attributes
+    Parameters
     ----------
     ise, iae, itae, itse : numpy.ndarray
         Integral indices, shape ``(3,)``.

@@ -489,6 +489,10 @@ def _product_weights(alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]
     ``a_m`` at ``t_m``, the average of ``D^alpha e`` (Caputo, ``alpha < 1``;
     ``alpha < 0`` the Riemann–Liouville integral) over ``[t_n, t_n+1]`` is
     ``sum_j sigma_j w_(n-j) + sum_m a_m v_(n-m)``. Returns ``(w, v)``.
+
+    The L1 scheme (Oldham and Spanier, 1974; Lin and Xu, J. Comput. Phys.
+    225, 2007) and the product-trapezoidal rule (Diethelm, Ford and Freed,
+    Nonlinear Dynamics 29, 2002), averaged over the interval.
     """
     m = np.arange(n, dtype=float)
     p2 = 2.0 - alpha
@@ -548,7 +552,7 @@ class _FarField:
 class SimulationResult:
     """Time histories of one closed-loop simulation.
 
-    Attributes
+    Parameters
     ----------
     t : numpy.ndarray
         Grid times, shape ``(N,)``.
@@ -1075,13 +1079,22 @@ def simulate(
 
     Notes
     -----
-    The module docstring (:mod:`uam.simulate`) describes the grid, the events
+    The page :doc:`/uam_simulation` describes the grid, the events
     and the exact fractional scheme. With ``feedforward="impulsive"`` each
     reference step ``a`` at ``t_k`` moves the configuration instantaneously
     along ``dq/ds = T(q) J#(q) a``, ``s in [0, 1]`` (16 RK4 substeps), the
     configuration that an impulse ``a delta(t - t_k)`` in ``hd'`` produces; with
     ``J#`` the pseudoinverse ``h`` jumps by exactly ``a`` (up to the substep
     error). The recorded sample at ``t_k`` is the one after the jump.
+
+    References: the L1 scheme for the Caputo derivative, K. B. Oldham and
+    J. Spanier, *The Fractional Calculus*, Academic Press, 1974, and Y. Lin and
+    C. Xu, J. Comput. Phys. 225, 2007; the product-trapezoidal rule for the
+    fractional integral, K. Diethelm, N. J. Ford and A. D. Freed, Nonlinear
+    Dynamics 29, 2002; the FFT splitting, E. Hairer, Ch. Lubich and
+    M. Schlichte, SIAM J. Sci. Stat. Comput. 6(3), 1985; the Runge–Kutta
+    tableaux, J. C. Butcher, *Numerical Methods for Ordinary Differential
+    Equations*, Wiley, 2008 (Bogacki–Shampine: Appl. Math. Lett. 2(4), 1989).
 
     Examples
     --------
