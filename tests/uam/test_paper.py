@@ -9,7 +9,7 @@ pulse (+2 m at 20 s, -2 m at 40 s) is computed here without the simulator:
 * FOPID, exact operators: ``e = 2 g(t - 20) - 2 g(t - 40)`` with ``g`` the impulse
   response of ``1 / (s + C(s))``; ISE by Parseval (``g`` has decayed to 1e-5 by
   20 s, so the finite horizon and the overlap change it by < 1e-4) and by
-  ``fotf.impulse_response`` on a grid.
+  Gauss-Legendre quadrature of ``g`` from ``fotf.impulse_response(method="laplace")``.
 * FOPID with Oustaloup filters, PID with filtered derivative: python-control state
   space built here from the Oustaloup formula, ISE by the Lyapunov equation.
 """
@@ -88,15 +88,28 @@ def _fopid_parseval():
     return 8.0 * P  # two pulses of height 2, each 4 int g^2
 
 
-def _fopid_fotf_grid(dt=1e-3):
+def _gauss_nodes(edges, n=20):
+    x, w = np.polynomial.legendre.leggauss(n)
+    ts = [(b - a) / 2 * x + (a + b) / 2 for a, b in itertools.pairwise(edges)]
+    ws = [(b - a) / 2 * w for a, b in itertools.pairwise(edges)]
+    return np.concatenate(ts), np.concatenate(ws)
+
+
+def _fopid_fotf_laplace():
+    """ISE = 4 int_0^40 g^2 + 4 int_0^20 g^2 - 8 int_0^20 g(s) g(s + 20) ds, exactly.
+
+    ``g`` from fotf's numerical inverse Laplace transform at Gauss-Legendre nodes on
+    a mesh graded towards ``t = 0``, where ``g = 1 - O(t^0.2)``.
+    """
     # G = 1 / (s + kp + ki s^-lam + kd s^mu) = s^lam / (s^(1+lam) + kd s^(mu+lam) + kp s^lam + ki)
     G = fotf.FOTF([1.0], [LAM], [1.0, KD, KP, KI], [1 + LAM, MU + LAM, LAM, 0.0])
-    t = np.arange(0.0, 40.0 + dt / 2, dt)
-    g = np.asarray(fotf.impulse_response(G, t, method="flmm").outputs).ravel()
-    n20 = int(round(20.0 / dt))
-    first = np.trapezoid((2 * g[: n20 + 1]) ** 2, dx=dt)
-    second = np.trapezoid((2 * g[n20:] - 2 * g[: n20 + 1]) ** 2, dx=dt)
-    return first + second, g, t
+    ta, wa = _gauss_nodes([0, 1e-6, 1e-4, 1e-2, 0.1, 0.5, 1, 2, 5, 10, 20])
+    tb, wb = _gauss_nodes([20, 25, 30, 40])
+    times, inverse = np.unique(np.concatenate([ta, tb, ta + 20]), return_inverse=True)
+    g = np.asarray(fotf.impulse_response(G, times, method="laplace").outputs).ravel()[inverse]
+    ga, gb, gc = np.split(g, [ta.size, ta.size + tb.size])
+    i20, i2040, cross = wa @ ga**2, wb @ gb**2, wa @ (ga * gc)
+    return 4 * (i20 + i2040) + 4 * i20 - 8 * cross, gc
 
 
 # ------------------------------------------------------------------- fixtures
@@ -122,11 +135,12 @@ def test_exact_pid_matches_lyapunov_closed_form(exact):
 
 def test_exact_fopid_matches_parseval_and_fotf(exact):
     parseval = _fopid_parseval()
-    grid, g, t = _fopid_fotf_grid()
-    # the tail that Parseval includes and the 60 s horizon cuts: negligible
-    assert np.max(np.abs(g[t >= 20.0])) < 5e-5
-    assert abs(grid - parseval) / parseval < 3e-3
-    np.testing.assert_allclose(exact.fopid, parseval, rtol=5e-3)
+    laplace, g_after_20 = _fopid_fotf_laplace()
+    # Parseval includes the tail beyond the horizon and ignores the overlap of the
+    # two pulses; both are tiny because g has decayed to 1e-5 by 20 s
+    assert np.max(np.abs(g_after_20)) < 5e-5
+    assert abs(laplace - parseval) / parseval < 2e-4
+    np.testing.assert_allclose(exact.fopid, laplace, rtol=2e-3)
 
 
 def test_exact_axes_identical_on_trajectory(exact):
