@@ -13,7 +13,6 @@ Rows (see ``benchmarks/run.py`` for the format), all for N = 60 001 steps (60 s 
 
 from __future__ import annotations
 
-import importlib.util
 import time
 
 import numba
@@ -135,14 +134,10 @@ def run():
     sec, r = _best(lambda: fotf.step_response(G, t, method="flmm"))
     rows.append((f"step 1/(s^0.5+1) flmm (BDF3), N={N}", sec, base, base / sec,
                  float(np.max(np.abs(r.outputs - exact))), "seconds <= 0.1, error <= 1e-8"))
-    if importlib.util.find_spec("fotf.laplace") is not None:
-        sec, r = _best(lambda: fotf.step_response(G, t, method="laplace"))
-        err = float(np.max(np.abs(r.outputs - exact)))
-        rows.append((f"step 1/(s^0.5+1) laplace, N={N}", sec, base, base / sec, err,
-                     "seconds <= 0.2"))
-    else:
-        rows.append(("step laplace: fotf.laplace not available", None, None, None, None,
-                     "seconds <= 0.2"))
+    sec, r = _best(lambda: fotf.step_response(G, t, method="laplace"))
+    err = float(np.max(np.abs(r.outputs - exact)))
+    rows.append((f"step 1/(s^0.5+1) laplace, N={N}", sec, base, base / sec, err,
+                 "seconds <= 0.2"))
 
     n = N - 1
     _fast_loop(640)

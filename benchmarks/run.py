@@ -59,7 +59,8 @@ def check(row: tuple) -> bool:
 
 
 def _fmt(x: float | None, spec: str) -> str:
-    return "-" if x is None else format(x, spec)
+    width = int(spec.split(".")[0])
+    return f"{'-':>{width}}" if x is None else format(x, spec)
 
 
 def main(argv: list[str]) -> int:
@@ -79,14 +80,16 @@ def main(argv: list[str]) -> int:
             print(f"benchmark {path.name} failed:\n{traceback.format_exc()}", file=sys.stderr)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{os.cpu_count()} CPUs, load average {load:.1f} (timings are wall-clock, best of 3)")
-    header = f"{'module':<16} {'benchmark':<52} {'seconds':>9} {'baseline':>9} " \
-             f"{'speed-up':>9} {'error':>9}  status  target"
+    wmod = max([len("module")] + [len(r[0]) for r in rows])
+    wname = max([len("benchmark")] + [len(r[1]) for r in rows])
+    header = (f"{'module':<{wmod}} {'benchmark':<{wname}} {'seconds':>9} {'baseline':>9} "
+              f"{'speed-up':>9} {'error':>9}  status  target")
     print(header)
     print("-" * len(header))
     for mod_name, *row in rows:
         name, sec, base, ratio, err, target = row
         status = "PASS" if check(tuple(row)) else "MISS"
-        print(f"{mod_name:<16} {name:<52} {_fmt(sec, '9.4f')} {_fmt(base, '9.3f')} "
+        print(f"{mod_name:<{wmod}} {name:<{wname}} {_fmt(sec, '9.4f')} {_fmt(base, '9.3f')} "
               f"{_fmt(ratio, '9.1f')} {_fmt(err, '9.1e')}  {status:<6}  {target}")
     return 1 if failed else 0
 
