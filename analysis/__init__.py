@@ -1,1 +1,22 @@
-"""analysis: loop analysis, reports and (later) tuning built on fotf and uam."""
+"""analysis: loop analysis and the report, built on :mod:`fotf` and :mod:`uam`.
+
+Later layers (Lyapunov checks, tuning and parameter sweeps) build on the result
+objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
+"""
+
+from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
+from .loop import LoopReport, Margins, axis_loop, loop_report
+from .report import ReportResult, Section, write_report
+
+__all__ = [
+    "LoopReport",
+    "Margins",
+    "ReportResult",
+    "Section",
+    "axis_loop",
+    "exact_bode_plot",
+    "exact_frequency_responses",
+    "exact_nyquist_plot",
+    "loop_report",
+    "write_report",
+]

@@ -56,6 +56,15 @@ class ReportResult:
         ``index.html`` (self-contained).
     sections : list of Section
         The sections, in order.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from analysis.report import Section, write_report
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     res = write_report(d, [lambda out: Section("A", "text")])
+    ...     (res.markdown.name, res.html.name, [s.title for s in res.sections])
+    ('report.md', 'index.html', ['A'])
     """
 
     markdown: Path

@@ -35,8 +35,9 @@ OBJECTS = list(_public_objects())
 
 
 def _documented_params(doc) -> set[str]:
+    # result objects (dataclasses) document their fields as Attributes
     names: set[str] = set()
-    for section in ("Parameters", "Other Parameters"):
+    for section in ("Parameters", "Other Parameters", "Attributes"):
         for param in doc[section]:
             for part in param.name.split(","):
                 names.add(part.strip().lstrip("*"))
