@@ -347,3 +347,47 @@ def test_bad_combinations(model):
                        traj, 1.0, 0.01)
     with pytest.raises(TypeError, match="model must be"):
         simulate("uam", PIDController(1, 0, 0), traj, 1.0, 0.01)
+
+
+def test_fopid_simulink_matches_scalar_block_diagram(model):
+    # independent scalar model of ki Oust(s^-lam) + kd d/dt[Oust(s^(mu-1))], the
+    # Derivative block held over each major step, RK4 on [h, x_I, x_D]
+    import fotf
+    from fotf.approx import to_ss
+
+    kp, ki, kd, lam, mu, dt = 2.0, 0.5, 0.5, 0.3, 0.6, 1e-2
+    band, order = (1e-2, 1e2), 2
+    SI = to_ss(fotf.FOTF([1.0], [-lam], [1.0], [0.0]), method="oustaloup", band=band,
+               order=order)
+    SD = to_ss(fotf.FOTF([1.0], [mu - 1], [1.0], [0.0]), method="oustaloup", band=band,
+               order=order)
+    AI, BI, CI, DI = (np.asarray(m, float) for m in (SI.A, SI.B, SI.C, SI.D))
+    AD, BD, CD, DD = (np.asarray(m, float) for m in (SD.A, SD.B, SD.C, SD.D))
+    nI, nD = AI.shape[0], AD.shape[0]
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
+    c = FOPIDController(kp, ki, kd, lam, mu, realisation="simulink", band=band, order=order)
+    res = simulate(model, c, traj, 1.0, dt)
+    y = np.zeros(1 + nI + nD)
+    y[0] = traj.hd(0.0)[0] - res.e[0, 0]
+    yd_prev, out = 0.0, [res.e[0, 0]]
+    for n in range(len(res.t) - 1):
+        hd = traj.hd(res.t[n])[0]
+        e_n = hd - y[0]
+        yd = (CD @ y[1 + nI:] + DD[0] * e_n).item()
+        d = 0.0 if n == 0 else (yd - yd_prev) / dt
+        yd_prev = yd
+
+        def f(y, hd=hd, d=d):
+            e = hd - y[0]
+            xI, xD = y[1:1 + nI], y[1 + nI:]
+            yI = (CI @ xI + DI[0] * e).item()
+            return np.concatenate([[kp * e + ki * yI + kd * d], AI @ xI + BI[:, 0] * e,
+                                   AD @ xD + BD[:, 0] * e])
+
+        k1 = f(y)
+        k2 = f(y + dt / 2 * k1)
+        k3 = f(y + dt / 2 * k2)
+        k4 = f(y + dt * k3)
+        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out.append(traj.hd(res.t[n + 1])[0] - y[0])
+    np.testing.assert_allclose(res.e[:, 0], out, atol=1e-5)
