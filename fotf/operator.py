@@ -408,6 +408,7 @@ class FractionalOperator:
         else:
             omega = lubich_weights(self.alpha, cap, self.order)
         self._w = omega * self.dt ** (-self.alpha)
+        self._w.setflags(write=False)  # handed out by the weights property
         # channel-major storage: contiguous FFTs and direct sums along time
         z = np.zeros((self._nc, cap))
         acc = np.zeros((self._nc, cap))

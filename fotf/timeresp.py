@@ -489,6 +489,10 @@ def _response(
     sys = _as_system(G)
     t = _check_timepts(timepts)
     method = _check_method(method, kind, sys, t)
+    if order is not None and method not in ("flmm", "gl"):
+        raise ValueError(f"order applies to the grid methods only, not to {method!r}")
+    if approx_options is not None and method != "approx":
+        raise ValueError(f"approx_options applies to method 'approx' only, not {method!r}")
     u = None
     if kind == "forced":
         if U is None:

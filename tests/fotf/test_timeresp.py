@@ -179,6 +179,10 @@ def test_bad_input():
         impulse_response(FOTF([1.0, 1.0], [0.5, 0.0], [1.0, 1.0], [0.5, 0.0]), t, method="flmm")
     with pytest.raises(ValueError, match="laplace"):
         forced_response(HALF, t, np.ones(t.size), method="laplace")
+    with pytest.raises(ValueError, match="order applies"):
+        step_response(HALF, t, method="laplace", order=2)
+    with pytest.raises(ValueError, match="approx_options"):
+        step_response(HALF, t, method="flmm", approx_options={"order": 3})
     with pytest.raises(TypeError, match="G must be"):
         step_response("1/(s+1)", t)
 
