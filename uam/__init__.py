@@ -24,3 +24,9 @@ from .simulate import SimulationDivergedError, SimulationResult, simulate, simul
 from .trajectory import Trajectory
 
 # --- end control and simulation ---------------------------------------------
+
+# --- paper and plots --------------------------------------------------------
+# isort: split
+from . import paper as paper
+from . import plots as plots
+# --- end paper and plots ----------------------------------------------------

@@ -21,13 +21,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn, not with uam
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
 
 __all__ = ["PaperPlot", "trajectory_plot", "error_plot", "velocity_plot"]
 
@@ -110,6 +112,8 @@ def _three_axes(ax: Any, title: str) -> tuple[Figure, list[Axes]]:
         fig, axs = plt.subplots(3, 1, sharex=True, figsize=(7.0, 6.5), layout="constrained")
         fig.suptitle(title)
         return fig, list(axs)
+    from matplotlib.axes import Axes
+
     axs = list(np.ravel(np.asarray(ax, dtype=object)))
     if len(axs) != 3 or not all(isinstance(a, Axes) for a in axs):
         raise ValueError(f"ax must be three matplotlib Axes (x, y, z), got {ax!r}")
