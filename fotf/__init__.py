@@ -46,6 +46,8 @@ FOTF.to_ss = _approx._to_ss_method
 # --- time domain: Mittag-Leffler, responses, FDEs, streaming operators ------
 from .operator import FractionalOperator
 from .timeresp import forced_response, impulse_response, step_response
+from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
+from .laplace import inverse_laplace_response
 # --- end time domain --------------------------------------------------------
 
 __all__ = [name for name in dir() if not name.startswith("_")]

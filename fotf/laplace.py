@@ -1,0 +1,366 @@
+"""Numerical inverse Laplace transform of FOTF step and impulse responses.
+
+The response ``y(t)`` is the inverse Laplace transform of ``F(s) = G(s)/s`` (step) or
+``F(s) = G(s)`` (impulse). ``F`` is analytic in the plane cut along the negative real
+axis except at the poles of ``G`` on the principal sheet. Their principal parts are
+computed, subtracted from ``F`` and inverted exactly; what remains is analytic in the
+cut plane and is inverted with the trapezoidal rule on the optimal hyperbolic contour of
+Weideman and Trefethen, one contour per block of times ``[t0, Lambda t0]``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .config import get_default, register_default
+from .core import FOTF
+
+__all__ = ["inverse_laplace_response"]
+
+register_default("laplace.tol", 1e-14)
+register_default("laplace.block_ratio", 8.0)
+
+#: nodes on the circle used for the Laurent coefficients at a pole
+_CIRCLE_NODES = 128
+#: poles closer than this (relative) are treated as one cluster (a multiple pole)
+_CLUSTER_RTOL = 1e-4
+#: at most this many Laurent terms per pole cluster
+_MAX_LAURENT = 12
+
+
+def _check_timepts(timepts: ArrayLike) -> NDArray[np.float64]:
+    if isinstance(timepts, str):
+        raise TypeError(f"timepts must be an array of times, got the string {timepts!r}")
+    t = np.atleast_1d(np.asarray(timepts))
+    if t.ndim != 1:
+        raise ValueError(f"timepts must be one-dimensional, got shape {t.shape}")
+    if t.dtype.kind not in "biuf":
+        raise TypeError(f"timepts must hold real numbers, got dtype {t.dtype}")
+    t = t.astype(float)
+    if t.size == 0:
+        raise ValueError("timepts must not be empty")
+    if not np.all(np.isfinite(t)):
+        raise ValueError("timepts must be finite, got nan or inf")
+    if t[0] < 0:
+        raise ValueError(f"timepts must be >= 0, got a first time of {t[0]}")
+    if np.any(np.diff(t) <= 0):
+        raise ValueError("timepts must be strictly increasing")
+    return t
+
+
+def inverse_laplace_response(
+    G: FOTF, timepts: ArrayLike, kind: str = "step", *, tol: float | None = None
+) -> NDArray[np.float64]:
+    r"""Step or impulse response of an FOTF by numerical Laplace inversion.
+
+    Computes :math:`y(t) = \mathcal{L}^{-1}[F](t)` with ``F(s) = G(s)/s``
+    (``kind="step"``) or ``F(s) = G(s)`` (``kind="impulse"``) to near machine
+    precision. The poles of ``G`` on the principal sheet (found from the
+    commensurate-order pseudo-polynomial of the denominator) are removed from ``F``
+    with their principal parts, whose inverse transforms
+    :math:`d_k t^{k-1} e^{p t}/(k-1)!` are added exactly; the remainder, analytic in
+    the plane cut along the negative real axis, is inverted by the trapezoidal rule on
+    the hyperbola :math:`s = \mu(1 + \sin(iu - a))` with the parameters of Weideman
+    and Trefethen chosen for time blocks :math:`[t_0, \Lambda t_0]` (one set of
+    ``G`` evaluations serves a block; the sums are matrix products).
+
+    Unstable systems are supported: their growing modes are among the principal parts.
+    The delay gives :math:`y(t) = y_0(t - \tau)` with zero before :math:`\tau`.
+
+    Parameters
+    ----------
+    G : FOTF
+        The system. ``kind="step"`` needs ``G.relative_order() >= 0``;
+        ``kind="impulse"`` needs ``G.relative_order() > 0``.
+    timepts : array_like
+        Strictly increasing times ``>= 0``; need not be uniform.
+    kind : {"step", "impulse"}, optional
+        Which response (default ``"step"``).
+    tol : float, optional
+        Target absolute accuracy of the contour part, relative to the scale of the
+        response (default ``get_default("laplace.tol")``, ``1e-14``).
+
+    Returns
+    -------
+    ndarray
+        ``y(t)``, float, same length as `timepts`. At ``t = 0`` (or ``t = tau``) it
+        is the initial value ``lim_{s->inf} s F(s)``; for an impulse response with
+        relative order in ``(0, 1)`` that limit is ``inf``.
+
+    Raises
+    ------
+    TypeError
+        If `G` is not an :class:`~fotf.FOTF`.
+    ValueError
+        For bad `timepts`, `kind` or `tol`, an improper `G`, denominator orders that
+        are not commensurate, a pole on the branch cut, or a response that overflows.
+
+    Notes
+    -----
+    References: J. A. C. Weideman and L. N. Trefethen, "Parabolic and hyperbolic
+    contours for computing the Bromwich integral", Math. Comp. 76 (2007) 1341-1356;
+    the time blocks and the treatment of poles by their residues follow R. Garrappa,
+    "Numerical evaluation of two and three parameter Mittag-Leffler functions",
+    SIAM J. Numer. Anal. 53 (2015) 1350-1369.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fotf import FOTF, inverse_laplace_response
+    >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [1.0, 0.0])          # 1/(s + 1)
+    >>> t = np.array([0.0, 1.0, 2.0])
+    >>> y = inverse_laplace_response(G, t)
+    >>> bool(np.allclose(y, 1 - np.exp(-t), rtol=0, atol=1e-13))
+    True
+    """
+    if not isinstance(G, FOTF):
+        raise TypeError(f"G must be an FOTF, got {type(G).__name__}")
+    if kind not in ("step", "impulse"):
+        raise ValueError(f"kind must be 'step' or 'impulse', got {kind!r}")
+    tol = float(get_default("laplace.tol", tol))
+    if not (0 < tol < 1):
+        raise ValueError(f"tol must be in (0, 1), got {tol}")
+    t = _check_timepts(timepts)
+    y = np.zeros(t.shape)
+    if G.is_zero():
+        return y
+    rel = G.relative_order()
+    if kind == "step" and rel < 0:
+        raise ValueError(
+            f"the step response of an improper G (relative order {rel}) is not a function"
+        )
+    if kind == "impulse" and rel <= 0:
+        raise ValueError(
+            f"the impulse response needs a strictly proper G (relative order > 0), "
+            f"got relative order {rel}"
+        )
+    G0 = FOTF(G.num, G.num_orders, G.den, G.den_orders)
+    shift = 1.0 if kind == "step" else 0.0
+
+    def F(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        value = G0(s)
+        return value / s if shift else value
+
+    tau = t - G.delay
+    after = tau > 0
+    at_start = tau == 0
+    if np.any(at_start):
+        y[at_start] = _initial_value(G0, kind)
+    if np.any(after):
+        rational = bool(
+            np.all(np.mod(np.concatenate([G0.num_orders, G0.den_orders]), 1.0) == 0)
+        )
+        clusters = _pole_clusters(G0, F, rational)
+        y[after] = _invert(F, tau[after], clusters, tol)
+    if not np.all(np.isfinite(y)):
+        raise ValueError(
+            "the response overflows double precision on timepts (an unstable mode "
+            "grows beyond 1e308); shorten timepts"
+        )
+    return y
+
+
+def _initial_value(G0: FOTF, kind: str) -> float:
+    rel = G0.relative_order()
+    lead = float(G0.num[0] / G0.den[0])
+    if kind == "step":
+        return lead if rel == 0 else 0.0
+    if rel > 1:
+        return 0.0
+    if rel == 1:
+        return lead
+    return math.copysign(math.inf, lead)
+
+
+# ------------------------------------------------------------------- poles
+def _commensurate_multiplier(orders: NDArray[np.float64]) -> int:
+    """Smallest integer m such that m * orders are (nearly) integers."""
+    tol = float(get_default("stability.commensurate_tol"))
+    max_degree = int(get_default("stability.max_degree"))
+    top = float(np.max(orders))
+    for m in range(1, max_degree + 1):
+        if m * top > max_degree:
+            break
+        scaled = m * orders
+        if np.all(np.abs(scaled - np.round(scaled)) <= tol * np.maximum(1.0, scaled)):
+            return m
+    raise ValueError(
+        f"the denominator orders {orders.tolist()} have no commensurate order 1/m with "
+        f"degree m * max(order) <= {max_degree} ('stability.max_degree'), so its poles "
+        f"cannot be computed"
+    )
+
+
+def _principal_poles(G0: FOTF) -> NDArray[np.complex128]:
+    """Poles of G0 on the principal sheet, from the polynomial in w = s^(1/m)."""
+    a, orders = G0.den, G0.den_orders
+    if a.size == 1:
+        return np.zeros(0, dtype=complex)
+    m = _commensurate_multiplier(orders)
+    degree = int(round(m * orders[0]))
+    coef = np.zeros(degree + 1)
+    for c, o in zip(a, orders, strict=True):
+        coef[degree - int(round(m * o))] += c
+    w = np.roots(coef)
+    if m == 1:
+        s = w.astype(complex)
+    else:
+        arg = np.abs(np.angle(w))
+        edge = np.abs(arg - math.pi / m) <= 1e-9 * math.pi
+        if np.any(edge):
+            raise ValueError(
+                "G has a pole on the branch cut (the negative real axis); its step and "
+                "impulse responses are not defined by this method"
+            )
+        w = w[arg < math.pi / m]
+        s = w.astype(complex) ** m
+    # polish the roots on the principal branch with Newton steps
+    for _ in range(3):
+        d_val = np.zeros(s.shape, dtype=complex)
+        d_der = np.zeros(s.shape, dtype=complex)
+        log_s = np.log(s)
+        for c, o in zip(a, orders, strict=True):
+            d_val += c * np.exp(o * log_s) if o else c
+            if o:
+                d_der += c * o * np.exp((o - 1) * log_s)
+        ok = np.abs(d_der) > 1e-8 * np.abs(d_val) + 1e-300
+        s = np.where(ok, s - np.where(ok, d_val / np.where(ok, d_der, 1.0), 0.0), s)
+    return s
+
+
+def _pole_clusters(G0: FOTF, F: Any, rational: bool) -> list[tuple[complex, NDArray]]:
+    """Centres and Laurent coefficients d_1..d_K of F at the poles of G0."""
+    poles = _principal_poles(G0)
+    if poles.size == 0:
+        return []
+    # group nearly equal roots (multiple poles come out of np.roots as clusters)
+    groups: list[list[complex]] = []
+    for p in poles:
+        for g in groups:
+            if abs(p - g[0]) <= _CLUSTER_RTOL * abs(g[0]):
+                g.append(complex(p))
+                break
+        else:
+            groups.append([complex(p)])
+    centres = np.array([np.mean(g) for g in groups])
+    spreads = np.array([max(abs(np.array(g) - c)) for g, c in zip(groups, centres, strict=True)])
+    out: list[tuple[complex, NDArray]] = []
+    theta = 2 * math.pi * np.arange(_CIRCLE_NODES) / _CIRCLE_NODES
+    for i, c in enumerate(centres):
+        others = np.delete(centres, i)
+        dist = [abs(c)]
+        if others.size:
+            dist.append(float(np.min(np.abs(others - c))))
+        if not rational and c.real < 0:
+            dist.append(abs(c.imag))
+        rho = 0.5 * min(dist)
+        if rho <= 4 * spreads[i]:
+            raise ValueError(
+                f"poles of G near {c:.6g} are too close to each other or to the branch "
+                "cut to be separated"
+            )
+        values = F(c + rho * np.exp(1j * theta))
+        k = np.arange(1, _MAX_LAURENT + 5)
+        # d_k = (1/2 pi i) contour integral of F(s) (s - c)^(k-1) ds
+        scaled = np.array([np.mean(values * np.exp(1j * kk * theta)) for kk in k])
+        size = np.abs(scaled)
+        keep = size > 1e-12 * size.max()
+        last = int(np.max(np.flatnonzero(keep))) + 1
+        if last > _MAX_LAURENT:
+            raise ValueError(
+                f"the singularity of G near {c:.6g} does not behave as a pole (its Laurent "
+                "series does not terminate)"
+            )
+        d = scaled[:last] * rho ** k[:last]
+        out.append((complex(c), d))
+    return out
+
+
+# ----------------------------------------------------------------- contour
+@functools.lru_cache(maxsize=16)
+def _hyperbola_parameters(ratio: float, tol: float) -> tuple[float, float, float, int]:
+    """Optimal (a, m, h, N) of the hyperbola for t in [t0, ratio t0], mu = m / t0.
+
+    Error model of Weideman and Trefethen (2007): discretisation exp(mu t (1 -
+    sin(a - d)) - 2 pi d / h) at the largest t, truncation exp(mu t (1 - sin(a)
+    cosh(N h))) at the smallest t, and round-off eps exp(mu t (1 - sin a)).
+    """
+    log_tol = math.log(tol)
+    log_eps = math.log(np.finfo(float).eps)
+    a = np.linspace(0.02, math.pi / 2 - 0.02, 150)[:, None, None]
+    frac = np.linspace(0.02, 0.98, 60)[None, :, None]
+    d = frac * np.minimum(a, math.pi / 2 - a)
+    m = np.geomspace(0.05, 60.0, 240)[None, None, :]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        h = 2 * math.pi * d / (m * ratio * (1 - np.sin(a - d)) - log_tol)
+        n = np.arccosh((1 - log_tol / m) / np.sin(a)) / h
+        ok = (log_eps + m * ratio * (1 - np.sin(a)) <= log_tol + math.log(2.0)) & (h > 0)
+    n = np.where(ok, n, np.inf)
+    idx = np.unravel_index(int(np.argmin(n)), n.shape)
+    a_opt = float(a[idx[0], 0, 0])
+    m_opt = float(m[0, 0, idx[2]])
+    h_opt = float(h[idx])
+    return a_opt, m_opt, h_opt, int(math.ceil(n[idx]))
+
+
+def _invert(F: Any, t: NDArray, clusters: list, tol: float) -> NDArray[np.float64]:
+    ratio = float(get_default("laplace.block_ratio"))
+    a, m, h, n_nodes = _hyperbola_parameters(ratio, tol)
+    u = h * np.arange(n_nodes + 1)
+    weights = np.full(u.shape, 2 * h)
+    weights[0] = h
+    y = np.zeros(t.shape)
+    t_max = float(t[-1])
+    # blocks (t_max / ratio^(j+1), t_max / ratio^j]
+    level = np.floor(np.log(t_max / t) / math.log(ratio) + 1e-12).astype(int)
+    for j in np.unique(level):
+        sel = level == j
+        tb = t[sel]
+        mu = m / float(tb[0])
+        s = mu * (1 + np.sin(1j * u - a))
+        ds = 1j * mu * np.cos(1j * u - a)
+        values = F(s)
+        for c, d in clusters:
+            for k, dk in enumerate(d, start=1):
+                values = values - dk / (s - c) ** k
+        coef = weights * values * ds / (2j * math.pi)
+        y[sel] = _exp_sum(tb, s, coef)
+    for c, d in clusters:
+        # sum_k d_k t^(k-1) / (k-1)!
+        poly = np.zeros(t.shape, dtype=complex)
+        power = np.ones(t.shape)
+        for k, dk in enumerate(d):
+            poly += dk * power
+            power = power * t / (k + 1)
+        y += np.real(np.exp(c * t) * poly)
+    return y
+
+
+#: uniform stretches of timepts are summed in groups of this many points
+_GROUP = 64
+
+
+def _exp_sum(t: NDArray, s: NDArray, coef: NDArray) -> NDArray[np.float64]:
+    """Re sum_k coef_k exp(s_k t_j) for all t_j.
+
+    On a uniform grid ``exp(s (t0 + j dt)) = exp(s t0) exp(s j dt)``: exponentials
+    are computed at the start of each group of points and for the offsets of one group
+    only, and the sum becomes a matrix product (two correctly rounded factors per
+    term, so no error accumulates).
+    """
+    n = t.size
+    if n >= 4 * _GROUP:
+        dt = (t[-1] - t[0]) / (n - 1)
+        grid = t[0] + dt * np.arange(n)
+        if np.max(np.abs(grid - t)) <= 1e-13 * max(abs(t[-1]), dt):
+            n_groups = -(-n // _GROUP)
+            starts = t[0] + dt * _GROUP * np.arange(n_groups)
+            head = np.exp(np.outer(starts, s)) * coef
+            offsets = np.exp(np.outer(s, dt * np.arange(_GROUP)))
+            return np.real(head @ offsets).ravel()[:n]
+    return np.real(np.exp(np.outer(t, s)) @ coef)

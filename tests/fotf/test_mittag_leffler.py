@@ -1,0 +1,144 @@
+"""Mittag-Leffler functions against mpmath, closed forms and identities."""
+
+import mpmath as mp
+import numpy as np
+import pytest
+from scipy.special import erfcx
+
+from fotf import mittag_leffler, mittag_leffler_derivative
+
+
+def ml_series(z, alpha, beta=1.0, gamma=1.0):
+    """Reference: the power series summed in enough digits to beat cancellation."""
+    zc = complex(z)
+    big = abs(zc) ** (1 / alpha)
+    with mp.workdps(int(big / 2.3) + 50):
+        zz = mp.mpc(zc.real, zc.imag)
+        a, b, g = mp.mpf(alpha), mp.mpf(beta), mp.mpf(gamma)
+        total, coef, power, k = mp.mpf(0), mp.mpf(1), mp.mpf(1), 0
+        tiny = mp.mpf(10) ** (-40)
+        while True:
+            term = coef * power * mp.rgamma(a * k + b)
+            total += term
+            if k > max(30, 3 * big / alpha) and abs(term) < tiny:
+                return complex(total)
+            coef *= (g + k) / (k + 1)
+            power *= zz
+            k += 1
+
+
+def relerr(value, ref):
+    return abs(value - ref) / max(1.0, abs(ref))
+
+
+@pytest.mark.parametrize("alpha", [0.3, 0.5, 0.8, 1.0, 1.5, 1.9, 2.5])
+@pytest.mark.parametrize("beta", [1.0, 0.5, 2.0, -0.7])
+def test_two_parameter_against_series(alpha, beta):
+    worst = 0.0
+    for r in [0.1, 0.7, 3.0, 20.0]:
+        if r ** (1 / alpha) > 150:
+            continue
+        for theta in np.linspace(-np.pi, np.pi, 9):
+            z = r * np.exp(1j * theta)
+            worst = max(worst, relerr(complex(mittag_leffler(z, alpha, beta)),
+                                      ml_series(z, alpha, beta)))
+    assert worst < 2e-13
+
+
+@pytest.mark.parametrize(
+    ("z", "alpha", "beta"),
+    [(-1e3, 1.7, 1.0), (-3e3, 1.3, 1.0), (200j, 0.9, 1.0), (500 + 500j, 1.5, 1.0),
+     (-1e3, 2.2, 1.0), (-400.0, 1.2, 0.6), (-200 + 50j, 1.8, 1.8)],
+)
+def test_large_arguments_against_series(z, alpha, beta):
+    value = complex(mittag_leffler(complex(z), alpha, beta))
+    ref = ml_series(z, alpha, beta)
+    assert abs(value - ref) <= 1e-13 * abs(ref)
+
+
+@pytest.mark.parametrize("alpha", [0.3, 0.8])
+@pytest.mark.parametrize("lam", [1e3, 1e4])
+def test_large_negative_against_invertlaplace(alpha, lam):
+    # E_alpha(-lam) = y(t) at t = lam^(1/alpha) with Y(s) = s^(alpha-1)/(s^alpha + 1);
+    # for alpha < 1 the transform has no poles on the principal sheet
+    with mp.workdps(30):
+        t = mp.mpf(lam) ** (1 / mp.mpf(alpha))
+        ref = float(mp.invertlaplace(lambda s: s ** (alpha - 1) / (s**alpha + 1), t,
+                                     method="talbot"))
+    assert abs(mittag_leffler(-lam, alpha) - ref) <= 1e-13 * abs(ref)
+
+
+def test_special_cases():
+    # exponentially small values are accurate in the absolute sense only
+    x = np.linspace(-30, 30, 121)
+    assert np.allclose(mittag_leffler(x, 1.0), np.exp(x), rtol=1e-13, atol=1e-15)
+    w = np.linspace(0, 40, 81)
+    assert np.allclose(mittag_leffler(-(w**2), 2.0), np.cos(w), rtol=0, atol=1e-13)
+    # E_{1/2}(-z) = erfcx(z) up to z = 1e6
+    zs = np.concatenate([np.linspace(0, 10, 41), [1e2, 1e3, 1e4, 1e6]])
+    assert np.allclose(mittag_leffler(-zs, 0.5), erfcx(zs), rtol=1e-13, atol=0)
+    # E_{1,2}(z) = (e^z - 1)/z, also complex
+    zc = np.array([0.3, -2.0, 5.0, 3 + 4j, -10 - 1j, 20j])
+    assert np.allclose(mittag_leffler(zc, 1.0, 2.0), np.expm1(zc) / zc, rtol=1e-13, atol=0)
+
+
+def test_three_parameter_against_series():
+    # gamma != 1 where the contour can leave all singularities to its left
+    cases = [(-5.0, 0.5, 1.0, 0.7), (-20.0, 0.8, 1.3, 2.0), (-3 - 4j, 0.6, 1.0, 1.5),
+             (0.9, 1.2, 1.0, 0.5), (-50.0, 0.9, 2.0, 0.7), (-2.0, 1.9, 2.0, 0.7),
+             (1.0j, 2.5, 0.5, 2.0)]
+    for z, a, b, g in cases:
+        value = complex(mittag_leffler(complex(z), a, b, g))
+        assert relerr(value, ml_series(z, a, b, g)) < 2e-12, (z, a, b, g)
+
+
+def test_three_parameter_identity():
+    # E^2_{1,1}(z) = (1 + z) e^z (series: (2)_k/k! = k + 1)
+    z = np.array([-3.0, -0.2, 0.1, 0.4])
+    assert np.allclose(mittag_leffler(z, 1.0, 1.0, 2.0), (1 + z) * np.exp(z), rtol=1e-13)
+
+
+def test_three_parameter_unsupported_region_raises():
+    with pytest.raises(ValueError, match="gamma != 1"):
+        mittag_leffler(50.0, 0.5, 1.0, 0.7)
+
+
+def test_derivative_against_finite_difference_of_reference():
+    for z, a, b in [(-2.0, 0.7, 1.0), (1.5, 1.3, 0.8), (-0.3, 0.5, 1.0)]:
+        h = 1e-6
+        fd = (ml_series(z + h, a, b) - ml_series(z - h, a, b)) / (2 * h)
+        assert abs(mittag_leffler_derivative(z, a, b) - fd.real) < 1e-8
+    x = np.array([-2.0, -0.3, 0.0, 0.2])
+    assert np.allclose(mittag_leffler_derivative(x, 1.0, order=3), np.exp(x), rtol=1e-12)
+
+
+def test_types_and_shapes():
+    assert isinstance(mittag_leffler(2.0, 0.5), np.floating)
+    assert isinstance(mittag_leffler(2, 0.5), np.floating)
+    assert isinstance(mittag_leffler(2.0 + 0j, 0.5), np.complexfloating)
+    out = mittag_leffler(np.zeros((2, 3)), 0.5, 2.0)
+    assert out.shape == (2, 3) and out.dtype == float
+    assert np.allclose(out, 1.0)          # E_{a,2}(0) = 1/Gamma(2)
+    # real input gives the real value of the (real) function, not a cut-off complex
+    assert mittag_leffler(-3.0, 0.5) == pytest.approx(erfcx(3.0), rel=1e-14)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [({"alpha": 0.0}, "alpha"), ({"alpha": -1.0}, "alpha"), ({"alpha": np.inf}, "alpha"),
+     ({"alpha": 0.5, "beta": np.nan}, "beta"), ({"alpha": 0.5, "gamma": 0.0}, "gamma")],
+)
+def test_bad_parameters(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        mittag_leffler(1.0, **kwargs)
+
+
+def test_bad_z():
+    with pytest.raises(ValueError, match="z must be finite"):
+        mittag_leffler([1.0, np.nan], 0.5)
+    with pytest.raises(TypeError, match="z"):
+        mittag_leffler("1", 0.5)
+    with pytest.raises(TypeError, match="alpha"):
+        mittag_leffler(1.0, "0.5")
+    with pytest.raises(ValueError, match="order"):
+        mittag_leffler_derivative(1.0, 0.5, order=-1)
