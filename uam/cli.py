@@ -41,7 +41,7 @@ def _positive_float(text: str) -> float:
 
 
 def add_subcommands(subparsers: Any) -> None:
-    """Register ``simulate`` and ``table1`` on an argparse sub-parser set.
+    """Register the ``simulate`` and ``table1`` subcommands.
 
     Parameters
     ----------
@@ -168,7 +168,7 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 
 def run_table1(args: argparse.Namespace) -> int:
-    """Run the ``table1`` subcommand: print our Table 1 beside the paper's.
+    """Run ``table1``: print our Table 1 beside the paper's.
 
     Parameters
     ----------

@@ -128,7 +128,7 @@ for _arr in (TABLE1.pid, TABLE1.fopid, TABLE1.improvement):
 
 @dataclass(frozen=True)
 class Variant:
-    """Numerical choices that turn the paper's description into a simulation.
+    """Numerical choices that make the paper's set-up a simulation.
 
     Attributes
     ----------
@@ -316,7 +316,7 @@ def trajectory(
 
 
 def pid_controller(variant: str = "exact", gains: dict[str, float] | None = None) -> Any:
-    """The PID of eq. (5) with the paper's gains, realised as `variant` says.
+    """The PID of eq. (5) with the paper's gains, for one variant.
 
     Parameters
     ----------
@@ -398,7 +398,7 @@ def start_configuration(
     initial_error: ArrayLike = (0.0, 0.0, 0.0),
     arm: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
-    """A start configuration ``q0`` with ``h_d(0) - h(q0) = initial_error``.
+    """Start configuration with a given initial error ``e(0)``.
 
     The arm (``psi, theta1, theta2, theta3``) is put in the model's home pose
     (or `arm`) and the quadrotor translated so that the end effector is where
@@ -670,7 +670,7 @@ class Table1Result:
 
 
 def table1(variant: str = "exact", **run_options: Any) -> Table1Result:
-    """Reproduce Table 1 (ISE per axis, PID and FOPID) under one variant.
+    """Reproduce Table 1 (ISE per axis) under one variant.
 
     Parameters
     ----------
@@ -707,7 +707,7 @@ def table1(variant: str = "exact", **run_options: Any) -> Table1Result:
 
 @dataclass
 class InitialErrorFit:
-    """Initial errors that reproduce the paper's PID column, and what follows.
+    """Initial errors fitted to the paper's PID column, and the FOPID.
 
     Attributes
     ----------
@@ -762,7 +762,7 @@ def _quadratic(ise: NDArray[np.float64]) -> NDArray[np.float64]:
 def fit_initial_errors(
     variant: str = "exact", *, rtol: float = 1e-4, max_iter: int = 8, **run_options: Any
 ) -> InitialErrorFit:
-    """Initial errors that turn our PID ISE into the paper's; predict the FOPID.
+    """Fit initial errors to the paper's PID ISE; predict the FOPID.
 
     With ``J J^# = I`` the closed loop is three identical, decoupled, linear
     error loops, so in continuous time each axis' ISE is a quadratic in its

@@ -38,7 +38,7 @@ _AXES = ("x", "y", "z")
 
 @dataclass
 class PaperPlot:
-    """Figure, axes and lines drawn by a plotting function of :mod:`uam.plots`.
+    """Figure, axes and lines drawn by a :mod:`uam.plots` function.
 
     Attributes
     ----------
@@ -263,7 +263,7 @@ def error_plot(
 def velocity_plot(
     results: Any, *, ylim: tuple[float, float] | None = (-2.0, 2.0), ax: Any = None
 ) -> PaperPlot:
-    """Draw the linear-velocity inputs ``Vx, Vy, Vz`` (Fig. 8, limits +-2 m/s).
+    """Draw the inputs ``Vx, Vy, Vz`` (Fig. 8, limits +-2 m/s).
 
     Parameters
     ----------
