@@ -157,7 +157,7 @@ def inverse_laplace_response(
         )
         clusters = _pole_clusters(G0, F, rational)
         y[after] = _invert(F, tau[after], clusters, tol)
-    if not np.all(np.isfinite(y)):
+    if not np.all(np.isfinite(y[after])):
         raise ValueError(
             "the response overflows double precision on timepts (an unstable mode "
             "grows beyond 1e308); shorten timepts"
