@@ -30,6 +30,12 @@ pytest: $(STAMP)
 docs: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
+table1: $(STAMP)
+	$(BIN)/fopid-uam table1 --variant all
+
+simulate: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/fopid-uam simulate --plot report/figs
+
 bench: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py
 
