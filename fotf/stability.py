@@ -15,7 +15,10 @@ of the ``w`` plane, so
 
 Orders that are not exact multiples of a short rational (``sqrt(2)``) are
 approximated by rationals within ``stability.commensurate_tol``; the result says
-so in its ``reason``.
+so in its ``reason``. Polynomials of degree above 120 in ``w`` (few terms, high
+degree) are solved by Aberth's simultaneous iteration started from the Newton
+polygon, with numpy's companion-matrix roots as the fallback if it does not
+converge.
 """
 
 from __future__ import annotations
@@ -135,23 +138,112 @@ def commensurate_order(G: Any, tol: float | None = None) -> float:
     return _commensurate(G.orders(), tol, None).q
 
 
-def _shifted_poly(coef: NDArray, orders: NDArray, shift: float, q: float) -> NDArray[np.float64]:
-    """Dense coefficients (highest power first) of ``sum c_k w^{(o_k + shift)/q}``."""
-    powers = [round((o + shift) / q) for o in orders]
-    if min(powers) < 0:
+def _sparse_poly(
+    coef: NDArray, orders: NDArray, shift: float, q: float
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Terms ``c_k w^{n_k}`` with ``n_k = (o_k + shift)/q`` (distinct, >= 0)."""
+    powers = np.array([round((o + shift) / q) for o in orders], dtype=np.int64)
+    if powers.min() < 0:
         raise ValueError(f"internal: negative power in w for orders {orders} (shift {shift})")
-    deg = max(powers)
-    dense = np.zeros(deg + 1)
-    for c, n in zip(coef, powers, strict=True):
-        dense[deg - n] += c
-    return dense
+    uniq, inv = np.unique(powers, return_inverse=True)
+    merged = np.zeros(uniq.size)
+    np.add.at(merged, inv, coef)
+    keep = merged != 0.0
+    return merged[keep], uniq[keep]
 
 
-def _roots(dense: NDArray, what: str) -> NDArray[np.complex128]:
-    roots = np.roots(dense).astype(complex)
+#: above this degree the roots come from Aberth's iteration instead of np.roots
+_DENSE_MAX_DEGREE = 120
+
+
+def _roots(coef: NDArray, powers: NDArray, what: str) -> NDArray[np.complex128]:
+    """All roots of ``sum c_k w^{n_k}`` (with multiplicity), robustly."""
+    low = int(powers.min())
+    powers = powers - low
+    origin = np.zeros(low, dtype=complex)
+    deg = int(powers.max())
+    if deg == 0:
+        return origin
+    if deg <= _DENSE_MAX_DEGREE:
+        dense = np.zeros(deg + 1)
+        dense[deg - powers] = coef
+        roots = np.roots(dense).astype(complex)
+    else:
+        roots = _aberth(coef, powers)
+        if roots is None:  # did not converge: the O(n^3) companion eigenvalues
+            dense = np.zeros(deg + 1)
+            dense[deg - powers] = coef
+            roots = np.roots(dense).astype(complex)
     if not np.all(np.isfinite(roots)):
         raise ArithmeticError(f"root finding for the {what} failed (non-finite roots)")
-    return roots
+    return np.concatenate([roots, origin])
+
+
+def _newton_polygon_start(coef: NDArray, powers: NDArray) -> NDArray[np.complex128]:
+    """Starting points on circles whose radii come from the Newton polygon."""
+    logs = np.log(np.abs(coef))
+    # upper convex hull of (n_k, log|c_k|), n increasing (monotone chain)
+    hull: list[int] = []
+    for k in range(powers.size):
+        while len(hull) >= 2:
+            i, j = hull[-2], hull[-1]
+            cross = (powers[j] - powers[i]) * (logs[k] - logs[i]) - (logs[j] - logs[i]) * (
+                powers[k] - powers[i]
+            )
+            if cross >= 0:
+                hull.pop()
+            else:
+                break
+        hull.append(k)
+    starts = []
+    for edge, (i, j) in enumerate(zip(hull[:-1], hull[1:], strict=True)):
+        m = int(powers[j] - powers[i])
+        radius = np.exp((logs[i] - logs[j]) / m)
+        angles = 2 * np.pi * np.arange(m) / m + 0.7 + 0.37 * edge
+        starts.append(radius * np.exp(1j * angles))
+    return np.concatenate(starts)
+
+
+def _aberth(
+    coef: NDArray, powers: NDArray, max_iter: int = 400
+) -> NDArray[np.complex128] | None:
+    """Roots of a sparse polynomial by the Aberth-Ehrlich iteration.
+
+    Starting points from the Newton polygon and the simultaneous Aberth update
+    follow D. A. Bini, "Numerical computation of polynomial zeros by means of
+    Aberth's method", Numerical Algorithms 13, 1996. The polynomial is evaluated
+    term by term with its largest term factored out, so high degrees do not
+    overflow. Returns ``None`` if the iteration does not converge.
+    """
+    order = np.argsort(powers)
+    coef, powers = coef[order], powers[order].astype(float)
+    log_c = np.log(coef.astype(complex))
+    z = _newton_polygon_start(coef, powers.astype(np.int64))
+    n = z.size
+    active = np.ones(n, dtype=bool)
+    eps = np.finfo(float).eps
+    for _it in range(max_iter):
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            return z
+        za = z[idx]
+        t = log_c[None, :] + powers[None, :] * np.log(za)[:, None]
+        e = np.exp(t - t.real.max(axis=1, keepdims=True))
+        p = e.sum(axis=1)
+        # backward-error stop: |P(z)| at the rounding level of its terms (z^n via
+        # exp(n log z) carries a relative error of about n eps)
+        noise = 4 * eps * (np.abs(e) * (1.0 + powers[None, :])).sum(axis=1)
+        at_noise = np.abs(p) <= noise
+        dp = (e * powers[None, :]).sum(axis=1) / za
+        ratio = p / dp
+        diff = za[:, None] - z[None, :]
+        diff[np.arange(idx.size), idx] = np.inf
+        s = (1.0 / diff).sum(axis=1)
+        step = ratio / (1.0 - ratio * s)
+        z[idx] = za - step
+        done = at_noise | (np.abs(step) <= 16 * eps * np.abs(z[idx]))
+        active[idx[done]] = False
+    return None
 
 
 def _w_roots(G: FOTF, which: str, tol: float | None) -> tuple[NDArray, _Commensurate]:
@@ -159,12 +251,12 @@ def _w_roots(G: FOTF, which: str, tol: float | None) -> tuple[NDArray, _Commensu
     # multiply through by s^shift so that no order is negative (a pole at s = 0)
     shift = -min(0.0, float(G.num_orders.min())) if G.num.size else 0.0
     if which == "den":
-        dense = _shifted_poly(G.den, G.den_orders, shift, info.q)
+        coef, powers = _sparse_poly(G.den, G.den_orders, shift, info.q)
     else:
         if G.is_zero():
             return np.zeros(0, dtype=complex), info
-        dense = _shifted_poly(G.num, G.num_orders, shift, info.q)
-    return _roots(dense, "denominator" if which == "den" else "numerator"), info
+        coef, powers = _sparse_poly(G.num, G.num_orders, shift, info.q)
+    return _roots(coef, powers, "denominator" if which == "den" else "numerator"), info
 
 
 #: roots with ``| |arg w| - q pi | <=`` this lie on the branch cut (negative real s)

@@ -5,6 +5,7 @@ orders, and the argument principle (winding number of D(s) along the boundary
 of the right half plane on the principal sheet).
 """
 
+import importlib
 import math
 
 import control
@@ -37,7 +38,7 @@ def rhp_zero_count(coef, orders, radius):
     phase of D changes by less than 0.2 rad between samples.
     """
     arc = radius * np.exp(1j * np.linspace(-np.pi / 2, np.pi / 2, 2001))
-    w = np.logspace(-9, np.log10(radius), 4001)
+    w = np.logspace(-300, np.log10(radius), 4001)  # roots can sit very close to 0
     path = np.concatenate([arc, 1j * w[::-1], -1j * w, arc[:1]])
     for _ in range(40):
         d = _den_values(coef, orders, path)
@@ -248,3 +249,46 @@ def test_result_fields():
     assert fotf.fotf("1/(s^0.8 + 2)").poles().size == 0  # |arg w| = pi > q pi
     with pytest.raises(ValueError, match="boundary_tol"):
         fotf.stability(fotf.fotf("1/(s+1)"), boundary_tol=-1)
+
+
+# ------------------------------------------------- high degrees (Aberth's method)
+@pytest.mark.parametrize("seed", range(4))
+def test_sparse_high_degree_roots_match_companion_eigenvalues(seed):
+    """Aberth iteration (degree > 120) against numpy's companion-matrix roots."""
+    stab = importlib.import_module("fotf.stability")
+    rng = np.random.default_rng(seed)
+    powers = np.r_[0, np.sort(rng.choice(np.arange(1, 200), 3, replace=False)), 201]
+    coef = rng.uniform(-3, 3, powers.size) * 10 ** rng.uniform(-1, 1, powers.size)
+    roots = stab._roots(coef, powers, "test")
+    dense = np.zeros(powers.max() + 1)
+    dense[powers.max() - powers] = coef
+    ref = np.roots(dense)
+    assert roots.size == ref.size == 201
+    # every reference root has a computed root next to it, and vice versa
+    d1 = np.min(np.abs(ref[:, None] - roots[None, :]), axis=1) / np.abs(ref)
+    d2 = np.min(np.abs(roots[:, None] - ref[None, :]), axis=1) / np.abs(roots)
+    assert max(d1.max(), d2.max()) < 1e-9
+
+
+def test_high_degree_closed_form_roots():
+    stab = importlib.import_module("fotf.stability")
+    n = 777
+    roots = stab._roots(np.array([2.0, 1.0]), np.array([0, n]), "test")  # w^n = -2
+    expected = 2 ** (1 / n) * np.exp(1j * np.pi * (2 * np.arange(n) + 1) / n)
+    dist = np.min(np.abs(expected[:, None] - roots[None, :]), axis=1)
+    assert dist.max() < 1e-13
+    assert np.unique(np.round(roots, 9)).size == n
+
+
+@pytest.mark.parametrize("c1, c0", [(2.0, 1.0), (-1.5, 1.0)])
+def test_high_degree_stability_against_winding(c1, c0):
+    """Orders 1.37 and 0.01: q = 0.01, degree 137 in w (Aberth path)."""
+    G = FOTF([1.0], [0.0], [1.0, c1, c0], [1.37, 0.01, 0.0])
+    res = G.stability()
+    assert res.q == pytest.approx(0.01) and res.roots_w.size == 137
+    n_rhp = rhp_zero_count(G.den, G.den_orders, _radius(G))
+    assert res.stable is (n_rhp == 0)
+    assert int(np.sum(G.poles().real > 0)) == n_rhp
+    for p in G.poles():
+        scale = abs(p) ** 1.37 + abs(c1) * abs(p) ** 0.01 + abs(c0)
+        assert abs(p**1.37 + c1 * p**0.01 + c0) < 1e-10 * scale
