@@ -18,10 +18,15 @@ from .params import UAMParams as UAMParams
 # --- end model --------------------------------------------------------------
 
 # --- control and simulation -------------------------------------------------
-from .controllers import FOPIDController, PIDController
-from .metrics import Metrics, compute_metrics
-from .simulate import SimulationDivergedError, SimulationResult, simulate, simulate_batch
-from .trajectory import Trajectory
+from .controllers import FOPIDController as FOPIDController
+from .controllers import PIDController as PIDController
+from .metrics import Metrics as Metrics
+from .metrics import compute_metrics as compute_metrics
+from .simulate import SimulationDivergedError as SimulationDivergedError
+from .simulate import SimulationResult as SimulationResult
+from .simulate import simulate as simulate
+from .simulate import simulate_batch as simulate_batch
+from .trajectory import Trajectory as Trajectory
 
 # --- end control and simulation ---------------------------------------------
 

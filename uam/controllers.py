@@ -93,6 +93,8 @@ class ControllerSpec:
         Squared damping of the inverse (``0`` for ``pinv``).
     impulsive : bool
         Whether the reference steps enter the feed-forward as impulses.
+    scheme : str
+        Grid scheme of ``EXACT`` channels, ``"product"`` or ``"gl"``.
     """
 
     kp: NDArray[np.float64]
@@ -106,6 +108,7 @@ class ControllerSpec:
     d_order: float
     lam2: float
     impulsive: bool
+    scheme: str = "product"
 
 
 def _gains(value: Any, name: str) -> NDArray[np.float64]:
@@ -318,6 +321,14 @@ class FOPIDController(_TaskSpaceController):
         Oustaloup band in rad/s.
     order : int, default 5
         Oustaloup order ``N`` (``2N + 1`` pole/zero pairs, FOMCON convention).
+    scheme : {"product", "gl"}, default "product"
+        Grid scheme of the ``"exact"`` realisation: ``"product"`` integrates the
+        piecewise-linear error and its jumps exactly (see
+        :doc:`/uam_simulation`); ``"gl"`` uses the Grünwald–Letnikov weights on
+        the samples (:func:`fotf.weights.gl_weights`, the sums of
+        :class:`fotf.operator.FractionalOperator` with ``method="gl"``), which
+        converges only like ``dt^(1 - mu)`` after a reference step; kept for
+        comparison.
     ik : {"pinv", "dls"}, default "pinv"
         See :class:`PIDController`.
     damping : float, optional
@@ -366,11 +377,13 @@ class FOPIDController(_TaskSpaceController):
         realisation: Literal["exact", "oustaloup", "simulink"] = "exact",
         band: tuple[float, float] = (1e-2, 1e2),
         order: int = 5,
+        scheme: Literal["product", "gl"] = "product",
         ik: Literal["pinv", "dls"] = "pinv",
         damping: float | None = None,
         feedforward: Literal["smooth", "impulsive"] = "smooth",
     ) -> None:
         super().__init__(kp, ki, kd, ik, damping, feedforward)
+        self.scheme = _choice(scheme, "scheme", ("product", "gl"))
         self.lam = _real(lam, "lam", 0.0, 1.0)
         self.mu = _real(mu, "mu", 0.0, 1.0, hi_open=True)
         if self.mu == 0.0:
@@ -412,7 +425,7 @@ class FOPIDController(_TaskSpaceController):
         if self._realisation == "exact":
             return ControllerSpec(
                 self.kp, self.ki, self.kd, EXACT, EXACT, _ZERO, _ZERO, -self.lam, self.mu,
-                self._lam2, imp,
+                self._lam2, imp, self.scheme,
             )
         ifilt = self._oustaloup(-self.lam)
         if self._realisation == "oustaloup":

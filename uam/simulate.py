@@ -293,7 +293,7 @@ def _build(fk: Any, jac: Any) -> Any:
     def _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, kp, ki, kd, iA, iB, iC, iD,
              dA, dB, dC, dD, i_kind, d_kind, lam2, sat, tau, lag, jlo, jhi, impulsive, dprev,
              dheld, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
-             E, EM, HD, status, fail_n):  # pragma: no cover - compiled
+             E, EM, HD, Fo, status, fail_n):  # pragma: no cover - compiled
         """Integrate grid points ``n0 <= n < n1`` for every batch member."""
         nb = Y.shape[0]
         ny = Y.shape[1]
@@ -376,6 +376,8 @@ def _build(fk: Any, jac: Any) -> Any:
                         hd[i] = HD[b, n, i]
                         Fi[i] = Fbar[b, 0, i]
                         Fd[i] = Fbar[b, 1, i]
+                        Fo[b, n, 0, i] = Fi[i]
+                        Fo[b, n, 1, i] = Fd[i]
                     ok = _rhs(y, hd, hds[ns, n - 1], Fi, Fd, dheld[b], ctrl, kinds, opts, work,
                               K[0])
                     for j in range(7):
@@ -456,6 +458,8 @@ def _build(fk: Any, jac: Any) -> Any:
                         sig[b, i, n] = slope[i]
                         Fbar[b, 0, i] = Fi[i]
                         Fbar[b, 1, i] = Fd[i]
+                        Fo[b, n, 0, i] = Fi[i]
+                        Fo[b, n, 1, i] = Fd[i]
                 for j in range(7):
                     Uo[b, n, j] = U0[j]
                 finite = True
@@ -504,6 +508,21 @@ def _product_weights(alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]
     p1 = 1.0 - alpha
     v = ((m + 1.0) ** p1 - m**p1) * dt ** (-alpha) / math.gamma(2.0 - alpha)
     return w, v
+
+
+def _gl_weights(alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]:
+    """Grünwald–Letnikov weights in the slope/jump form of :func:`_product_weights`.
+
+    The GL sum at ``t_n+1`` of the samples, ``h^-alpha sum_k omega_k z_(n+1-k)``,
+    rewritten for ``z`` given by slopes and jumps: the weights are the partial
+    sums ``C_m`` of ``omega`` (the coefficients of ``(1 - z)^(alpha - 1)``),
+    ``w_m = h^(1 - alpha) C_m`` and ``v_m = h^-alpha C_(m+1)``. Grünwald (1867),
+    Letnikov (1868); weights from :func:`fotf.weights.gl_weights`.
+    """
+    from fotf.weights import gl_weights
+
+    C = gl_weights(alpha - 1.0, n + 1)
+    return C[:n] * dt ** (1.0 - alpha), C[1:] * dt ** (-alpha)
 
 
 class _FarField:
@@ -583,6 +602,12 @@ class SimulationResult:
         Left limits ``e(t^-)`` of the error at the grid times, ``(N, 3)``:
         equal to `e` except at reference steps (used by the metrics to
         integrate across jumps without smearing).
+    fractional : numpy.ndarray or None
+        For the ``"exact"`` FOPID: the fractional terms ``D^-lam e`` and
+        ``D^mu e`` (shape ``(N, 2, 3)``) used on the step starting at each grid
+        time (their interval averages for ``scheme="product"``, the
+        Grünwald–Letnikov sums at the step's end for ``"gl"``); ``None``
+        otherwise.
 
     Examples
     --------
@@ -607,6 +632,7 @@ class SimulationResult:
     step_times: tuple[float, ...] = ()
     options: dict = field(default_factory=dict)
     e_left: NDArray[np.float64] | None = None
+    fractional: NDArray[np.float64] | None = None
 
     def metrics(self, **kwargs: Any):
         """Performance indices of this run (see :func:`uam.compute_metrics`).
@@ -756,6 +782,7 @@ def _stack_specs(controllers: list) -> dict[str, Any]:
         "i_order": np.array([s.i_order for s in specs]),
         "d_order": np.array([s.d_order for s in specs]),
         "impulsive": first.impulsive,
+        "scheme": [s.scheme for s in specs],
         "nI": first.i_filter.nx,
         "nD": first.d_filter.nx,
     }
@@ -941,8 +968,9 @@ def simulate_batch(
            "jD": np.zeros((B, Lw))}
     if exact:
         for b in range(B):
-            wts["kI"][b], wts["jI"][b] = _product_weights(spec["i_order"][b], Lw, dt)
-            wts["kD"][b], wts["jD"][b] = _product_weights(spec["d_order"][b], Lw, dt)
+            weights = _product_weights if spec["scheme"][b] == "product" else _gl_weights
+            wts["kI"][b], wts["jI"][b] = weights(spec["i_order"][b], Lw, dt)
+            wts["kD"][b], wts["jD"][b] = weights(spec["d_order"][b], Lw, dt)
     sig = np.zeros((B, 3, Npad))
     jmpI = np.zeros((B, 3, Npad))
     jmpD = np.zeros((B, 3, Npad))
@@ -953,6 +981,7 @@ def simulate_batch(
     H = np.zeros((B, N + 1, 3))
     E = np.zeros((B, N + 1, 3))
     EM = np.zeros((B, N + 1, 3))
+    Fo = np.zeros((B, N + 1, 2, 3))
     HD = np.zeros((B, N + 1, 3))
     status = np.zeros(B, dtype=np.int64)
     fail_n = np.full(B, -1, dtype=np.int64)
@@ -967,7 +996,7 @@ def simulate_batch(
              spec["dB"], spec["dC"], spec["dD"], spec["i_kind"], spec["d_kind"], spec["lam2"],
              sat, tau, lag, jlo, jhi, spec["impulsive"], dprev, dheld, Fbar, wts["kI"],
              wts["jI"], wts["kD"], wts["jD"], sig, jmpI, jmpD, farI, farD, eprev, Q, Uo,
-             H, E, EM, HD, status, fail_n)
+             H, E, EM, HD, Fo, status, fail_n)
 
     if exact:
         far = _FarField(wts, _BLOCK)
@@ -1005,6 +1034,7 @@ def simulate_batch(
         SimulationResult(
             t.copy(), Q[b], Uo[b], H[b], HD[b], E[b], controllers[b].name,
             controllers[b].realisation, solver, dt, steps, dict(options), EM[b],
+            Fo[b] if exact else None,
         )
         for b in range(B)
     ]

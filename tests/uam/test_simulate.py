@@ -391,3 +391,34 @@ def test_fopid_simulink_matches_scalar_block_diagram(model):
         y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         out.append(traj.hd(res.t[n + 1])[0] - y[0])
     np.testing.assert_allclose(res.e[:, 0], out, atol=1e-5)
+
+
+def test_gl_scheme_equals_fotf_fractional_operator(model):
+    from fotf.operator import FractionalOperator
+
+    dt = 1e-3
+    traj = helix(steps=[(0.1, [1.0, -0.5, 0.2]), (0.3, -0.4)])
+    q0 = start_with_error(model, traj, np.array([0.05, 0.0, -0.02]))
+    res = simulate(model, FOPIDController(KP, KI, KD, LAM, MU, scheme="gl"), traj, 0.6, dt,
+                   q0=q0)
+    for ch, alpha in ((0, -LAM), (1, MU)):
+        op = FractionalOperator(alpha, dt, method="gl", shape=(3,))
+        y = np.array([op.step(x) for x in res.e])
+        # the step ending at t_n+1 uses the left limit e(t_n+1^-) as its last sample
+        expected = y[1:] - dt ** (-alpha) * (res.e[1:] - res.e_left[1:])
+        np.testing.assert_allclose(res.fractional[:-1, ch], expected, rtol=1e-10, atol=1e-10)
+
+
+def test_gl_scheme_is_far_off_after_a_jump_product_is_not(model):
+    # the t^(1 - mu) layer after a step: GL on samples misses the ISE by tens of %
+    ts, amp, T = 0.5, 2.0, 4.0
+    traj = helix(steps=[(ts, amp)])
+    ise = {s: simulate(model, FOPIDController(KP, KI, KD, LAM, MU, scheme=s), traj, ts + T,
+                       1e-3).metrics(t_start=ts).ise[0] for s in ("product", "gl")}
+    u, w = np.polynomial.legendre.leggauss(40)
+    ub = T**0.2
+    uu = 0.5 * ub * (u + 1)
+    ref = sum(0.5 * ub * wi * 5 * ui**4 * (amp * _g_talbot(ui**5)) ** 2
+              for ui, wi in zip(uu, w, strict=True))
+    assert abs(ise["product"] / ref - 1) < 5e-3
+    assert ise["gl"] / ref - 1 > 0.1
