@@ -94,7 +94,7 @@ class ControllerSpec:
     impulsive : bool
         Whether the reference steps enter the feed-forward as impulses.
     scheme : str
-        Grid scheme of ``EXACT`` channels, ``"product"`` or ``"gl"``.
+        Grid scheme of ``EXACT`` channels, ``"product"``, ``"gl"`` or ``"flmm"``.
     """
 
     kp: NDArray[np.float64]
@@ -321,13 +321,13 @@ class FOPIDController(_TaskSpaceController):
         Oustaloup band in rad/s.
     order : int, default 5
         Oustaloup order ``N`` (``2N + 1`` pole/zero pairs, FOMCON convention).
-    scheme : {"product", "gl"}, default "product"
+    scheme : {"product", "gl", "flmm"}, default "product"
         Grid scheme of the ``"exact"`` realisation: ``"product"`` integrates the
         piecewise-linear error and its jumps exactly (see
-        :doc:`/uam_simulation`); ``"gl"`` uses the Grünwald–Letnikov weights on
-        the samples (:func:`fotf.weights.gl_weights`, the sums of
-        :class:`fotf.operator.FractionalOperator` with ``method="gl"``), which
-        converges only like ``dt^(1 - mu)`` after a reference step; kept for
+        :doc:`/uam_simulation`); ``"gl"`` and ``"flmm"`` use the
+        Grünwald–Letnikov or Lubich BDF2 weights on the samples (the sums of
+        :class:`fotf.operator.FractionalOperator` with that `method`), which
+        converge only like ``dt^(1 - mu)`` after a reference step; kept for
         comparison.
     ik : {"pinv", "dls"}, default "pinv"
         See :class:`PIDController`.
@@ -377,13 +377,13 @@ class FOPIDController(_TaskSpaceController):
         realisation: Literal["exact", "oustaloup", "simulink"] = "exact",
         band: tuple[float, float] = (1e-2, 1e2),
         order: int = 5,
-        scheme: Literal["product", "gl"] = "product",
+        scheme: Literal["product", "gl", "flmm"] = "product",
         ik: Literal["pinv", "dls"] = "pinv",
         damping: float | None = None,
         feedforward: Literal["smooth", "impulsive"] = "smooth",
     ) -> None:
         super().__init__(kp, ki, kd, ik, damping, feedforward)
-        self.scheme = _choice(scheme, "scheme", ("product", "gl"))
+        self.scheme = _choice(scheme, "scheme", ("product", "gl", "flmm"))
         self.lam = _real(lam, "lam", 0.0, 1.0)
         self.mu = _real(mu, "mu", 0.0, 1.0, hi_open=True)
         if self.mu == 0.0:

@@ -510,18 +510,22 @@ def _product_weights(alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]
     return w, v
 
 
-def _gl_weights(alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]:
-    """Grünwald–Letnikov weights in the slope/jump form of :func:`_product_weights`.
+def _sample_weights(scheme: str, alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]:
+    """Sample-convolution weights in the slope/jump form of :func:`_product_weights`.
 
-    The GL sum at ``t_n+1`` of the samples, ``h^-alpha sum_k omega_k z_(n+1-k)``,
-    rewritten for ``z`` given by slopes and jumps: the weights are the partial
-    sums ``C_m`` of ``omega`` (the coefficients of ``(1 - z)^(alpha - 1)``),
-    ``w_m = h^(1 - alpha) C_m`` and ``v_m = h^-alpha C_(m+1)``. Grünwald (1867),
-    Letnikov (1868); weights from :func:`fotf.weights.gl_weights`.
+    A convolution quadrature on the samples, ``h^-alpha sum_k omega_k z_(n+1-k)``
+    at ``t_n+1``, rewritten for ``z`` given by slopes and jumps: the weights are
+    the partial sums ``C_m`` of ``omega``, ``w_m = h^(1 - alpha) C_m`` and
+    ``v_m = h^-alpha C_(m+1)``. ``omega`` are the Grünwald–Letnikov weights
+    (``scheme="gl"``; Grünwald 1867, Letnikov 1868) or Lubich's fractional BDF2
+    weights (``"flmm"``; Ch. Lubich, "Discretized fractional calculus", SIAM J.
+    Math. Anal. 17(3), 1986), both from :mod:`fotf.weights`, without starting
+    weights (as :class:`fotf.operator.FractionalOperator`).
     """
-    from fotf.weights import gl_weights
+    from fotf.weights import gl_weights, lubich_weights
 
-    C = gl_weights(alpha - 1.0, n + 1)
+    omega = gl_weights(alpha, n + 1) if scheme == "gl" else lubich_weights(alpha, n + 1, 2)
+    C = np.cumsum(omega)
     return C[:n] * dt ** (1.0 - alpha), C[1:] * dt ** (-alpha)
 
 
@@ -606,7 +610,7 @@ class SimulationResult:
         For the ``"exact"`` FOPID: the fractional terms ``D^-lam e`` and
         ``D^mu e`` (shape ``(N, 2, 3)``) used on the step starting at each grid
         time (their interval averages for ``scheme="product"``, the
-        Grünwald–Letnikov sums at the step's end for ``"gl"``); ``None``
+        sample sums at the step's end for ``"gl"`` and ``"flmm"``); ``None``
         otherwise.
 
     Examples
@@ -968,9 +972,12 @@ def simulate_batch(
            "jD": np.zeros((B, Lw))}
     if exact:
         for b in range(B):
-            weights = _product_weights if spec["scheme"][b] == "product" else _gl_weights
-            wts["kI"][b], wts["jI"][b] = weights(spec["i_order"][b], Lw, dt)
-            wts["kD"][b], wts["jD"][b] = weights(spec["d_order"][b], Lw, dt)
+            scheme = spec["scheme"][b]
+            for ch, order in (("I", spec["i_order"][b]), ("D", spec["d_order"][b])):
+                if scheme == "product":
+                    wts["k" + ch][b], wts["j" + ch][b] = _product_weights(order, Lw, dt)
+                else:
+                    wts["k" + ch][b], wts["j" + ch][b] = _sample_weights(scheme, order, Lw, dt)
     sig = np.zeros((B, 3, Npad))
     jmpI = np.zeros((B, 3, Npad))
     jmpD = np.zeros((B, 3, Npad))

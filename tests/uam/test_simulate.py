@@ -393,19 +393,20 @@ def test_fopid_simulink_matches_scalar_block_diagram(model):
     np.testing.assert_allclose(res.e[:, 0], out, atol=1e-5)
 
 
-def test_gl_scheme_equals_fotf_fractional_operator(model):
+@pytest.mark.parametrize("scheme", ["gl", "flmm"])
+def test_sample_schemes_equal_fotf_fractional_operator(model, scheme):
     from fotf.operator import FractionalOperator
 
     dt = 1e-3
     traj = helix(steps=[(0.1, [1.0, -0.5, 0.2]), (0.3, -0.4)])
     q0 = start_with_error(model, traj, np.array([0.05, 0.0, -0.02]))
-    res = simulate(model, FOPIDController(KP, KI, KD, LAM, MU, scheme="gl"), traj, 0.6, dt,
+    res = simulate(model, FOPIDController(KP, KI, KD, LAM, MU, scheme=scheme), traj, 0.6, dt,
                    q0=q0)
     for ch, alpha in ((0, -LAM), (1, MU)):
-        op = FractionalOperator(alpha, dt, method="gl", shape=(3,))
+        op = FractionalOperator(alpha, dt, method=scheme, shape=(3,))
         y = np.array([op.step(x) for x in res.e])
         # the step ending at t_n+1 uses the left limit e(t_n+1^-) as its last sample
-        expected = y[1:] - dt ** (-alpha) * (res.e[1:] - res.e_left[1:])
+        expected = y[1:] - np.asarray(op.weights)[0] * (res.e[1:] - res.e_left[1:])
         np.testing.assert_allclose(res.fractional[:-1, ch], expected, rtol=1e-10, atol=1e-10)
 
 
