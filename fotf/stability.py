@@ -227,19 +227,26 @@ def _aberth(
         if idx.size == 0:
             return z
         za = z[idx]
-        t = log_c[None, :] + powers[None, :] * np.log(za)[:, None]
-        e = np.exp(t - t.real.max(axis=1, keepdims=True))
-        p = e.sum(axis=1)
-        # backward-error stop: |P(z)| at the rounding level of its terms (z^n via
-        # exp(n log z) carries a relative error of about n eps)
-        noise = 4 * eps * (np.abs(e) * (1.0 + powers[None, :])).sum(axis=1)
-        at_noise = np.abs(p) <= noise
-        dp = (e * powers[None, :]).sum(axis=1) / za
-        ratio = p / dp
-        diff = za[:, None] - z[None, :]
-        diff[np.arange(idx.size), idx] = np.inf
-        s = (1.0 / diff).sum(axis=1)
-        step = ratio / (1.0 - ratio * s)
+        with np.errstate(all="ignore"):
+            t = log_c[None, :] + powers[None, :] * np.log(za)[:, None]
+            e = np.exp(t - t.real.max(axis=1, keepdims=True))
+            p = e.sum(axis=1)
+            # backward-error stop: |P(z)| at the rounding level of its terms (z^n via
+            # exp(n log z) carries a relative error of about n eps)
+            noise = 4 * eps * (np.abs(e) * (1.0 + powers[None, :])).sum(axis=1)
+            at_noise = np.abs(p) <= noise
+            dp = (e * powers[None, :]).sum(axis=1) / za
+            ratio = p / dp
+            diff = za[:, None] - z[None, :]
+            diff[np.arange(idx.size), idx] = np.inf
+            s = (1.0 / diff).sum(axis=1)
+            step = ratio / (1.0 - ratio * s)
+        # a critical point (P' = 0) or two coinciding approximations: kick the
+        # point off by a small deterministic rotation instead of producing NaN
+        bad = ~np.isfinite(step) | ~np.isfinite(za - step) | (za - step == 0)
+        if np.any(bad):
+            at_noise = at_noise & ~bad
+            step[bad] = za[bad] * 1e-3 * np.exp(1j * (0.5 + idx[bad]))
         z[idx] = za - step
         done = at_noise | (np.abs(step) <= 16 * eps * np.abs(z[idx]))
         active[idx[done]] = False
