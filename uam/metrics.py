@@ -128,6 +128,7 @@ def compute_metrics(
     event_time: float | None = None,
     settle_tol: float | None = None,
     settle_fraction: float = 0.02,
+    ise_method: str = "trapezoid",
 ) -> Metrics:
     """ISE, IAE, ITAE, ITSE, settling time, overshoot and effort of a run.
 
@@ -153,6 +154,10 @@ def compute_metrics(
         deviation from the final value after the event.
     settle_fraction : float, default 0.02
         Relative band used when `settle_tol` is not given.
+    ise_method : {"trapezoid", "state"}, default "trapezoid"
+        ``"state"`` takes the ISE from the integrator states ``int e^2`` that
+        :func:`uam.simulate` advances with the solver (``result.ise_state``,
+        accurate to the solver's order between grid points); needs `result`.
 
     Returns
     -------
@@ -175,7 +180,11 @@ def compute_metrics(
     array([3.91, 3.91, 3.91])
     """
     step_times: tuple[float, ...] = ()
+    if ise_method not in ("trapezoid", "state"):
+        raise ValueError(f"ise_method must be 'trapezoid' or 'state', got {ise_method!r}")
+    ise_state = None
     if result is not None:
+        ise_state = getattr(result, "ise_state", None)
         if t is not None or e is not None:
             raise TypeError("give either result or t and e, not both")
         t, e, U = result.t, result.e, result.U
@@ -214,7 +223,12 @@ def compute_metrics(
     i1 = int(np.searchsorted(t, t1 + 1e-12, side="right"))
     tw, ew, elw = t[i0:i1], e[i0:i1], e_left[i0:i1]
     tau = (tw - t0)[:, None]
-    ise = _trapz_left(tw, ew**2, elw**2)
+    if ise_method == "state":
+        if ise_state is None:
+            raise ValueError("ise_method='state' needs a SimulationResult with ise_state")
+        ise = np.asarray(ise_state[i1 - 1] - ise_state[i0], dtype=float)
+    else:
+        ise = _trapz_left(tw, ew**2, elw**2)
     iae = _trapz_left(tw, np.abs(ew), np.abs(elw))
     itae = _trapz_left(tw, tau * np.abs(ew), tau * np.abs(elw))
     itse = _trapz_left(tw, tau * ew**2, tau * elw**2)

@@ -201,6 +201,8 @@ def _build(fk: Any, jac: Any) -> Any:
             else:
                 dy[ia + j] = 0.0
                 U[j] = u
+        for i in range(3):
+            dy[ia + 7 + i] = e[i] * e[i]  # ISE integrator states
         for j in range(4, 7):
             qj = y[j]
             if (qj >= jhi[j - 4] and U[j] > 0.0) or (qj <= jlo[j - 4] and U[j] < 0.0):
@@ -293,7 +295,7 @@ def _build(fk: Any, jac: Any) -> Any:
     def _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, kp, ki, kd, iA, iB, iC, iD,
              dA, dB, dC, dD, i_kind, d_kind, lam2, sat, tau, lag, jlo, jhi, impulsive, dprev,
              dheld, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
-             E, EM, HD, Fo, status, fail_n):  # pragma: no cover - compiled
+             E, EM, HD, Fo, IS, status, fail_n):  # pragma: no cover - compiled
         """Integrate grid points ``n0 <= n < n1`` for every batch member."""
         nb = Y.shape[0]
         ny = Y.shape[1]
@@ -357,6 +359,8 @@ def _build(fk: Any, jac: Any) -> Any:
                     E[b, n, i] = hdn - h[i]
                 for j in range(7):
                     Q[b, n, j] = y[j]
+                for i in range(3):
+                    IS[b, n, i] = y[ny - 3 + i]
                 # --- Simulink Derivative block: quotient over the last major step
                 if d_kind == 1:
                     for i in range(3):
@@ -612,6 +616,10 @@ class SimulationResult:
         time (their interval averages for ``scheme="product"``, the
         sample sums at the step's end for ``"gl"`` and ``"flmm"``); ``None``
         otherwise.
+    ise_state : numpy.ndarray or None
+        ``int_0^t e^2`` per axis, ``(N, 3)``, from integrator states advanced by
+        the solver with the other states (``compute_metrics(...,
+        ise_method="state")``).
 
     Examples
     --------
@@ -637,6 +645,7 @@ class SimulationResult:
     options: dict = field(default_factory=dict)
     e_left: NDArray[np.float64] | None = None
     fractional: NDArray[np.float64] | None = None
+    ise_state: NDArray[np.float64] | None = None
 
     def metrics(self, **kwargs: Any):
         """Performance indices of this run (see :func:`uam.compute_metrics`).
@@ -952,7 +961,8 @@ def simulate_batch(
 
     B = len(controllers)
     nI, nD = spec["nI"], spec["nD"]
-    ny = 7 + 3 * nI + 3 * nD + 7
+    ia = 7 + 3 * nI + 3 * nD
+    ny = ia + 7 + 3  # q, filter states, lag states, ISE integrators
     Y = np.zeros((B, ny))
     Y[:, :7] = q_init
     _run = _kernel(model.params, model.convention)[0]
@@ -965,7 +975,7 @@ def simulate_batch(
             v = hds[0, 0] + spec["kp"][b] * e0
             Pb = J.T @ np.linalg.inv(J @ J.T + spec["lam2"][b] * np.eye(3))
             u = np.clip(Pb @ v, -sat, sat)
-            Y[b, ny - 7:] = np.where(tau > 0, u, 0.0)
+            Y[b, ia:ia + 7] = np.where(tau > 0, u, 0.0)
     Npad = ((N + _BLOCK - 1) // _BLOCK) * _BLOCK if exact else 1
     Lw = 2 * Npad if exact else 1
     wts = {"kI": np.zeros((B, Lw)), "jI": np.zeros((B, Lw)), "kD": np.zeros((B, Lw)),
@@ -989,6 +999,7 @@ def simulate_batch(
     E = np.zeros((B, N + 1, 3))
     EM = np.zeros((B, N + 1, 3))
     Fo = np.zeros((B, N + 1, 2, 3))
+    IS = np.zeros((B, N + 1, 3))
     HD = np.zeros((B, N + 1, 3))
     status = np.zeros(B, dtype=np.int64)
     fail_n = np.full(B, -1, dtype=np.int64)
@@ -1003,7 +1014,7 @@ def simulate_batch(
              spec["dB"], spec["dC"], spec["dD"], spec["i_kind"], spec["d_kind"], spec["lam2"],
              sat, tau, lag, jlo, jhi, spec["impulsive"], dprev, dheld, Fbar, wts["kI"],
              wts["jI"], wts["kD"], wts["jD"], sig, jmpI, jmpD, farI, farD, eprev, Q, Uo,
-             H, E, EM, HD, Fo, status, fail_n)
+             H, E, EM, HD, Fo, IS, status, fail_n)
 
     if exact:
         far = _FarField(wts, _BLOCK)
@@ -1041,7 +1052,7 @@ def simulate_batch(
         SimulationResult(
             t.copy(), Q[b], Uo[b], H[b], HD[b], E[b], controllers[b].name,
             controllers[b].realisation, solver, dt, steps, dict(options), EM[b],
-            Fo[b] if exact else None,
+            Fo[b] if exact else None, IS[b],
         )
         for b in range(B)
     ]

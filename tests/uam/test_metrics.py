@@ -71,3 +71,19 @@ def test_bad_input(kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         compute_metrics(**args)
+
+
+def test_ise_state_agrees_with_closed_form():
+    # P law after a step: e = a exp(-kp (t - ts)), ISE = a^2 (1 - exp(-2 kp T)) / (2 kp)
+    import uam
+
+    kp, a, ts, T = 2.0, 0.3, 0.25, 1.0
+    traj = uam.Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(ts, a)])
+    res = uam.simulate(uam.UAM(), uam.PIDController(kp, 0, 0), traj, ts + T, 0.01)
+    exact = a**2 * (1 - math.exp(-2 * kp * T)) / (2 * kp)
+    state = res.metrics(ise_method="state").ise
+    trap = res.metrics().ise
+    np.testing.assert_allclose(state, exact, rtol=1e-8)   # RK4 order
+    np.testing.assert_allclose(trap, exact, rtol=1e-3)    # trapezoid, O(dt^2)
+    with pytest.raises(ValueError, match="ise_method"):
+        res.metrics(ise_method="simpson")

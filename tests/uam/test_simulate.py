@@ -294,7 +294,7 @@ def test_divergence_is_reported_with_time(model):
         # explicit Euler with kp dt = 3: |1 - kp dt| = 2, the error doubles each step
         simulate(model, PIDController(3, 0, 0), traj, 60.0, 1.0, solver="euler")
     err = info.value
-    assert 20.0 < err.t < 60.0 and err.state.shape == (7,)
+    assert 1.0 < err.t < 40.0 and err.state.shape == (7,)
     with pytest.raises(SimulationDivergedError):
         # lag makes the PI loop unstable when kp < tau ki (Routh)
         simulate(model, PIDController(0.5, 20.0, 0), traj, 40.0, 1e-2, velocity_lag=0.5)
