@@ -48,6 +48,7 @@ from .operator import FractionalOperator
 from .timeresp import forced_response, impulse_response, step_response
 from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
 from .laplace import inverse_laplace_response
+from .fde import FDEResult, solve_fde
 # --- end time domain --------------------------------------------------------
 
 __all__ = [name for name in dir() if not name.startswith("_")]
