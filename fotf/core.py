@@ -535,13 +535,13 @@ class FOTF:
         )
 
     # ----------------------------------------------------------- connections
-    def feedback(self, other: Any = 1, sign: int = -1) -> FOTF:
-        """Closed loop ``G / (1 - sign G H)``, `other` as ``H``.
+    def feedback(self, H: Any = 1, sign: int = -1) -> FOTF:
+        """Closed loop ``G / (1 - sign G H)``, feedback path `H`.
 
         Parameters
         ----------
-        other : FOTF, control.TransferFunction or float, optional
-            Feedback system ``H`` (default 1, unity feedback).
+        H : FOTF, control.TransferFunction or float, optional
+            Feedback system (default 1, unity feedback).
         sign : {-1, 1}, optional
             -1 (default) for negative feedback, +1 for positive feedback.
 
@@ -567,7 +567,7 @@ class FOTF:
         """
         if isinstance(sign, bool) or sign not in (-1, 1):
             raise ValueError(f"sign must be -1 or 1, got {sign!r}")
-        H = _convert(other, "other")
+        H = _convert(H, "H")
         if self.is_zero():
             return self
         if H.is_zero():

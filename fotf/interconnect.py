@@ -15,27 +15,29 @@ from .core import FOTF, _convert
 __all__ = ["feedback", "parallel", "series"]
 
 
-def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
-    """Feedback connection ``sys1 / (1 - sign sys1 sys2)``.
+def feedback(G: Any, H: Any = 1, sign: int = -1) -> FOTF:
+    """Feedback connection ``G / (1 - sign G H)``.
 
     Parameters
     ----------
-    sys1 : FOTF, control.TransferFunction or float
-        Forward path ``G``.
-    sys2 : FOTF, control.TransferFunction or float, optional
-        Feedback path ``H`` (default 1).
+    G : FOTF, control.TransferFunction or float
+        Forward path.
+    H : FOTF, control.TransferFunction or float, optional
+        Feedback path (default 1, unity feedback).
     sign : {-1, 1}, optional
         -1 (default) for negative feedback, +1 for positive feedback.
 
     Returns
     -------
     FOTF
-        The closed loop.
+        The closed loop, numerator ``n_G d_H`` and denominator
+        ``d_G d_H - sign n_G n_H``.
 
     Raises
     ------
     ValueError
-        If the loop has a delay (not representable exactly) or `sign` is not +-1.
+        If the loop has a delay (not representable exactly), ``1 - sign G H`` is
+        identically zero, or `sign` is not +-1.
 
     See Also
     --------
@@ -50,7 +52,7 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
     ---------
     s^1.5 + 3
     """
-    return _convert(sys1, "sys1").feedback(_convert(sys2, "sys2"), sign=sign)
+    return _convert(G, "G").feedback(_convert(H, "H"), sign=sign)
 
 
 def series(*sys: Any) -> FOTF:

@@ -20,7 +20,7 @@ def test_feedback_property(G, H):
     # skip (near) algebraic loops 1 -+ G H = 0
     assume(min(np.abs(1 + g).min(), np.abs(1 + g * h).min(), np.abs(1 - g * h).min()) > 1e-3)
     assert _close(fotf.feedback(G, 1)(S), g / (1 + g), 1e-9)
-    assert _close(G.feedback(H)(S), g / (1 + g * h), 1e-9)
+    assert _close(G.feedback(H=H)(S), g / (1 + g * h), 1e-9)
     assert _close(fotf.feedback(G, H, sign=1)(S), g / (1 - g * h), 1e-9)
 
 
@@ -68,7 +68,7 @@ def test_bad_arguments():
     G = fotf.fotf("1/(s+1)")
     with pytest.raises(ValueError, match="sign must be -1 or 1, got 2"):
         fotf.feedback(G, 1, sign=2)
-    with pytest.raises(TypeError, match="sys2 must be"):
+    with pytest.raises(TypeError, match="H must be"):
         fotf.feedback(G, "x")
     with pytest.raises(TypeError, match=r"sys\[1\] must be"):
         fotf.series(G, None)
