@@ -12,6 +12,9 @@ step time is the value after the jump), so a jump is not smeared over a step:
 
 with ``t_0 = t_start``, and the control effort ``\int |U|^2 dt`` (sum over the
 seven inputs; per input in ``effort_per_input``).
+Alternatively (``ise_method="state"``) the ISE is read from integrator states
+``z' = e^2`` that :func:`uam.simulate` advances with the solver, which is
+accurate to the solver's order between the grid points.
 
 Settling time and overshoot refer to an *event* (by default the first reference
 step, or the start of the run): over ``[t_event, t_stop]`` (``t_stop`` the next
