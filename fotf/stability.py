@@ -279,10 +279,16 @@ def _map_to_s(roots_w: NDArray, q: float) -> NDArray[np.complex128]:
     # arg w = +q pi is s on the negative real axis (arg s = pi, principal); the
     # conjugate root at -q pi would need arg s = -pi, which is not on the sheet
     on_cut = (np.abs(np.abs(arg) - q * np.pi) <= _CUT_TOL) & (roots_w.imag >= 0)
-    w = roots_w[inside]
-    s = np.abs(w) ** (1.0 / q) * np.exp(1j * arg[inside] / q)
-    s_cut = -np.abs(roots_w[on_cut]) ** (1.0 / q) + 0j
-    return np.sort_complex(np.concatenate([s, s_cut]))
+    with np.errstate(over="ignore"):
+        mag_in = np.abs(roots_w[inside]) ** (1.0 / q)
+        mag_cut = np.abs(roots_w[on_cut]) ** (1.0 / q)
+    if not (np.all(np.isfinite(mag_in)) and np.all(np.isfinite(mag_cut))):
+        raise ArithmeticError(
+            f"a pole or zero lies beyond the floating-point range: |s| = |w|^(1/q) with "
+            f"q={q:.6g} overflows"
+        )
+    s = mag_in * np.exp(1j * arg[inside] / q)
+    return np.sort_complex(np.concatenate([s, -mag_cut + 0j]))
 
 
 def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:

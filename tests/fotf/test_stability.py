@@ -292,3 +292,11 @@ def test_high_degree_stability_against_winding(c1, c0):
     for p in G.poles():
         scale = abs(p) ** 1.37 + abs(c1) * abs(p) ** 0.01 + abs(c0)
         assert abs(p**1.37 + c1 * p**0.01 + c0) < 1e-10 * scale
+
+
+def test_pole_beyond_float_range_is_reported():
+    # s^0.002 = 5 on the sheet -> s = 5^500, beyond 1e308
+    G = FOTF([1.0], [0.0], [1.0, -5.0], [0.002, 0.0])
+    assert G.is_stable() is False  # w = 5 has arg 0 < q pi/2
+    with pytest.raises(ArithmeticError, match="floating-point range"):
+        G.poles()
