@@ -60,7 +60,7 @@ def inverse_laplace_response(
 
     Computes :math:`y(t) = \mathcal{L}^{-1}[F](t)` with ``F(s) = G(s)/s``
     (``kind="step"``) or ``F(s) = G(s)`` (``kind="impulse"``) to near machine
-    precision. The poles of ``G`` on the principal sheet (found from the
+    precision. The poles of ``G`` on the principal sheet (``G.poles()``, from the
     commensurate-order pseudo-polynomial of the denominator) are removed from ``F``
     with their principal parts, whose inverse transforms
     :math:`d_k t^{k-1} e^{p t}/(k-1)!` are added exactly; the remainder, analytic in
@@ -196,6 +196,21 @@ def _commensurate_multiplier(orders: NDArray[np.float64]) -> int:
     )
 
 
+def _poles_of(G0: FOTF) -> NDArray[np.complex128]:
+    """Non-zero poles of G0 on the principal sheet (the origin is left to the contour).
+
+    ``G0.poles()`` is used where the class provides it; otherwise they are computed
+    here. Either way they are polished by Newton steps on the pseudo-polynomial.
+    """
+    method = getattr(G0, "poles", None)
+    if not callable(method):
+        return _principal_poles(G0)
+    p = np.asarray(method(), dtype=complex).ravel()
+    scale = max(1.0, float(np.max(np.abs(p)))) if p.size else 1.0
+    p = p[np.abs(p) > 1e-12 * scale]
+    return _polish(G0.den, G0.den_orders, p)
+
+
 def _principal_poles(G0: FOTF) -> NDArray[np.complex128]:
     """Poles of G0 on the principal sheet, from the polynomial in w = s^(1/m)."""
     a, orders = G0.den, G0.den_orders
@@ -219,7 +234,15 @@ def _principal_poles(G0: FOTF) -> NDArray[np.complex128]:
             )
         w = w[arg < math.pi / m]
         s = w.astype(complex) ** m
-    # polish the roots on the principal branch with Newton steps
+    return _polish(a, orders, s)
+
+
+def _polish(
+    a: NDArray[np.float64], orders: NDArray[np.float64], s: NDArray[np.complex128]
+) -> NDArray[np.complex128]:
+    """Newton steps on sum_k a_k s^orders_k (principal branch) from the roots s."""
+    if s.size == 0:
+        return s
     for _ in range(3):
         d_val = np.zeros(s.shape, dtype=complex)
         d_der = np.zeros(s.shape, dtype=complex)
@@ -235,7 +258,7 @@ def _principal_poles(G0: FOTF) -> NDArray[np.complex128]:
 
 def _pole_clusters(G0: FOTF, F: Any, rational: bool) -> list[tuple[complex, NDArray]]:
     """Centres and Laurent coefficients d_1..d_K of F at the poles of G0."""
-    poles = _principal_poles(G0)
+    poles = _poles_of(G0)
     if poles.size == 0:
         return []
     # group nearly equal roots (multiple poles come out of np.roots as clusters)
