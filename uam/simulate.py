@@ -35,7 +35,7 @@ step contributes ``a (t - t_k)^-mu / Gamma(1 - mu)`` and
 ``a (t - t_k)^lam / Gamma(1 + lam)``). Over ``[t_n, t_n+1]`` the RK stages use the
 *interval average* of the fractional terms, which is linear in the unknown
 slope ``(e_n+1 - e_n) / dt``; the slope is found by quasi-Newton iteration
-(tolerance ``1e-13``, at most 50 iterations, non-convergence raises). The
+(tolerance ``1e-13``, at most 100 iterations, non-convergence raises). The
 closed loop is thus solved as a fractional ODE on the grid, and `solver` only
 applies to the integer-order part. The history sums use the Hairer–Lubich–
 Schlichte splitting into a direct near field and FFT far-field blocks.
@@ -85,9 +85,10 @@ _TABLEAUX = {
 
 #: status codes of the kernel
 _OK, _DIVERGED, _NOCONV, _SINGULAR = 0, 1, 2, 3
+_MAXIT = 100
 _REASONS = {
     _DIVERGED: "the state became non-finite or exceeded 1e8 in magnitude",
-    _NOCONV: "the implicit fractional step did not converge in 50 iterations",
+    _NOCONV: f"the implicit fractional step did not converge in {_MAXIT} iterations",
     _SINGULAR: "J J^T + damping^2 I is not positive definite (pseudoinverse failed)",
 }
 _BLOCK = 256
@@ -317,6 +318,8 @@ def _build(fk: Any, jac: Any) -> Any:
         histD = np.zeros(3)
         slope = np.zeros(3)
         res = np.zeros(3)
+        prev_slope = np.zeros(3)
+        prev_res = np.zeros(3)
         hdv = np.empty(3)
         exact = i_kind == 2 or d_kind == 2
         nI = iA.shape[1]
@@ -425,7 +428,7 @@ def _build(fk: Any, jac: Any) -> Any:
                         else:
                             slope[i] = 0.0
                     converged = False
-                    for _it in range(50):
+                    for it in range(_MAXIT):
                         for i in range(3):
                             Fi[i] = histI[i] + wkI[b, 0] * slope[i]
                             Fd[i] = histD[i] + wkD[b, 0] * slope[i]
@@ -437,12 +440,19 @@ def _build(fk: Any, jac: Any) -> Any:
                         worst = 0.0
                         for i in range(3):
                             e_new = pos[n + 1, i] + stepv[n, i] - h[i]
-                            s_new = (e_new - eprev[b, i]) / dt
-                            # d(new slope)/d(slope) of the task-space error dynamics
+                            r = (e_new - eprev[b, i]) / dt - slope[i]
+                            # residual r(slope) has dr/dslope in [-c, -1] (c: the task-space
+                            # dynamics without lag or saturation); secant estimate, clamped
                             c = 1.0 + (ki[b, i] * wkI[b, 0] + kd[b, i] * wkD[b, 0]) * (
                                 1.0 - 0.5 * kp[b, i] * dt)
-                            res[i] = (s_new - slope[i]) / c
-                            err = abs(s_new - slope[i]) * dt / (1.0 + abs(e_new))
+                            drd = -c
+                            if it > 0 and slope[i] != prev_slope[i]:
+                                drd = (r - prev_res[i]) / (slope[i] - prev_slope[i])
+                                drd = min(-1.0, max(-c, drd))
+                            prev_slope[i] = slope[i]
+                            prev_res[i] = r
+                            res[i] = -r / drd
+                            err = abs(r) * dt / (1.0 + abs(e_new))
                             if err > worst:
                                 worst = err
                         if worst < 1e-13:

@@ -423,3 +423,13 @@ def test_gl_scheme_is_far_off_after_a_jump_product_is_not(model):
               for ui, wi in zip(uu, w, strict=True))
     assert abs(ise["product"] / ref - 1) < 5e-3
     assert ise["gl"] / ref - 1 > 0.1
+
+
+def test_exact_fopid_with_lag_and_saturation_converges(model):
+    # the implicit fractional step must converge even when the lag and the
+    # saturation make the step's response to the fractional term tiny
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
+    res = simulate(model, FOPIDController(3, 0.1, 20.0, 0.1, 0.8), traj, 2.0, 1e-3,
+                   velocity_lag=0.05, saturation=0.5)
+    assert np.all(np.abs(res.U) <= 0.5 + 1e-12)
+    assert abs(res.e[-1, 0]) < 0.5
