@@ -291,10 +291,12 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
     values = np.exp(s - beta * log_s - gamma * np.log(1 - z * np.exp(-alpha * log_s)))
     integral = h * np.sum(values * ds) / (2j * math.pi)
     residues = 0j
-    for sj in s_all[j + 1 :]:
-        # residue of e^s s^(alpha - beta) / (s^alpha - z) at s^alpha = z
-        residues += sj ** (1 - beta) * np.exp(sj) / alpha
-    result = complex(integral + residues)
+    with np.errstate(over="ignore", invalid="ignore"):
+        # overflow is reported below as a ValueError
+        for sj in s_all[j + 1 :]:
+            # residue of e^s s^(alpha - beta) / (s^alpha - z) at s^alpha = z
+            residues += sj ** (1 - beta) * np.exp(sj) / alpha
+        result = complex(integral + residues)
     if not (math.isfinite(result.real) and math.isfinite(result.imag)):
         raise ValueError(
             f"mittag_leffler: the value at z = {z} overflows double precision "

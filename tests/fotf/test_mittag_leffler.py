@@ -142,3 +142,8 @@ def test_bad_z():
         mittag_leffler(1.0, "0.5")
     with pytest.raises(ValueError, match="order"):
         mittag_leffler_derivative(1.0, 0.5, order=-1)
+
+
+def test_overflow_is_reported():
+    with pytest.raises(ValueError, match="overflows"):
+        mittag_leffler(1000.0, 0.5)          # about exp(1e6)
