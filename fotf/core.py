@@ -118,6 +118,83 @@ def _add_terms(
     return _normalise_terms(np.concatenate([c1, c2]), np.concatenate([o1, o2]))
 
 
+_Terms = tuple[NDArray[np.float64], NDArray[np.float64]]
+
+
+def _exact_quotient(top: _Terms, bottom: _Terms) -> _Terms | None:
+    """``top / bottom`` if `bottom` divides `top` exactly (to 1e-12), else ``None``.
+
+    Long division of pseudo-polynomials, leading terms first: each step removes the
+    highest remaining order of `top`. Quotient orders must stay in the range an
+    exact factor allows, the number of steps is bounded, and the product is checked
+    against `top` term by term, so an approximate or non-terminating division is
+    rejected.
+    """
+    tc, to = top
+    bc, bo = bottom
+    if bc.size < 2 or tc.size < bc.size:
+        return None
+    q_high, q_low = to[0] - bo[0], to[-1] - bo[-1]
+    if q_high < q_low - ORDER_MERGE_TOL:
+        return None
+    scale = np.max(np.abs(tc))
+    rem_c, rem_o = tc.copy(), to.copy()
+    quo_c: list[float] = []
+    quo_o: list[float] = []
+    for _ in range(tc.size + 2 * bc.size):
+        if rem_c.size == 0:
+            break
+        qo = rem_o[0] - bo[0]
+        if qo < q_low - ORDER_MERGE_TOL * max(1.0, abs(q_low)):
+            return None
+        qc = rem_c[0] / bc[0]
+        quo_c.append(qc)
+        quo_o.append(qo)
+        rem_c, rem_o = _add_terms(rem_c, rem_o, -qc * bc, bo + qo)
+        small = np.abs(rem_c) <= EQUALITY_RTOL * scale
+        rem_c, rem_o = rem_c[~small], rem_o[~small]
+    else:
+        return None
+    if rem_c.size:
+        return None
+    quotient = _normalise_terms(np.array(quo_c), np.array(quo_o))
+    back_c, back_o = _mul_terms(*quotient, bc, bo)
+    if back_c.size != tc.size:
+        return None
+    if np.any(np.abs(back_o - to) > ORDER_MERGE_TOL * np.maximum(1.0, np.abs(to))):
+        return None
+    if np.max(np.abs(back_c - tc)) > 1e3 * EQUALITY_RTOL * scale:
+        return None
+    return quotient
+
+
+def _cancel_pair(top: _Terms, bottom: _Terms) -> tuple[_Terms, _Terms]:
+    """Cancel a common factor of ``top / bottom`` when one divides the other."""
+    one = (np.array([1.0]), np.array([0.0]))
+    prop = _proportional(top[0], top[1], bottom[0], bottom[1])
+    if prop is not None:
+        return (np.array([prop[0]]), np.array([prop[1]])), one
+    quotient = _exact_quotient(top, bottom)
+    if quotient is not None:
+        return quotient, one
+    quotient = _exact_quotient(bottom, top)
+    if quotient is not None:
+        return one, quotient
+    return top, bottom
+
+
+def _mul_fractions(n1: _Terms, d1: _Terms, n2: _Terms, d2: _Terms) -> tuple[_Terms, _Terms]:
+    """``(n1/d1) (n2/d2)``, cancelling a numerator that divides the other denominator.
+
+    Exact factors shared across the two fractions (``n1`` and ``d2``, ``n2`` and
+    ``d1``) are removed first, so ``G/(1 + G H)`` is as small as ``feedback(G, H)``
+    and ``(G H)/H`` is ``G``.
+    """
+    n1, d2 = _cancel_pair(n1, d2)
+    n2, d1 = _cancel_pair(n2, d1)
+    return _mul_terms(*n1, *n2), _mul_terms(*d1, *d2)
+
+
 def _delays_equal(t1: float, t2: float) -> bool:
     return abs(t1 - t2) <= 1e-12 * max(1.0, abs(t1), abs(t2))
 
@@ -468,8 +545,12 @@ class FOTF:
             return NotImplemented
         if self.is_zero() or other.is_zero():
             return FOTF([0.0], [0.0], [1.0], [0.0])
-        num = _mul_terms(self.num, self.num_orders, other.num, other.num_orders)
-        den = _mul_terms(self.den, self.den_orders, other.den, other.den_orders)
+        num, den = _mul_fractions(
+            (self.num, self.num_orders),
+            (self.den, self.den_orders),
+            (other.num, other.num_orders),
+            (other.den, other.den_orders),
+        )
         return FOTF(*num, *den, delay=self.delay + other.delay)
 
     def __rmul__(self, other: Any) -> FOTF:
@@ -828,8 +909,9 @@ def _divide(a: FOTF, b: FOTF) -> FOTF:
         )
     if a.is_zero():
         return FOTF([0.0], [0.0], [1.0], [0.0])
-    num = _mul_terms(a.num, a.num_orders, b.den, b.den_orders)
-    den = _mul_terms(a.den, a.den_orders, b.num, b.num_orders)
+    num, den = _mul_fractions(
+        (a.num, a.num_orders), (a.den, a.den_orders), (b.den, b.den_orders), (b.num, b.num_orders)
+    )
     return FOTF(*num, *den, delay=delay)
 
 

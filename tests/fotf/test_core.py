@@ -245,6 +245,33 @@ def test_cancellation_keeps_results_small():
     assert (H.num.size, H.den.size) == (2, 3)
 
 
+def test_exact_common_factors_cancel():
+    G = fotf.fotf("(s^0.5 + 2)/(s^1.3 + 0.4*s^0.2 + 1)")
+    H = fotf.fotf("(s + 3)/(s^0.7 + 1)")
+    # (G H)/H: the factor n_H d_H cancels by exact long division
+    Q = (G * H) / H
+    assert Q == G and (Q.num.size, Q.den.size) == (G.num.size, G.den.size)
+    # G/(1 + G H) written with arithmetic is as small as the feedback formula
+    T = G / (1 + G * H)
+    F = fotf.feedback(G, H)
+    assert T == F and T.den.size == F.den.size
+    s = np.array([0.5j, 2 + 1j])
+    g, h = 1 / ((s**1.3 + 0.4 * s**0.2 + 1) / (s**0.5 + 2)), (s + 3) / (s**0.7 + 1)
+    assert _close(T(s), g / (1 + g * h), 1e-12)
+    # a non-factor is left alone: (s + 1)/(s + 2) has nothing to cancel
+    R = fotf.fotf("s + 1") / fotf.fotf("s + 2")
+    assert (R.num.size, R.den.size) == (2, 2)
+
+
+@settings(max_examples=50, deadline=None)
+@given(small_fotf(), small_fotf())
+def test_cancellation_property(G, H):
+    Q = (G * H) / H
+    assert Q == G
+    T = G / (1 + G * H)
+    assert _close(T(1j * OMEGA), fotf.feedback(G, H)(1j * OMEGA), 1e-8)
+
+
 def test_delay_arithmetic():
     D = FOTF([1.0], [0.0], [1.0], [0.0], delay=0.5)
     G = fotf.fotf("1/(s^0.5+1)")
