@@ -6,7 +6,7 @@ import math
 import control
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import fotf
@@ -268,6 +268,7 @@ def test_exact_common_factors_cancel():
 def test_cancellation_property(G, H):
     Q = (G * H) / H
     assert Q == G
+    assume(np.min(np.abs(1 + G(1j * OMEGA) * H(1j * OMEGA))) > 1e-3)  # no algebraic loop
     T = G / (1 + G * H)
     assert _close(T(1j * OMEGA), fotf.feedback(G, H)(1j * OMEGA), 1e-8)
 
