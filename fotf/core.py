@@ -237,7 +237,9 @@ class FOTF:
     Notes
     -----
     Powers ``s^alpha`` are evaluated on the principal branch of the logarithm,
-    ``-pi < arg s <= pi``. Arithmetic returns new, normalised objects; ``G == H``
+    ``-pi < arg s <= pi``. Arithmetic returns new, normalised objects, with exact
+    common factors between a numerator and the other operand's denominator
+    cancelled (``(G*H)/H == G``); ``G == H``
     compares the normalised terms (after scaling both so that the leading
     denominator coefficient is one) within a relative ``1e-12`` and the delays.
 
