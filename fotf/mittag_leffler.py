@@ -74,8 +74,9 @@ def mittag_leffler(
     :math:`s^{\alpha\gamma-\beta} (s^\alpha - z)^{-\gamma}`, computed with the
     trapezoidal rule on the optimal parabolic contour of Garrappa, choosing among the
     regions between the singularities :math:`s^\alpha = z` the one with the fewest
-    nodes and adding the residues of the poles it leaves to its right (``gamma = 1``);
-    for ``gamma != 1`` the contour passes to the right of all singularities.
+    nodes and adding the residues of the poles it leaves to its right (integer
+    ``gamma``); for non-integer ``gamma`` the contour passes to the right of all
+    singularities.
 
     Parameters
     ----------
@@ -100,17 +101,22 @@ def mittag_leffler(
     ------
     ValueError
         If `alpha` or `gamma` is not positive, any argument is not finite, the value
-        overflows, or ``gamma != 1`` and `z` is outside the supported region (below).
+        overflows, or ``gamma != 1`` and `z` is outside the supported region (see
+        Notes).
 
     Notes
     -----
     The accuracy is about :math:`10^{-14}` relative to the size of the value (absolute,
     about :math:`10^{-16}`, where the value is exponentially small, e.g.
-    :math:`E_1(-30)`). For ``gamma != 1`` the singularities :math:`s^\alpha = z` are
-    branch points, which cannot be passed by residues: only arguments whose
-    singularities on the principal sheet are close to the origin are supported
-    (:math:`|\arg z| > \alpha\pi`, or :math:`|z|^{1/\alpha}` of order one); other
-    arguments raise ``ValueError`` rather than return an inaccurate value.
+    :math:`E_1(-30)`). For integer ``gamma > 1`` the singularities
+    :math:`s^\alpha = z` are poles of order ``gamma``, whose residues are computed by
+    the trapezoidal rule on small circles (accuracy about :math:`10^{-12}`). For
+    non-integer ``gamma`` they are branch points, which cannot be passed by residues:
+    only arguments whose singularities on the principal sheet are close to the origin
+    are supported (:math:`|\arg z| > \alpha\pi`, or :math:`|z|^{1/\alpha}` of order
+    one). Where no contour meets the accuracy target (non-integer ``gamma`` far out,
+    or ``gamma >= 3`` with ``alpha`` near 2 and above) ``ValueError`` is raised
+    rather than an inaccurate value returned.
 
     The contour and its parameters follow R. Garrappa,
     "Numerical evaluation of two and three parameter Mittag-Leffler functions",
@@ -239,7 +245,8 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
     order = sorted(range(len(s_star)), key=lambda i: phi[i])
     s_star = [s_star[i] for i in order if phi[i] > 1e-15]
     phi = [phi[i] for i in order if phi[i] > 1e-15]
-    residues_allowed = gamma == 1.0
+    # for integer gamma the singularities s^alpha = z are poles (of order gamma)
+    residues_allowed = float(gamma).is_integer()
     # singularities: the origin, then the poles sorted by phi
     s_all = [0j, *s_star]
     phi_all = [0.0, *phi]
@@ -259,8 +266,8 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
             regions = [j for j in regions if j == n_sing - 1]
         if not regions:
             raise ValueError(
-                f"mittag_leffler: gamma != 1 is supported only where the singularities "
-                f"s**alpha = z of the Laplace transform stay near the origin "
+                f"mittag_leffler: non-integer gamma is supported only where the "
+                f"singularities s**alpha = z of the Laplace transform stay near the origin "
                 f"(|z|**(1/alpha) small or |arg z| > alpha*pi); got z = {z}, "
                 f"alpha = {alpha}, gamma = {gamma}"
             )
@@ -294,8 +301,11 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
     with np.errstate(over="ignore", invalid="ignore"):
         # overflow is reported below as a ValueError
         for sj in s_all[j + 1 :]:
-            # residue of e^s s^(alpha - beta) / (s^alpha - z) at s^alpha = z
-            residues += sj ** (1 - beta) * np.exp(sj) / alpha
+            if gamma == 1.0:
+                # residue of e^s s^(alpha - beta) / (s^alpha - z) at s^alpha = z
+                residues += sj ** (1 - beta) * np.exp(sj) / alpha
+            else:
+                residues += _residue_on_circle(sj, s_all, z, alpha, beta, gamma)
         result = complex(integral + residues)
     if not (math.isfinite(result.real) and math.isfinite(result.imag)):
         raise ValueError(
@@ -303,6 +313,27 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
             f"(alpha = {alpha}, beta = {beta}, gamma = {gamma})"
         )
     return result
+
+
+def _residue_on_circle(
+    sj: complex, s_all: list[complex], z: complex, alpha: float, beta: float, gamma: float
+) -> complex:
+    """Residue at the pole sj of order gamma (an integer), by the trapezoidal rule.
+
+    On a circle of radius rho about sj, at most half the distance to the other
+    singularities and to the branch cut, the rule converges like 2^-M for M nodes.
+    """
+    dist = [abs(s - sj) for s in s_all if s != sj]
+    if sj.real < 0:
+        dist.append(abs(sj.imag))
+    # a radius above 1 would let e^s vary by more than e^(2 rho) around the circle
+    rho = min(0.5 * min(dist), 1.0)
+    theta = 2 * math.pi * np.arange(64) / 64
+    circle = sj + rho * np.exp(1j * theta)
+    log_s = np.log(circle)
+    values = np.exp(circle - beta * log_s - gamma * np.log(1 - z * np.exp(-alpha * log_s)))
+    # (1/2 pi i) contour integral of g(s) ds with ds = i rho e^{i theta} d theta
+    return complex(rho * np.mean(values * np.exp(1j * theta)))
 
 
 def _optimal_param_rb(

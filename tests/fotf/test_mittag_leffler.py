@@ -92,6 +92,17 @@ def test_three_parameter_against_series():
         assert relerr(value, ml_series(z, a, b, g)) < 2e-12, (z, a, b, g)
 
 
+@pytest.mark.parametrize(
+    ("z", "alpha", "beta", "gamma"),
+    [(5.0, 0.8, 1.0, 2.0), (20j, 1.5, 1.0, 2.0), (-30.0, 1.7, 0.5, 2.0),
+     (3.0, 0.5, 1.0, 3.0), (-8 + 8j, 1.2, 1.3, 2.0)],
+)
+def test_integer_gamma_poles_against_series(z, alpha, beta, gamma):
+    # singularities on the principal sheet are poles of order gamma (residues on circles)
+    value = complex(mittag_leffler(complex(z), alpha, beta, gamma))
+    assert relerr(value, ml_series(z, alpha, beta, gamma)) < 1e-11
+
+
 def test_three_parameter_identity():
     # E^2_{1,1}(z) = (1 + z) e^z (series: (2)_k/k! = k + 1)
     z = np.array([-3.0, -0.2, 0.1, 0.4])
@@ -99,7 +110,7 @@ def test_three_parameter_identity():
 
 
 def test_three_parameter_unsupported_region_raises():
-    with pytest.raises(ValueError, match="gamma != 1"):
+    with pytest.raises(ValueError, match="non-integer gamma"):
         mittag_leffler(50.0, 0.5, 1.0, 0.7)
 
 
@@ -108,8 +119,12 @@ def test_derivative_against_finite_difference_of_reference():
         h = 1e-6
         fd = (ml_series(z + h, a, b) - ml_series(z - h, a, b)) / (2 * h)
         assert abs(mittag_leffler_derivative(z, a, b) - fd.real) < 1e-8
-    x = np.array([-2.0, -0.3, 0.0, 0.2])
-    assert np.allclose(mittag_leffler_derivative(x, 1.0, order=3), np.exp(x), rtol=1e-12)
+    x = np.array([-2.0, -0.3, 0.0, 0.2, 1.0, 4.0])
+    assert np.allclose(mittag_leffler_derivative(x, 1.0, order=3), np.exp(x), rtol=1e-11)
+    # d/dz E_0.8(z) at z = 3, where the pole s = 3^(1/0.8) is on the principal sheet
+    h = 1e-6
+    fd = (ml_series(3 + h, 0.8) - ml_series(3 - h, 0.8)).real / (2 * h)
+    assert mittag_leffler_derivative(3.0, 0.8) == pytest.approx(fd, rel=1e-8)
 
 
 def test_types_and_shapes():
