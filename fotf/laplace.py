@@ -345,7 +345,16 @@ def _invert(F: Any, t: NDArray, clusters: list, tol: float) -> NDArray[np.float6
         sel = level == j
         tb = t[sel]
         mu = m / float(tb[0])
-        s = mu * (1 + np.sin(1j * u - a))
+        centres = np.array([c for c, _ in clusters], dtype=complex)
+        for _ in range(5):
+            s = mu * (1 + np.sin(1j * u - a))
+            # a node (almost) on a pole would turn F - principal part into inf - inf;
+            # the contour has slack, so move it a little
+            if centres.size == 0 or np.min(
+                np.abs(s[:, None] - centres[None, :]) / np.abs(centres)[None, :]
+            ) > 1e-6:
+                break
+            mu *= 1.05
         ds = 1j * mu * np.cos(1j * u - a)
         values = F(s)
         for c, d in clusters:

@@ -170,3 +170,21 @@ def test_own_pole_finder_agrees_with_fotf_poles(den, orders):
     theirs = np.sort_complex(np.asarray(G.poles(), dtype=complex))
     assert ours.shape == theirs.shape
     assert np.allclose(ours, theirs, rtol=1e-10, atol=0)
+
+
+def test_pole_on_a_contour_node():
+    # place a pole pair exactly on a quadrature node of the contour of the last block;
+    # the response must still match the closed form (no inf - inf)
+    from fotf.config import get_default
+    from fotf.laplace import _hyperbola_parameters
+
+    a, m, h, _ = _hyperbola_parameters(float(get_default("laplace.block_ratio")),
+                                       float(get_default("laplace.tol")))
+    t = np.linspace(0.0, 10.0, 1001)
+    t_block = t[t > 10.0 / get_default("laplace.block_ratio")][0]
+    for k in (3, 5, 9):
+        p = (m / t_block) * (1 + np.sin(1j * h * k - a))
+        G = FOTF([abs(p) ** 2], [0.0], [1.0, -2 * p.real, abs(p) ** 2], [2.0, 1.0, 0.0])
+        exact = 1 + np.real(2 * abs(p) ** 2 / (p * (p - np.conj(p))) * np.exp(p * t))
+        y = inverse_laplace_response(G, t)
+        assert np.max(np.abs(y - exact) / np.maximum(1.0, np.abs(exact))) < 1e-12
