@@ -98,7 +98,7 @@ def inverse_laplace_response(
         If `G` is not an :class:`~fotf.FOTF`.
     ValueError
         For bad `timepts`, `kind` or `tol`, an improper `G`, denominator orders that
-        are not commensurate, a pole on the branch cut, or a response that overflows.
+        are not commensurate, or a response that overflows.
 
     Notes
     -----
@@ -225,14 +225,9 @@ def _principal_poles(G0: FOTF) -> NDArray[np.complex128]:
     if m == 1:
         s = w.astype(complex)
     else:
-        arg = np.abs(np.angle(w))
-        edge = np.abs(arg - math.pi / m) <= 1e-9 * math.pi
-        if np.any(edge):
-            raise ValueError(
-                "G has a pole on the branch cut (the negative real axis); its step and "
-                "impulse responses are not defined by this method"
-            )
-        w = w[arg < math.pi / m]
+        # roots at |arg w| = pi/m map onto the cut; they are kept here and dropped
+        # with the other singularities on the cut by the caller
+        w = w[np.abs(np.angle(w)) < math.pi / m * (1 + 1e-9)]
         s = w.astype(complex) ** m
     return _polish(a, orders, s)
 
@@ -259,6 +254,12 @@ def _polish(
 def _pole_clusters(G0: FOTF, F: Any, rational: bool) -> list[tuple[complex, NDArray]]:
     """Centres and Laurent coefficients d_1..d_K of F at the poles of G0."""
     poles = _poles_of(G0)
+    if not rational:
+        # a root on the negative real axis lies on the branch cut: F is analytic in the
+        # cut plane there, and the contour (which stays away from the cut) needs no
+        # correction for it
+        on_cut = (poles.real < 0) & (np.abs(poles.imag) <= 1e-10 * np.abs(poles))
+        poles = poles[~on_cut]
     if poles.size == 0:
         return []
     # group nearly equal roots (multiple poles come out of np.roots as clusters)

@@ -188,3 +188,20 @@ def test_pole_on_a_contour_node():
         exact = 1 + np.real(2 * abs(p) ** 2 / (p * (p - np.conj(p))) * np.exp(p * t))
         y = inverse_laplace_response(G, t)
         assert np.max(np.abs(y - exact) / np.maximum(1.0, np.abs(exact))) < 1e-12
+
+
+def test_denominator_root_on_the_branch_cut():
+    # s^-0.5/(s + 1): the root s = -1 lies on the cut of s^-0.5, so it is no pole of the
+    # cut-plane function; step transform s^(1-2.5)/(s+1) -> t^1.5 E_{1,2.5}(-t)
+    G = FOTF([1.0], [0.0], [1.0, 1.0], [1.5, 0.5])
+    t = np.linspace(0.0, 50.0, 501)
+    ref = t**1.5 * mittag_leffler(-t, 1.0, 2.5)
+    y = inverse_laplace_response(G, t)
+    assert np.max(np.abs(y - ref) / np.maximum(1.0, ref)) < 1e-13
+    # (s^0.5 + 1)/((s + 1)(s + 2)) against mpmath
+    G2 = FOTF([1.0, 1.0], [0.5, 0.0], [1.0, 3.0, 2.0], [2.0, 1.0, 0.0])
+    times = [0.5, 2.0, 7.0]
+    with mp.workdps(40):
+        ref2 = [float(mp.invertlaplace(lambda s: (mp.sqrt(s) + 1) / (s * (s + 1) * (s + 2)),
+                                       tt, method="talbot")) for tt in times]
+    assert np.max(np.abs(inverse_laplace_response(G2, times) - ref2)) < 1e-13
