@@ -17,6 +17,7 @@ import time
 
 import numba
 import numpy as np
+from run import best_of
 from scipy.special import erfcx
 
 import fotf
@@ -25,16 +26,6 @@ from fotf.weights import gl_weights
 
 N = 60_001
 H = 1e-3
-
-
-def _best(fun, repeat=3):
-    fun()  # warm-up (compilation, caches)
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fun()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def _direct_gl_step(t):
@@ -131,10 +122,10 @@ def run():
     base = time.perf_counter() - t0
     rows.append((f"direct O(N^2) GL loop (numpy), N={N}", base, None, None,
                  float(np.max(np.abs(y_gl - exact))), ""))
-    sec, r = _best(lambda: fotf.step_response(G, t, method="flmm"))
+    sec, r = best_of(lambda: fotf.step_response(G, t, method="flmm"))
     rows.append((f"step 1/(s^0.5+1) flmm (BDF3), N={N}", sec, base, base / sec,
                  float(np.max(np.abs(r.outputs - exact))), "seconds <= 0.1, error <= 1e-8"))
-    sec, r = _best(lambda: fotf.step_response(G, t, method="laplace"))
+    sec, r = best_of(lambda: fotf.step_response(G, t, method="laplace"))
     err = float(np.max(np.abs(r.outputs - exact)))
     rows.append((f"step 1/(s^0.5+1) laplace, N={N}", sec, base, base / sec, err,
                  "seconds <= 0.2"))
@@ -142,7 +133,7 @@ def run():
     n = N - 1
     _fast_loop(640)
     _direct_loop(640)  # compile both
-    sec, fast = _best(lambda: _fast_loop(n, block=128))
+    sec, fast = best_of(lambda: _fast_loop(n, block=128))
     t0 = time.perf_counter()
     slow = _direct_loop(n)
     base = time.perf_counter() - t0

@@ -32,11 +32,27 @@ import importlib.util
 import operator
 import os
 import sys
+import time
 import traceback
 from pathlib import Path
 
 _OPS = {"<=": operator.le, ">=": operator.ge, "<": operator.lt, ">": operator.gt}
 _FIELDS = ("seconds", "ratio", "error")
+
+
+def best_of(fun, repeat: int = 3) -> tuple[float, object]:
+    """``(best wall-clock seconds of `repeat` calls, last result)`` after a warm-up call.
+
+    Benchmark modules can use it with ``from run import best_of`` (the harness's
+    folder is on ``sys.path`` when it runs).
+    """
+    fun()  # warm-up: numba compilation, caches
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fun()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
 
 
 def check(row: tuple) -> bool:

@@ -45,6 +45,7 @@ from scipy import fft as sfft
 from scipy.special import gamma as gamma_fn
 
 from .core import FOTF
+from .laplace import _check_timepts as _check_times
 from .weights import lubich_weights
 
 __all__ = ["step_response", "impulse_response", "forced_response"]
@@ -74,17 +75,9 @@ def _as_system(G: Any) -> FOTF:
 
 
 def _check_timepts(timepts: Any) -> NDArray[np.float64]:
-    if isinstance(timepts, str):
-        raise TypeError(f"timepts must be an array of times, got the string {timepts!r}")
-    t = np.asarray(timepts, dtype=float)
-    if t.ndim != 1 or t.size < 2:
-        raise ValueError(f"timepts must be a 1-D array of at least 2 times, got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
-        raise ValueError("timepts must be finite, got NaN or inf")
-    if t[0] < 0:
-        raise ValueError(f"timepts must be >= 0, got timepts[0] = {t[0]}")
-    if np.any(np.diff(t) <= 0):
-        raise ValueError("timepts must be strictly increasing")
+    t = _check_times(timepts)  # real, finite, >= 0, strictly increasing
+    if t.size < 2:
+        raise ValueError(f"timepts must hold at least 2 times, got {t.size}")
     return t
 
 
