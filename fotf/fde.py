@@ -283,6 +283,50 @@ def solve_fde(
     return solver.run()
 
 
+#: below this index the weights are computed from their definition
+_SERIES_FROM = 10
+#: terms of the binomial series used from there on (ratio below (3/10)^2 per term)
+_SERIES_TERMS = 20
+
+
+def _weights(alpha: NDArray[np.float64], size: int) -> tuple[NDArray, NDArray, NDArray]:
+    """Product-integration weights A_i, B_i and the first-node weight A0_n.
+
+    ``A_i = (i+1)^p - 2 i^p + (i-1)^p`` (``p = alpha + 1``), ``B_i = i^alpha -
+    (i-1)^alpha`` and ``A0_n = (n-1)^p - (n-1-alpha) n^alpha``. The definitions cancel
+    catastrophically for large indices (``A_i`` loses ``i^2`` in relative accuracy), so
+    from ``_SERIES_FROM`` on the binomial series in ``1/i`` is summed instead, and
+    ``B_i`` uses ``expm1``/``log1p``.
+    """
+    k = np.arange(size, dtype=float)[None, :]
+    a = alpha[:, None]
+    p = a + 1
+    km1 = np.maximum(k - 1, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        A = (k + 1) ** p - 2 * k**p + km1**p
+        A0 = km1**p - (k - 1 - a) * k**a
+        B = np.where(k > 0, -(k**a) * np.expm1(a * np.log1p(-1.0 / k)), 0.0)
+    A[:, 0] = 1.0
+    big = k[0] >= _SERIES_FROM
+    if np.any(big):
+        x = 1.0 / k[:, big]
+        # (1+x)^p + (1-x)^p - 2 = 2 sum_{j>=1} C(p, 2j) x^(2j)
+        # (1-x)^p - 1 + p x = sum_{j>=2} C(p, j) (-x)^j
+        sum_a = np.zeros((alpha.size, x.shape[1]))
+        sum_a0 = np.zeros_like(sum_a)
+        coef = np.ones_like(a)  # C(p, j)
+        for j in range(1, 2 * _SERIES_TERMS + 1):
+            coef = coef * (p - (j - 1)) / j
+            if j % 2 == 0:
+                sum_a += 2 * coef * x**j
+            if j >= 2:
+                sum_a0 += coef * (-x) ** j
+        scale = k[:, big] ** p
+        A[:, big] = scale * sum_a
+        A0[:, big] = scale * sum_a0
+    return A, B, A0
+
+
 class _Solver:
     """State of one run: weights, histories and the step loop."""
 
@@ -299,16 +343,7 @@ class _Solver:
         self.max_newton = max_newton
         n = alpha.size
         size = t.size
-        k = np.arange(size, dtype=float)[None, :]
-        a = alpha[:, None]
-        # corrector (trapezoidal) weights A_i, predictor (rectangle) weights B_i
-        km1 = np.maximum(k - 1, 0.0)
-        self.A = (k + 1) ** (a + 1) - 2 * k ** (a + 1) + km1 ** (a + 1)
-        self.A[:, 0] = 1.0
-        self.B = k**a - km1**a
-        self.B[:, 0] = 0.0
-        # first-node weight of the trapezoidal rule: (n-1)^(a+1) - (n-1-a) n^a
-        self.A0 = km1 ** (a + 1) - (k - 1 - a) * k**a
+        self.A, self.B, self.A0 = _weights(alpha, size)
         self.cA = h**alpha / gamma_fn(alpha + 2)
         self.cB = h**alpha / gamma_fn(alpha + 1)
         self.y = np.zeros((n, size))

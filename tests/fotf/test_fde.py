@@ -192,3 +192,24 @@ def test_bad_input(kwargs, exc, match):
 def test_wrong_rhs_size():
     with pytest.raises(ValueError, match="f\\(t, y\\) must return 2 values"):
         solve_fde(lambda t, y: 1.0, 0.5, [1.0, 1.0], [0.0, 0.1, 0.2])
+
+
+def test_weights_against_mpmath():
+    # the product-integration weights stay accurate for large indices, where their
+    # definitions cancel catastrophically in double precision
+    from fotf.fde import _weights
+
+    alphas = np.array([0.3, 0.9, 1.5, 1.99])
+    A, B, A0 = _weights(alphas, 200001)
+    worst = 0.0
+    with mp.workdps(50):
+        for i, a in enumerate(alphas):
+            am = mp.mpf(a)
+            p = am + 1
+            for k in (1, 2, 9, 10, 11, 100, 1000, 200000):
+                kk = mp.mpf(k)
+                refs = ((kk + 1) ** p - 2 * kk**p + (kk - 1) ** p, kk**am - (kk - 1) ** am,
+                        (kk - 1) ** p - (kk - 1 - am) * kk**am)
+                for value, ref in zip((A[i, k], B[i, k], A0[i, k]), refs, strict=True):
+                    worst = max(worst, abs(float((value - ref) / ref)))
+    assert worst < 1e-13
