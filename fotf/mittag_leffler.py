@@ -167,9 +167,10 @@ def mittag_leffler_derivative(
         \frac{d^k}{dz^k} E^{\gamma}_{\alpha,\beta}(z) =
             (\gamma)_k\, E^{\gamma+k}_{\alpha,\beta + k\alpha}(z),
 
-    obtained by differentiating the series term by term (see Garrappa 2015, SIAM J.
-    Numer. Anal. 53, section 5), and evaluates the right side with
-    :func:`mittag_leffler`.
+    obtained by differentiating the series term by term (as in R. Garrappa, SIAM J.
+    Numer. Anal. 53 (2015) 1350-1369), and evaluates the right side with
+    :func:`mittag_leffler`; integer `gamma` keeps ``gamma + k`` an integer, for which
+    the poles are handled by residues.
 
     Parameters
     ----------
@@ -339,7 +340,7 @@ def _residue_on_circle(
 def _optimal_param_rb(
     phi_j: float, phi_j1: float, p: float, q: float, log_epsilon: float
 ) -> tuple[float, float, int] | None:
-    """Parabola between two singularities (Garrappa 2015, section 3.1), t = 1."""
+    """Parabola between two singularities (Garrappa 2015), at t = 1."""
     fac = 1.01
     f_max = math.exp(log_epsilon - _LOG_EPS)
     sq_j = math.sqrt(phi_j)
@@ -392,7 +393,7 @@ def _optimal_param_rb(
 def _optimal_param_ru(
     phi_j: float, p: float, log_epsilon: float
 ) -> tuple[float, float, int] | None:
-    """Parabola to the right of the last singularity (Garrappa 2015, section 3.2)."""
+    """Parabola to the right of the last singularity (Garrappa 2015), at t = 1."""
     sq_phi = math.sqrt(phi_j)
     phib = phi_j * 1.01 if phi_j > 0 else 0.01
     sq_phib = math.sqrt(phib)
