@@ -250,3 +250,11 @@ def test_auto_uses_flmm_on_uniform_grids():
     r = step_response(HALF, t)
     assert r.title.endswith("(flmm)")
     assert np.max(np.abs(r.outputs - half_step(t))) < 1e-9
+
+
+def test_flmm_agrees_with_inverse_laplace_on_the_whole_grid():
+    # two independent algorithms (quadrature on the grid, contour integral)
+    t = grid(60.0, 1e-3)
+    a = step_response(THREE, t, method="flmm").outputs
+    b = step_response(THREE, t, method="laplace").outputs
+    assert np.max(np.abs(a - b)) < 1e-7
