@@ -7,21 +7,6 @@ norms on the exact frequency response, and turns itself into ordinary
 python-control systems through rational approximations.
 """
 
-from .config import defaults, get_default, reset_defaults, set_defaults
-
-# --- core: the FOTF class, parsing, arithmetic, stability -------------------
-from .core import FOTF
-from .interconnect import feedback, parallel, series
-from .parse import FOTFParseError, fotf, parse
-from .stability import StabilityResult, commensurate_order, poles, stability, zeros
-from .symbolic import from_sympy, to_sympy
-# --- end core ---------------------------------------------------------------
-
-# --- frequency: margins and norms -------------------------------------------
-from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
-# --- end frequency ----------------------------------------------------------
-
-# --- approximations, FOPID, discretisation ----------------------------------
 from . import approx as _approx
 from .approx import (
     ApproximationErrorData,
@@ -35,20 +20,75 @@ from .approx import (
     refined_oustaloup,
     to_ss,
 )
+from .config import defaults, get_default, reset_defaults, set_defaults
+from .core import FOTF
 from .discretize import discretize, discretize_ss
+from .fde import FDEResult, solve_fde
 from .fopid import FOPID
+from .interconnect import feedback, parallel, series
+from .laplace import inverse_laplace_response
+from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
+from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
+from .operator import FractionalOperator
+from .parse import FOTFParseError, fotf, parse
+from .stability import StabilityResult, commensurate_order, poles, stability, zeros
+from .symbolic import from_sympy, to_sympy
+from .timeresp import forced_response, impulse_response, step_response
 
-# FOTF.approx / FOTF.to_ss live in fotf/approx.py (core.py is owned elsewhere)
+# The approximation methods of FOTF live with the approximations (fotf/approx.py),
+# which import fotf.core; attaching them here avoids a circular import.
 FOTF.approx = _approx._approx_method
 FOTF.to_ss = _approx._to_ss_method
-# --- end approximations -----------------------------------------------------
 
-# --- time domain: Mittag-Leffler, responses, FDEs, streaming operators ------
-from .operator import FractionalOperator
-from .timeresp import forced_response, impulse_response, step_response
-from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
-from .laplace import inverse_laplace_response
-from .fde import FDEResult, solve_fde
-# --- end time domain --------------------------------------------------------
-
-__all__ = [name for name in dir() if not name.startswith("_")]
+__all__ = [
+    # core
+    "FOTF",
+    "FOTFParseError",
+    "StabilityResult",
+    "commensurate_order",
+    "feedback",
+    "fotf",
+    "from_sympy",
+    "parallel",
+    "parse",
+    "poles",
+    "series",
+    "stability",
+    "to_sympy",
+    "zeros",
+    # frequency
+    "bandwidth",
+    "h2_norm",
+    "hinf_norm",
+    "margin",
+    "stability_margins",
+    # approximations, FOPID, discretisation
+    "ApproximationErrorData",
+    "ApproximationInfo",
+    "FOPID",
+    "approximate",
+    "approximation_error",
+    "carlson",
+    "crone",
+    "discretize",
+    "discretize_ss",
+    "matsuda",
+    "oustaloup",
+    "refined_oustaloup",
+    "to_ss",
+    # time domain
+    "FDEResult",
+    "FractionalOperator",
+    "forced_response",
+    "impulse_response",
+    "inverse_laplace_response",
+    "mittag_leffler",
+    "mittag_leffler_derivative",
+    "solve_fde",
+    "step_response",
+    # defaults
+    "defaults",
+    "get_default",
+    "reset_defaults",
+    "set_defaults",
+]

@@ -25,7 +25,7 @@ def _public_objects():
             if inspect.ismodule(obj) or not callable(obj):
                 continue
             module = getattr(obj, "__module__", "") or ""
-            if not module.split(".")[0] in PACKAGES or id(obj) in seen:
+            if module.split(".")[0] not in PACKAGES or id(obj) in seen:
                 continue
             seen.add(id(obj))
             yield f"{pkg_name}.{name}", obj

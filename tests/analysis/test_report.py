@@ -14,7 +14,8 @@ def _figure_section(out):
     ax.plot([0, 1], [1, 0])
     path = out / "line.png"
     fig.savefig(path)
-    return Section("Figure", "A table:\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n![a line](line.png)", [path])
+    body = "A table:\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n![a line](line.png)"
+    return Section("Figure", body, [path])
 
 
 def test_html_is_self_contained(tmp_path):
