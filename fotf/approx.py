@@ -1251,8 +1251,8 @@ def approximation_error(
     G : FOTF or FOPID or callable
         Exact system: ``G(s)`` evaluates the exact response at complex ``s``.
     H : control.LTI
-        Approximation (continuous or discrete; discrete systems are evaluated on
-        ``z = exp(j omega dt)``).
+        SISO approximation (continuous or discrete; discrete systems are evaluated
+        on ``z = exp(j omega dt)``, at frequencies up to Nyquist ``pi / dt``).
     band : (float, float), optional
         Band to check; default the band stored in ``H.fotf_info`` (set by the
         approximation functions of this module); required otherwise.
@@ -1269,8 +1269,10 @@ def approximation_error(
     Raises
     ------
     ValueError
-        If no band is given and `H` carries none, or the exact response is not
-        finite in the band.
+        If no band is given and `H` carries none, a frequency of a discrete `H`
+        exceeds Nyquist, or the exact response is not finite in the band.
+    TypeError
+        If `H` is not a SISO python-control system.
 
     Examples
     --------
@@ -1285,6 +1287,11 @@ def approximation_error(
         raise TypeError(f"G must be callable as G(s) (a FOTF or FOPID), got {type(G)}")
     if not hasattr(H, "frequency_response"):
         raise TypeError(f"H must be a python-control LTI system, got {type(H)}")
+    if (getattr(H, "ninputs", 1), getattr(H, "noutputs", 1)) != (1, 1):
+        raise TypeError(
+            f"H must be SISO (1 input, 1 output), got {H.ninputs} inputs and "
+            f"{H.noutputs} outputs"
+        )
     if omega is not None:
         w = np.asarray(omega, dtype=float).ravel()
         if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
@@ -1300,6 +1307,12 @@ def approximation_error(
         band = (lo, hi)
         num = _check_int(get_default("freq.omega_num", omega_num), "omega_num", 2)
         w = np.geomspace(lo, hi, num)
+    dt = getattr(H, "dt", 0)
+    if dt not in (None, 0, True) and w.max() > math.pi / dt * (1 + 1e-12):
+        raise ValueError(
+            f"frequencies must not exceed the Nyquist frequency pi/dt = {math.pi / dt:g} "
+            f"rad/s of the discrete H (dt={dt}), got up to {w.max():g}"
+        )
     exact = np.asarray(G(1j * w), dtype=complex)
     approx = np.asarray(H.frequency_response(w).complex, dtype=complex).ravel()
     if not np.all(np.isfinite(exact)) or np.any(exact == 0):

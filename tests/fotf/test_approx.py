@@ -358,3 +358,18 @@ def test_orders_integer_to_rounding_are_exact(method, alpha):
     n = round(alpha)
     w = 1j * np.geomspace(1e-2, 1e2, 20)
     np.testing.assert_allclose(H(w), w**n, rtol=1e-12)
+
+
+def test_approximation_error_rejects_mimo_and_frequencies_above_nyquist():
+    G = FOTF([1.0], [0.5], [1.0], [0.0])
+    with pytest.raises(TypeError, match="SISO"):
+        fotf.approximation_error(G, control.rss(2, 2, 2), band=(1.0, 10.0))
+    Hd = control.tf([1.0], [1.0, -0.5], 0.1)  # Nyquist pi / 0.1 = 31.4 rad/s
+    with pytest.raises(ValueError, match="Nyquist"):
+        fotf.approximation_error(G, Hd, band=(0.1, 100.0))
+    # up to Nyquist it is the response on z = exp(j omega dt)
+    w = np.geomspace(0.1, 31.0, 20)
+    err = fotf.approximation_error(G, Hd, omega=w)
+    ref = 1.0 / (np.exp(1j * w * 0.1) - 0.5) / np.sqrt(1j * w)
+    np.testing.assert_allclose(err.mag_error_db, 20 * np.log10(np.abs(ref)), rtol=1e-12)
+    np.testing.assert_allclose(err.phase_error_deg, np.angle(ref, deg=True), rtol=1e-12)
