@@ -38,6 +38,28 @@ EQUALITY_RTOL = 1e-12
 #: sums of like terms below this many ulps of the summed magnitudes are round-off
 _CANCEL_ULPS = 8.0
 
+#: orders within ``ORDER_SNAP_TOL * max(1, |o|)`` of a 10-decimal number are snapped to it
+ORDER_SNAP_TOL = 1e-12
+
+
+def _snap_orders(orders: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Snap orders carrying round-off from arithmetic to the nearest short decimal.
+
+    ``0.8 + 0.1`` is ``0.9000000000000001`` in floating point; an order within
+    ``1e-12 * max(1, |o|)`` of a number with at most 10 decimals is replaced by it,
+    so results of arithmetic display, compare and rationalise as the orders the
+    user wrote. Orders such as ``1/3`` are more than ``1e-12`` from any 10-decimal
+    number and are left alone.
+    """
+    if orders.size == 0:
+        return orders
+    with np.errstate(over="ignore", invalid="ignore"):
+        short = np.round(orders, 10)
+    snap = (np.abs(orders) < 1e5) & (
+        np.abs(orders - short) <= ORDER_SNAP_TOL * np.maximum(1.0, np.abs(orders))
+    )
+    return np.where(snap, short, orders) + 0.0  # + 0.0 turns -0.0 into 0.0
+
 
 def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
     """Convert ``x`` to a 1-D float array, rejecting non-real or non-finite input."""
@@ -283,14 +305,15 @@ class FOTF:
         delay = float(delay)
         if not np.isfinite(delay) or delay < 0:
             raise ValueError(f"delay must be a finite number >= 0, got {delay}")
-        b, nb = _normalise_terms(b, nb)
-        a, na = _normalise_terms(a, na)
+        b, nb = _normalise_terms(b, _snap_orders(nb))
+        a, na = _normalise_terms(a, _snap_orders(na))
         if a.size == 0:
             raise ValueError("den must have at least one non-zero coefficient, got all zeros")
         shift = na[-1]
         if shift != 0.0:
-            na = na - shift
-            nb = nb - shift
+            na = _snap_orders(na - shift)
+            nb = _snap_orders(nb - shift)
+            na[-1] = 0.0
         if b.size == 0:
             # the zero system: 0/1
             a, na = np.array([1.0]), np.array([0.0])

@@ -354,3 +354,30 @@ def test_tf_conversion_values():
     pts = np.array([0.5j, 1 + 2j, -0.3 + 0.1j])
     assert _close(G(pts), tf(pts), 1e-12)
     assert cmath.isclose(G(2j), complex(tf(2j)), rel_tol=1e-13)
+
+
+def test_orders_from_arithmetic_are_snapped_to_short_decimals():
+    # regression: 0.8 + 0.1 and similar sums left 0.9000000000000001 in str/repr
+    s = fotf.fotf("s")
+    L = (3 + 0.1 * s**-0.1 + s**0.8) / s
+    assert L.num_orders.tolist() == [-0.2, -1.0, -1.1]
+    text = str(L)
+    assert "s^0.9 + 3 s^0.1 + 0.1" in text and "s^1.1" in text and "0000" not in text
+    T = fotf.feedback(L)
+    assert T.den_orders.tolist() == [1.1, 0.9, 0.1, 0.0]
+    assert "0000" not in repr(T) and "9999" not in repr(T)
+    assert eval(repr(T), {"FOTF": FOTF}) == T
+    assert fotf.fotf(str(L)) == L
+    assert L.commensurate_order() == 0.1 and T.commensurate_order() == 0.1
+    # the value is unchanged by the snap (to 1e-12 in the exponent)
+    w = np.array([0.01, 1.0, 100.0])
+    exact = (3 + 0.1 * (1j * w) ** -0.1 + (1j * w) ** 0.8) / (1j * w)
+    assert np.allclose(L(1j * w), exact, rtol=1e-11, atol=0)
+
+
+def test_orders_not_near_short_decimals_are_kept():
+    third = 1 / 3
+    G = FOTF([1.0], [third], [1.0, 1.0], [2 * third, 0.0])
+    assert G.num_orders[0] == third and G.den_orders[0] == 2 * third
+    # 1e-11 away from a short decimal is a real order, not round-off
+    assert FOTF([1.0], [0.5 + 1e-11], [1.0], [0.0]).num_orders[0] == 0.5 + 1e-11

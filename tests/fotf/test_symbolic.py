@@ -103,3 +103,17 @@ def test_from_sympy_forms():
 def test_from_sympy_errors(expr, words):
     with pytest.raises(ValueError, match=words):
         fotf.from_sympy(expr, s)
+
+
+def test_arithmetic_orders_give_simple_rationals():
+    # 0.8 + 0.1 from arithmetic must read as 9/10, not a 17-digit rational
+    x = fotf.fotf("s")
+    L = (3 + 0.1 * x**-0.1 + x**0.8) / x
+    expr = sympy.together(L.to_sympy(s))
+    exponents = {p.exp for p in expr.atoms(sympy.Pow) if p.base == s}
+    assert exponents == {sympy.Rational(9, 10), sympy.Rational(1, 10), sympy.Rational(-11, 10)}
+    ref = (3 + sympy.Rational(1, 10) * s ** sympy.Rational(-1, 10)
+           + s ** sympy.Rational(4, 5)) / s
+    pts = [0.3j, 2.0j]
+    assert np.allclose(_sympy_values(expr, pts), _sympy_values(ref, pts), rtol=1e-12)
+    assert fotf.from_sympy(expr, s) == L
