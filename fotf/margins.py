@@ -264,10 +264,44 @@ def _adaptive_grid(G: FOTF, lo: float, hi: float) -> tuple[NDArray, NDArray]:
 
 
 def _brent_log(func: Any, w0: float, w1: float) -> float:
-    """Root of ``func(omega)`` in ``[w0, w1]`` by Brent's method on ``log omega``."""
+    """Root of ``func(omega)`` in ``[w0, w1]`` by Brent's method on ``log omega``.
+
+    The caller brackets a sign change on the grid; the ends are evaluated again
+    here (a vectorised and a scalar evaluation can differ in the last bits), and
+    Brent's method is only run when they still have strictly opposite signs. An
+    end where ``func`` is exactly zero is the root. Otherwise (the sign change was
+    at rounding level, or one end is not finite) the end with the smaller finite
+    ``|func|`` is returned: the grid value, which is as good as the data allow.
+
+    Raises
+    ------
+    RuntimeError
+        If ``func`` is not finite at either end.
+    """
     xtol = get_default("freq.rtol") * 1e-2
-    x = optimize.brentq(lambda x: func(math.exp(x)), math.log(w0), math.log(w1), xtol=xtol)
-    return math.exp(x)
+    x0, x1 = math.log(w0), math.log(w1)
+    f0, f1 = float(func(w0)), float(func(w1))
+    if f0 == 0.0:
+        return w0
+    if f1 == 0.0:
+        return w1
+    if math.isfinite(f0) and math.isfinite(f1) and (f0 < 0) != (f1 < 0):
+
+        def g(x: float) -> float:
+            if x == x0:
+                return f0
+            if x == x1:
+                return f1
+            return float(func(math.exp(x)))
+
+        return math.exp(optimize.brentq(g, x0, x1, xtol=xtol))
+    ends = [(abs(f), w) for f, w in ((f0, w0), (f1, w1)) if math.isfinite(f)]
+    if not ends:
+        raise RuntimeError(
+            f"root refinement on [{w0:g}, {w1:g}] rad/s: the function is not finite at "
+            f"either end (values {f0}, {f1})"
+        )
+    return min(ends)[1]
 
 
 def _sign_brackets(f: NDArray) -> tuple[NDArray, NDArray]:
@@ -319,49 +353,78 @@ def _phase_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
     return np.array(out, dtype=float)
 
 
-def _value_and_slope(G: FOTF, w: Any) -> tuple[NDArray, NDArray]:
-    """``L(j w)`` and ``d L(j w) / d w`` (exact: ``j L(s) (N'/N - D'/D - tau)``)."""
+def _value_and_slope(G: FOTF, w: Any) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """``L(j w)``, ``d L(j w) / d w`` and bounds on their rounding errors.
+
+    The slope is exact: ``j L(s) (N'/N - D'/D - tau)``. The error bounds are
+    ``kappa eps`` times the sums of the absolute values of the terms that were
+    added, with ``kappa`` counting the terms, the conditioning ``|order log w|`` of
+    each power and the delay phase ``tau w``.
+    """
     w = np.atleast_1d(np.asarray(w, dtype=float))
     s = 1j * w
     log_s = np.log(s)
+    top = float(np.max(np.abs(np.concatenate([G.num_orders, G.den_orders]))))
+    kappa = 4.0 * (G.num.size + G.den.size + 2 + top * np.abs(log_s) + G.delay * w)
+    kappa *= np.finfo(float).eps
 
-    def terms(coef: NDArray, orders: NDArray) -> tuple[NDArray, NDArray]:
+    def terms(coef: NDArray, orders: NDArray) -> tuple[NDArray, ...]:
         powers = np.exp(np.outer(log_s, orders))
-        return powers @ coef, (powers / s[:, None]) @ (coef * orders)
+        mags = np.abs(powers)
+        return (
+            powers @ coef,
+            (powers / s[:, None]) @ (coef * orders),
+            mags @ np.abs(coef),
+            (mags / w[:, None]) @ np.abs(coef * orders),
+        )
 
-    n, dn = terms(G.num, G.num_orders)
-    d, dd = terms(G.den, G.den_orders)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        value = n / d * np.exp(-G.delay * s)
-        slope = 1j * (dn * d - n * dd) / d**2 * np.exp(-G.delay * s) - 1j * G.delay * value
-    return value, slope
+    n, dn, an, adn = terms(G.num, G.num_orders)
+    d, dd, ad, add = terms(G.den, G.den_orders)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        delay = np.exp(-G.delay * s)
+        value = n / d * delay
+        slope = 1j * (dn * d - n * dd) / d**2 * delay - 1j * G.delay * value
+        d2 = np.abs(d) ** 2
+        value_err = kappa * (an / np.abs(d) + np.abs(n) * ad / d2)
+        slope_err = kappa * (adn * ad + an * add) / d2 + G.delay * value_err
+    return value, slope, value_err, slope_err
 
 
 def _stationary(G: FOTF, w: NDArray, offset: float, kind: str) -> NDArray:
     """Minima (``kind="min"``) of ``|offset + L|`` or maxima (``"max"``) of ``|L|``.
 
     Brackets sign changes of ``d|offset + L(j w)|^2 / d w = 2 Re(conj(offset + L) dL/dw)``
-    on the grid and refines them with Brent's method on ``log w``.
+    on the grid and refines them with Brent's method on ``log w``. The sign of the
+    derivative is only trusted where it exceeds the bound on its rounding error
+    (where ``offset + L`` is flat to rounding, e.g. a closed loop ``T -> 1`` at low
+    frequency or an all-pass, the computed sign is noise); a bracket joins the
+    nearest grid points of trusted, opposite sign and never spans a point where
+    the derivative is not finite.
     """
 
     def deriv(om: Any) -> Any:
-        value, slope = _value_and_slope(G, om)
+        value, slope, _, _ = _value_and_slope(G, om)
         return np.real(np.conj(offset + value) * slope)
 
-    value, slope = _value_and_slope(G, w)
-    f = np.real(np.conj(offset + value) * slope)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cosine = np.abs(f) / (np.abs(offset + value) * np.abs(slope))
-    # a sign change at rounding level (|offset + L| constant, as for an all-pass) is noise
-    real = np.isfinite(f[:-1]) & np.isfinite(f[1:]) & (np.fmax(cosine[:-1], cosine[1:]) > 1e-9)
+    value, slope, value_err, slope_err = _value_and_slope(G, w)
+    with np.errstate(invalid="ignore", over="ignore"):
+        f = np.real(np.conj(offset + value) * slope)
+        noise = np.abs(offset + value) * slope_err + np.abs(slope) * value_err
+        finite = np.isfinite(f) & np.isfinite(noise)
+        trusted = finite & (np.abs(f) > noise)
+    sign = np.where(trusted, np.sign(np.where(finite, f, 0.0)), 0.0)
+    det = np.nonzero(trusted)[0]
+    if det.size < 2:
+        return np.zeros(0)
+    barriers = np.cumsum(~finite)
+    a, b = det[:-1], det[1:]
+    ok = barriers[b] == barriers[a]
     if kind == "min":
-        idx = np.nonzero((f[:-1] < 0) & (f[1:] > 0) & real)[0]
+        ok &= (sign[a] < 0) & (sign[b] > 0)
     else:
-        idx = np.nonzero((f[:-1] > 0) & (f[1:] < 0) & real)[0]
-    return np.array(
-        [_brent_log(lambda om: float(deriv(om)[0]), w[i], w[i + 1]) for i in idx],
-        dtype=float,
-    )
+        ok &= (sign[a] > 0) & (sign[b] < 0)
+    pairs = zip(a[ok], b[ok], strict=True)
+    return np.array([_brent_log(lambda om: float(deriv(om)[0]), w[i], w[j]) for i, j in pairs])
 
 
 def stability_margins(

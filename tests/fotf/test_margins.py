@@ -300,3 +300,149 @@ def test_h2_divergent_is_inf(expr):
 def test_h2_unstable_raises():
     with pytest.raises(ValueError, match="stable"):
         h2_norm(ct.tf([1], [1, -1]))
+
+
+# ------------------------------------------- robustness on a varied family
+_s = fotf.fotf("s")
+
+
+def _fopid_loop(kp, ki, kd, lam, mu):
+    """The paper's per-axis loop ``(kp + ki s^-lam + kd s^mu)/s``."""
+    return (kp + ki * _s**-lam + kd * _s**mu) / _s
+
+
+_PAPER_LOOP = _fopid_loop(3, 0.1, 1, 0.1, 0.8)
+
+
+def _mp_response(G, w):
+    """``G(j w)`` in mpmath at 40 digits from the normalised terms."""
+    s = mpmath.mpc(0, w)
+
+    def terms(coef, orders):
+        return mpmath.fsum(
+            mpmath.mpf(c) * mpmath.power(s, mpmath.mpf(o))
+            for c, o in zip(coef, orders, strict=True)
+        )
+
+    return terms(G.num, G.num_orders) / terms(G.den, G.den_orders) * mpmath.exp(-G.delay * s)
+
+
+def test_hinf_closed_loop_of_paper_loop_against_mpmath():
+    # regression: brentq "f(a) and f(b) must have different signs" on the derivative
+    # noise where T -> 1 at low frequency
+    T = fotf.feedback(_PAPER_LOOP)
+    peak, w = hinf_norm(T)
+    mpmath.mp.dps = 40
+
+    def mag(x):
+        return abs(_mp_response(T, mpmath.exp(x)))
+
+    x = mpmath.findroot(lambda x: mpmath.diff(mag, x), mpmath.log(w))
+    assert peak == pytest.approx(float(mag(x)), rel=1e-14)
+    assert w == pytest.approx(float(mpmath.exp(x)), rel=1e-9)
+    assert peak > 1.0  # a real (small) resonance, not the limit 1 at omega -> 0
+
+
+def _brute_hinf(G):
+    """Dense grid on [1e-9, 1e9] plus a bounded golden-section refinement of the best point."""
+    from scipy import optimize
+
+    w = np.logspace(-9, 9, 180001)
+    mag = np.abs(G(1j * w))
+    i = int(np.argmax(mag))
+    best = float(mag[i])
+    if 0 < i < w.size - 1:
+        res = optimize.minimize_scalar(
+            lambda x: -abs(G(1j * math.exp(x))),
+            bounds=(math.log(w[i - 1]), math.log(w[i + 1])),
+            method="bounded",
+            options={"xatol": 1e-12},
+        )
+        best = max(best, -float(res.fun))
+    return best
+
+
+_FAMILY_LOOPS = {
+    "paper": _PAPER_LOOP,
+    "pid": _fopid_loop(3, 0.1, 1, 1, 1),
+    "alt": _fopid_loop(1, 2, 0.5, 0.5, 0.5),
+    "k/s^1.5": 2 * _s**-1.5,
+    "k/s^1.9": 2 * _s**-1.9,
+    "k/s^0.3": 2 * _s**-0.3,
+    "P2": fotf.fotf("5/(s^0.5*(s^1.2 + 0.3*s^0.6 + 1))"),
+}
+_FAMILY = {}
+for _name, _L in _FAMILY_LOOPS.items():
+    _FAMILY["T " + _name] = fotf.feedback(_L)
+    _FAMILY["S " + _name] = 1 / (1 + _L)
+_FAMILY.update(
+    {
+        "delay": fotf.fotf("2*exp(-0.2*s)/(s^0.7 + 1)"),
+        "biproper": fotf.fotf("(s^0.5 + 0.2)/(s^0.5 + 1)"),
+        "resonance": fotf.fotf("1/(s^1.8 + 0.1*s^0.9 + 1)"),
+        "notch": fotf.fotf("(s^2 + 0.01*s + 1)/(s^2 + s + 1)"),
+    }
+)
+
+
+@pytest.mark.parametrize("name", list(_FAMILY))
+def test_hinf_family_against_brute_force(name):
+    G = _FAMILY[name]
+    peak, w = hinf_norm(G)
+    ref = _brute_hinf(G)
+    # the grid stops at 1e-9..1e9, ours also sees the limits at 0 and infinity
+    assert ref * (1 - 1e-12) <= peak
+    limits = [abs(G.dcgain()), abs(G.num[0] / G.den[0]) if G.relative_order() == 0 else 0.0]
+    if peak > max(limits) * (1 + 1e-9):
+        assert peak == pytest.approx(ref, rel=1e-10)
+        assert abs(G(1j * w)) == pytest.approx(peak, rel=1e-14)
+    else:
+        assert peak == pytest.approx(max(limits), rel=1e-14)
+
+
+@pytest.mark.parametrize("name", list(_FAMILY))
+def test_bandwidth_family_against_brute_force(name):
+    G = _FAMILY[name]
+    bw = bandwidth(G)
+    dc = abs(G.dcgain())
+    if not np.isfinite(dc):
+        assert math.isnan(bw)
+        return
+    level = dc * 10 ** (-3 / 20)
+    w = np.logspace(-9, 9, 180001)
+    below = np.nonzero(np.abs(G(1j * w)) < level)[0]
+    if below.size == 0:
+        assert bw == math.inf
+        return
+    i = int(below[0])
+    assert w[i - 1] <= bw <= w[i]
+    assert abs(G(1j * bw)) == pytest.approx(level, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", list(_FAMILY_LOOPS))
+def test_margins_family_against_brute_force(name):
+    L = _FAMILY_LOOPS[name]
+    gm, pm, sm, wpc, wgc, wms = stability_margins(L, returnall=True)
+    w = np.logspace(-8, 8, 800001)
+    Lw = L(1j * w)
+    # gain crossovers: each grid sign change of |L| - 1 holds exactly one of ours
+    idx = np.nonzero(np.diff(np.sign(np.abs(Lw) - 1)) != 0)[0]
+    assert wgc.size == idx.size
+    for i, om in zip(idx, wgc, strict=True):
+        assert w[i] <= om <= w[i + 1]
+        assert abs(L(1j * om)) == pytest.approx(1.0, rel=1e-12)
+    assert pm == pytest.approx(np.remainder(np.angle(L(1j * wgc), deg=True), 360) - 180)
+    # phase crossovers at omega > 0: Im L changes sign with Re L < 0
+    pc = np.nonzero((np.diff(np.sign(Lw.imag)) != 0) & (Lw.real[:-1] < 0))[0]
+    assert wpc[wpc > 0].size == pc.size
+    # stationary minima of |1 + L| on a coarser grid (400 per decade), where a true
+    # minimum dips by ~1e-5 relative and rounding noise (1e-16) cannot fake one
+    w = np.logspace(-8, 8, 6401)
+    d = np.abs(1 + L(1j * w))
+    dip = 1 - d[1:-1] / np.minimum(d[:-2], d[2:])
+    inner = np.nonzero(dip > 1e-11)[0] + 1
+    assert sm.size == inner.size
+    for i, value, om in zip(inner, sm, wms, strict=True):
+        assert w[i - 1] <= om <= w[i + 1]
+        assert value <= d[i] * (1 + 1e-12)
+        assert value == pytest.approx(d[i], rel=1e-3)
