@@ -71,7 +71,7 @@ def add_subcommands(subparsers: Any) -> None:
     sim.add_argument("--solver", choices=_SOLVERS, default=None, help="default: variant's")
     sim.add_argument("--out", default=None, help="save t, q, U, h, hd, e to FILE.npz or FILE.csv")
     sim.add_argument("--plot", default=None, metavar="DIR", help="save fig6-8 PNGs into DIR")
-    sim.set_defaults(func=run_simulate)
+    sim.set_defaults(func=run_simulate, parser=sim)
 
     tab = subparsers.add_parser(
         "table1",
@@ -82,7 +82,7 @@ def add_subcommands(subparsers: Any) -> None:
         "--variant", choices=list(paper.VARIANTS) + ["all"], default="exact"
     )
     tab.add_argument("--markdown", action="store_true", help="print Markdown tables")
-    tab.set_defaults(func=run_table1)
+    tab.set_defaults(func=run_table1, parser=tab)
 
 
 def _save(result: Any, path: Path) -> None:
@@ -106,6 +106,18 @@ def _save(result: Any, path: Path) -> None:
         raise ValueError(f"--out must end in .npz or .csv, got {str(path)!r}")
 
 
+def _fail(args: argparse.Namespace, err: Exception) -> None:
+    """Report a rejected option: ``parser.error`` (exit 2) from the command line.
+
+    Called without the sub-parser (``run_simulate`` used as a function), the
+    exception is raised as it is.
+    """
+    parser = getattr(args, "parser", None)
+    if parser is None:
+        raise err
+    parser.error(str(err))
+
+
 def run_simulate(args: argparse.Namespace) -> int:
     """Run the ``simulate`` subcommand: simulate, print the ISE, save.
 
@@ -123,7 +135,11 @@ def run_simulate(args: argparse.Namespace) -> int:
     Raises
     ------
     ValueError
-        If ``--out`` does not end in ``.npz`` or ``.csv``.
+        If ``--out`` does not end in ``.npz`` or ``.csv`` or the options are
+        rejected by :func:`uam.paper.run` (for example a ``--dt`` that does not
+        divide ``--t-final``). When `args` carries the sub-parser (``parser``,
+        as set by :func:`add_subcommands`) the message goes through
+        ``parser.error`` instead: usage and message on stderr, exit status 2.
 
     Examples
     --------
@@ -136,8 +152,11 @@ def run_simulate(args: argparse.Namespace) -> int:
     0
     """
     if args.out is not None and Path(args.out).suffix not in (".npz", ".csv"):
-        raise ValueError(f"--out must end in .npz or .csv, got {args.out!r}")
-    runs = paper.run(args.variant, t_final=args.t_final, dt=args.dt, solver=args.solver)
+        _fail(args, ValueError(f"--out must end in .npz or .csv, got {args.out!r}"))
+    try:
+        runs = paper.run(args.variant, t_final=args.t_final, dt=args.dt, solver=args.solver)
+    except (ValueError, TypeError) as err:  # bad option combination, e.g. --dt 0.3
+        _fail(args, err)
     result = runs.pid if args.controller == "pid" else runs.fopid
     ise = paper._ise(result)
     print(

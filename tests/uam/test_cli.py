@@ -63,5 +63,21 @@ def test_cli_rejects_bad_options(capsys):
         with pytest.raises(SystemExit) as exc:
             main(argv)
         assert exc.value.code == 2
-    with pytest.raises(ValueError, match="npz or .csv"):
-        main(["simulate", "--out", "run.mat", "--t-final", "1"])
+    capsys.readouterr()
+    # options that only the simulation can reject: a usage error (exit 2, message on
+    # stderr), not a traceback; --out is checked before anything is simulated
+    for argv, match in (
+        (["simulate", "--out", "run.mat", "--t-final", "1"], "npz or .csv, got 'run.mat'"),
+        (["simulate", "--t-final", "1", "--dt", "0.3"], "integer multiple of dt"),
+        (["simulate", "--t-final", "21", "--dt", "0.003"], "needs a uniform grid"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2
+        err = capsys.readouterr().err
+        assert "fopid-uam simulate: error:" in err and match in err
+    # called as a function (no parser in the namespace) the exception itself is raised
+    ns = argparse.Namespace(controller="pid", variant="exact", t_final=1.0, dt=0.3,
+                            solver=None, out=None, plot=None)
+    with pytest.raises(ValueError, match="integer multiple"):
+        cli.run_simulate(ns)
