@@ -115,8 +115,8 @@ def _gains(value: Any, name: str) -> NDArray[np.float64]:
     if isinstance(value, str | bytes) or isinstance(value, bool):
         raise TypeError(f"{name} must be a non-negative number or 3 of them, got {value!r}")
     arr = np.asarray(value)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must hold real numbers, got {value!r}")
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must hold real numbers (not booleans), got {value!r}")
     arr = arr.astype(float)
     if arr.ndim == 0:
         arr = np.full(3, float(arr))

@@ -726,16 +726,27 @@ def _positive_real(value: Any, name: str) -> float:
     return v
 
 
+def _float_array(value: Any, name: str, what: str) -> NDArray[np.float64]:
+    """``value`` as a float array; TypeError naming `name` for non-numbers."""
+    arr = np.asarray(value)
+    if isinstance(value, str | bytes) or arr.dtype.kind not in "biuf":
+        raise TypeError(f"{name} must be {what}, got {value!r}")
+    return arr.astype(float)
+
+
 def _per_input(value: Any, name: str, allow_zero: bool) -> NDArray[np.float64]:
-    arr = np.asarray(value, dtype=float)
+    arr = _float_array(value, name, "a number or 7 numbers (one per input)")
     if arr.ndim == 0:
         arr = np.full(7, float(arr))
     if arr.shape != (7,):
         raise ValueError(f"{name} must be a scalar or have 7 entries (one per input), "
                          f"got shape {arr.shape}")
+    # a lag must be finite (tau = inf would freeze that input); a saturation may be inf
     bad = np.isnan(arr) | (arr < 0) | ((arr == 0) & (not allow_zero))
+    if allow_zero:
+        bad |= np.isinf(arr)
     if np.any(bad):
-        what = ">= 0" if allow_zero else "> 0"
+        what = "finite and >= 0" if allow_zero else "> 0 (inf allowed)"
         raise ValueError(f"{name} entries must be {what}, got {arr.tolist()}")
     return arr
 
@@ -743,7 +754,7 @@ def _per_input(value: Any, name: str, allow_zero: bool) -> NDArray[np.float64]:
 def _joint_limits(value: Any) -> tuple[NDArray, NDArray]:
     if value is None:
         return np.full(3, -np.inf), np.full(3, np.inf)
-    arr = np.asarray(value, dtype=float)
+    arr = _float_array(value, "joint_limits", "[[lo1, hi1], [lo2, hi2], [lo3, hi3]] (rad)")
     if arr.shape != (3, 2) or np.any(np.isnan(arr)) or np.any(arr[:, 0] >= arr[:, 1]):
         raise ValueError(
             "joint_limits must be [[lo1, hi1], [lo2, hi2], [lo3, hi3]] (rad) with lo < hi, "
@@ -758,7 +769,7 @@ def _initial_configuration(model: UAM, trajectory: Trajectory, q0: Any) -> NDArr
         q[:3] = 0.0
         q[:3] = trajectory.hd(0.0) - model.fkine(q)
         return q
-    arr = np.asarray(q0, dtype=float)
+    arr = _float_array(q0, "q0", f"7 real numbers {Q_NAMES}")
     if arr.shape != (7,):
         raise ValueError(f"q0 must have 7 entries {Q_NAMES}, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -1056,12 +1067,12 @@ def simulate_batch(
         "joint_limits": None if joint_limits is None else np.column_stack([jlo, jhi]),
         "hold_steps_in_stages": hold_steps_in_stages,
         "feedforward": controllers[0].feedforward,
-        "ik": controllers[0].ik,
     }
     return [
         SimulationResult(
             t.copy(), Q[b], Uo[b], H[b], HD[b], E[b], controllers[b].name,
-            controllers[b].realisation, solver, dt, steps, dict(options), EM[b],
+            controllers[b].realisation, solver, dt, steps, options | {"ik": controllers[b].ik},
+            EM[b],
             Fo[b] if exact else None, IS[b],
         )
         for b in range(B)

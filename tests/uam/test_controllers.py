@@ -68,6 +68,7 @@ def test_per_axis_gains_and_dls():
         (lambda: PIDController(-1, 0, 0), ValueError, "kp must be finite and >= 0"),
         (lambda: PIDController(1, np.nan, 0), ValueError, "ki must be finite"),
         (lambda: PIDController(1, 0, "1"), TypeError, "kd must be"),
+        (lambda: PIDController([True, False, True], 0, 0), TypeError, "not booleans"),
         (lambda: PIDController(1, 0, 0, derivative="exact"), ValueError, "'ideal', 'filtered'"),
         (lambda: PIDController(1, 0, 0, N=0.0), ValueError, "N must be a positive"),
         (lambda: PIDController(1, 0, 0, ik="svd"), ValueError, "ik must be one of"),

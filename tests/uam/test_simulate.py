@@ -337,6 +337,38 @@ def test_bad_arguments(model, kwargs, match):
         simulate(model, PIDController(1, 0, 0), helix(), **args)
 
 
+@pytest.mark.parametrize(
+    ("kwargs", "exc", "match"),
+    [
+        ({"q0": "0000000"}, TypeError, "q0 must be 7 real numbers"),
+        ({"saturation": "big"}, TypeError, "saturation must be a number"),
+        ({"velocity_lag": [None] * 7}, TypeError, "velocity_lag must be a number"),
+        ({"joint_limits": "none"}, TypeError, "joint_limits must be"),
+        # tau = inf would freeze the input at its start value: rejected, not simulated
+        ({"velocity_lag": math.inf}, ValueError, "velocity_lag entries must be finite"),
+    ],
+)
+def test_bad_argument_types_name_the_argument(model, kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        simulate(model, PIDController(1, 0, 0), helix(), 1.0, 0.01, **kwargs)
+
+
+def test_saturation_may_be_infinite_per_input(model):
+    sat = np.full(7, np.inf)
+    sat[0] = 0.05
+    res = simulate(model, PIDController(3, 0, 0), helix(steps=[(0.2, 1.0)]), 1.0, 0.01,
+                   saturation=sat)
+    assert np.max(np.abs(res.U[:, 0])) <= 0.05 + 1e-12
+    assert np.max(np.abs(res.U[:, 1:])) > 0.05
+
+
+def test_batch_results_record_each_members_ik(model):
+    traj = helix(steps=[(0.5, 1.0)])
+    runs = simulate_batch(model, [PIDController(1, 0, 0), PIDController(1, 0, 0, ik="dls")],
+                          traj, 1.0, 0.01)
+    assert [r.options["ik"] for r in runs] == ["pinv", "dls"]
+
+
 def test_bad_combinations(model):
     traj = helix(steps=[(0.5, 1.0)])
     with pytest.raises(ValueError, match="impulsive"):
