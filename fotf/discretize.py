@@ -211,7 +211,7 @@ def _x_to_tf(num_x: NDArray, den_x: NDArray, dt: float, method: str) -> control.
 
 def _tustin_map(z: _Zpk, dt: float, prewarp: float | None) -> _Zpk:
     """Bilinear map of each pole and zero: ``z = (c + s)/(c - s)``."""
-    c = 2.0 / dt if prewarp is None else prewarp / math.tan(prewarp * dt / 2.0)
+    c = _tustin_constant(dt, prewarp)
     for roots, what in ((z.zeros, "zero"), (z.poles, "pole")):
         if np.any(np.abs(roots - c) <= 1e-12 * c):
             raise ArithmeticError(f"tustin: a {what} at s = {c:g} maps to z = infinity")
@@ -241,11 +241,17 @@ def _check_coefficient_form(
     ok = np.isfinite(exact) & (np.abs(exact) > 0)
     err = np.max(np.abs(got[ok] / exact[ok] - 1)) if np.any(ok) else 0.0
     if not err <= rtol:
+        near = np.abs(1.0 - zd.poles)
+        slowest = f"; the slowest pole is at z = 1 - {near.min():.2g}" if near.size else ""
         raise ArithmeticError(
-            f"tustin: the discrete TransferFunction's coefficients cannot represent the "
-            f"{zd.poles.size} poles clustered near z = 1 (relative error {err:.2g} > "
-            f"rtol={rtol:g}); use fotf.discretize_ss (cascade of sections), a larger dt, "
-            "a lower order or a band whose lower edge is closer to Nyquist"
+            f"tustin: multiplying out {zd.poles.size} poles and {zd.zeros.size} zeros "
+            f"into TransferFunction coefficients lost the accuracy of the product form "
+            f"(relative error {err:.2g} > rtol={rtol:g}, up to Nyquist){slowest}. Use "
+            "fotf.discretize_ss(G, dt, ...) for the same Tustin discretisation as a "
+            "StateSpace cascade; or method='pse_al_alaoui' (the default) or "
+            "'cfe_al_alaoui' for a TransferFunction; or a band whose lower edge is "
+            f"closer to Nyquist pi/dt = {nyquist:g} rad/s (got band={band}), a lower "
+            "order or a larger dt"
         )
 
 
@@ -280,9 +286,10 @@ def discretize(
         ``w^n`` exact. Operator error (``theta = omega T / 2``): Tustin's
         ``w = j (2/T) tan(theta)`` has no phase error and a magnitude factor
         ``(tan(theta)/theta)^r``; Al-Alaoui's has a magnitude within 2 % of
-        ``omega`` up to ``0.8 omega_N`` and a phase lag of about ``0.38 r omega T``
-        rad (``6.8 r`` degrees at ``0.1 omega_N``). Truncation (finite memory
-        ``order * T``) spoils frequencies below about ``1 / (order T)``; for Tustin,
+        ``omega`` up to ``0.78 omega_N`` and a phase lag of about ``0.38 r omega T``
+        rad (``6.8 r`` degrees at ``0.1 omega_N``, ``90 r`` at Nyquist). Truncation
+        (finite memory ``order * T``) spoils frequencies below about
+        ``1 / (order T)``; for Tustin,
         whose series is singular at ``z = -1``, the fractional part is taken in
         ``(-1, 0]`` and the truncation error decays only as
         ``(omega order T)^-(1 + r)`` (ripple).
@@ -384,7 +391,7 @@ def discretize(
                 raise ValueError(f"{name} applies to method 'tustin' only, got method={method!r}")
     steps, whole = _delay_steps(G, dt)
     if method == "tustin":
-        zd, bnd = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
+        zd, bnd, _, _ = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
         Hd = control.zpk(zd.zeros, zd.poles, zd.gain, dt)
         _check_coefficient_form(Hd, zd, dt, bnd, get_default("discretize.rtol", rtol))
         return Hd
@@ -427,10 +434,37 @@ def _tustin(
     if whole and G.delay > 0:
         Gc = type(G)(G.num, G.num_orders, G.den, G.den_orders)
     Gc, am, bnd, ordr, pade, opts = _prepare(Gc, approx_method, band, order, pade_order, {})
-    zd = _tustin_map(_fotf_zpk(Gc, am, bnd, ordr, pade, opts), dt, prewarp_frequency)
-    if whole and steps:
-        zd = zd * _Zpk(np.zeros(0, complex), np.zeros(steps, complex), 1.0)
-    return zd, bnd
+    zc = _fotf_zpk(Gc, am, bnd, ordr, pade, opts)
+    zd = _tustin_map(zc, dt, prewarp_frequency)
+    shift = steps if whole else 0
+    if shift:
+        zd = zd * _Zpk(np.zeros(0, complex), np.zeros(shift, complex), 1.0)
+    return zd, bnd, zc, shift
+
+
+def _tustin_constant(dt: float, prewarp: float | None) -> float:
+    """``c`` of the bilinear map ``s = c (z - 1)/(z + 1)``."""
+    return 2.0 / dt if prewarp is None else prewarp / math.tan(prewarp * dt / 2.0)
+
+
+def _bilinear_ss(S: control.StateSpace, c: float, dt: float) -> control.StateSpace:
+    """Bilinear map ``s = c (z - 1)/(z + 1)`` of a continuous StateSpace.
+
+    ``Ad = (I - A/c)^-1 (I + A/c)`` keeps the scale of the continuous realisation
+    in ``Ad - I``, so a pole at ``z = 1 - 1e-8`` costs no accuracy (a realisation
+    built from the z-plane roots would have to resolve ``1 - z`` against 1).
+    """
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (S.A, S.B, S.C, S.D))
+    n = A.shape[0]
+    if n == 0:
+        return control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), D, dt)
+    M = np.eye(n) - A / c
+    Ad = np.linalg.solve(M, np.eye(n) + A / c)
+    root = math.sqrt(2.0 / c)
+    Bd = np.linalg.solve(M, B) * root
+    Cd = np.linalg.solve(M.T, C.T).T * root
+    Dd = D + C @ np.linalg.solve(M, B) / c
+    return control.ss(Ad, Bd, Cd, Dd, dt)
 
 
 def discretize_ss(
@@ -444,12 +478,19 @@ def discretize_ss(
 ) -> control.StateSpace:
     """Tustin discretisation as a discrete StateSpace cascade of sections.
 
-    The poles and zeros of the ``"tustin"`` method of :func:`discretize` are
-    realised section by section (as :func:`fotf.to_ss` does in continuous time), so
-    the accuracy does not depend on multiplying out a polynomial whose roots crowd
-    ``z = 1``; use it when :func:`discretize` reports that the TransferFunction's
-    coefficients lost accuracy (small ``dt`` against a band reaching low
-    frequencies).
+    The same discretisation as the ``"tustin"`` method of :func:`discretize`
+    (``H(z) = Hc(c (z - 1)/(z + 1))``), realised without multiplying out any
+    polynomial: the continuous approximation ``Hc`` is realised as the cascade of
+    sections of :func:`fotf.to_ss` and mapped by the bilinear transform of the
+    state space, ``Ad = (I - A/c)^{-1}(I + A/c)``, ``Bd = sqrt(2/c) (I - A/c)^{-1}
+    B``, ``Cd = sqrt(2/c) C (I - A/c)^{-1}``, ``Dd = D + C (I - A/c)^{-1} B / c``.
+    ``Ad - I`` keeps the scale of ``A``, so poles crowding ``z = 1`` (small ``dt``
+    against a band reaching low frequencies) cost no accuracy (tested to ``1e-6``
+    relative at ``dt = 1e-5`` for a band down to ``1e-3`` rad/s). An improper
+    ``Hc`` (zero excess ``m``) is realised as ``Hc / (1 + s/c)^m`` followed by
+    ``(2 z/(z + 1))^m``, the image of ``(1 + s/c)^m``. Use it when
+    :func:`discretize` reports that the TransferFunction's coefficients lost
+    accuracy.
 
     Parameters
     ----------
@@ -483,6 +524,16 @@ def discretize_ss(
     """
     G = _as_fotf(G)
     dt = _check_positive(dt, "dt")
-    zd, _ = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
-    S = _zpk_to_ss(zd)
-    return control.ss(S.A, S.B, S.C, S.D, dt)
+    _, _, zc, shift = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
+    c = _tustin_constant(dt, prewarp_frequency)
+    excess = zc.zeros.size - zc.poles.size
+    if excess > 0:  # realise zc / (1 + s/c)^m (proper); (1 + s/c) maps to 2z/(z + 1)
+        zc = zc * _Zpk(np.zeros(0, complex), np.full(excess, -c, dtype=complex), c**excess)
+    Sd = _bilinear_ss(_zpk_to_ss(zc), c, dt)
+    if excess > 0:
+        lift = _zpk_to_ss(_Zpk(np.zeros(excess, complex), -np.ones(excess, complex), 2.0**excess))
+        Sd = control.series(Sd, control.ss(lift.A, lift.B, lift.C, lift.D, dt))
+    if shift:
+        delay = _zpk_to_ss(_Zpk(np.zeros(0, complex), np.zeros(shift, complex), 1.0))
+        Sd = control.series(Sd, control.ss(delay.A, delay.B, delay.C, delay.D, dt))
+    return Sd

@@ -200,3 +200,72 @@ def test_long_series_converge_to_the_operator_power(method, alpha):
     if method == "gl":  # exact phase lag alpha omega T / 2
         lag = np.angle(op**alpha / (1j * w) ** alpha)
         np.testing.assert_allclose(lag, -alpha * w * dt / 2, rtol=1e-12)
+
+
+# ------------------------------------------------ the paper's FOPID up to Nyquist
+PAPER_FOPID = fotf.FOPID(3.0, 0.1, 1.0, 0.1, 0.8)
+
+
+def _al_alaoui(w, dt):
+    """Al-Alaoui operator on the unit circle, closed form."""
+    x = np.exp(-1j * w * dt)
+    return 8 / (7 * dt) * (1 - x) / (1 + x / 7)
+
+
+@pytest.mark.parametrize("dt", [1e-3, 1e-2])
+def test_default_method_on_paper_fopid_is_the_operator_substitution_up_to_nyquist(dt):
+    # the default returns a discrete TransferFunction whose response is, up to
+    # Nyquist, C(s) evaluated at the Al-Alaoui operator s = w(exp(-j omega T)): the
+    # documented operator error is then the whole error (series truncation aside)
+    H = discretize(PAPER_FOPID, dt)
+    assert isinstance(H, control.TransferFunction) and H.dt == dt
+    wn = math.pi / dt
+    w = np.geomspace(0.05 * wn, 0.999 * wn, 200)
+    got = _resp(H, w)
+    np.testing.assert_allclose(got, PAPER_FOPID(_al_alaoui(w, dt)), rtol=1e-3)
+    # against the exact response up to 0.1 omega_N: each power s^r turns by the
+    # operator's lag (about 0.38 omega T rad), so C turns by at most 0.8 of it; the
+    # operator's magnitude is within 0.2 % of omega there, |C| within 2 %
+    ratio = got / PAPER_FOPID(1j * w)
+    small = w <= 0.1 * wn
+    assert np.all(np.abs(np.angle(ratio[small])) <= 0.38 * 0.8 * w[small] * dt * 1.05)
+    assert np.max(np.abs(np.abs(ratio[small]) - 1)) < 0.02
+
+
+@pytest.mark.parametrize("dt", [1e-3, 1e-2])
+def test_tustin_of_paper_fopid_is_the_warped_continuous_approximation(dt):
+    band, order = (1e-3, 1e3), 5
+    Hc = fotf.approximate(PAPER_FOPID, "oustaloup", band, order)
+    # the TransferFunction form cannot hold 22 poles this close to z = 1 ...
+    with pytest.raises(ArithmeticError, match="discretize_ss.*pse_al_alaoui"):
+        discretize(PAPER_FOPID, dt, "tustin", order=order, band=band)
+    # ... the StateSpace cascade can: H(exp(j omega T)) = Hc(j (2/T) tan(omega T/2))
+    Sd = discretize_ss(PAPER_FOPID, dt, order=order, band=band)
+    w = np.geomspace(1e-2, 0.99 * math.pi / dt, 300)
+    warped = 2 / dt * np.tan(w * dt / 2)
+    np.testing.assert_allclose(_resp(Sd, w), Hc(1j * warped), rtol=1e-8)
+
+
+@pytest.mark.parametrize("dt", [1e-4, 1e-5])
+@pytest.mark.parametrize("Gx", [PAPER_FOPID, fotf.FOPID(1.0, 0.5, 0.2, 0.5, 1.3)])
+def test_discretize_ss_keeps_its_accuracy_for_small_steps(dt, Gx):
+    # poles at z = 1 - 1e-8 must not cost accuracy: the cascade equals the warped
+    # continuous approximation (Tustin identity) at low and high frequencies alike
+    band, order = (1e-3, 1e3), 5
+    Hc = fotf.approximate(Gx, "oustaloup", band, order)
+    Sd = discretize_ss(Gx, dt, order=order, band=band)
+    w = np.geomspace(1e-3, 0.99 * math.pi / dt, 200)
+    warped = 2 / dt * np.tan(w * dt / 2)
+    np.testing.assert_allclose(_resp(Sd, w), Hc(1j * warped), rtol=1e-6)
+
+
+def test_discretize_ss_prewarp_is_exact_at_the_prewarp_frequency():
+    band, order, dt, wp = (1e-3, 1e3), 4, 1e-3, 2000.0
+    C = fotf.FOPID(1.0, 0.5, 0.2, 0.5, 1.3)  # improper continuous approximation
+    Hc = fotf.approximate(C, "oustaloup", band, order)
+    Sd = discretize_ss(C, dt, order=order, band=band, prewarp_frequency=wp)
+    assert _resp(Sd, [wp])[0] == pytest.approx(Hc(1j * wp), rel=1e-9)
+    # and elsewhere it is Hc at the prewarped map s = c (z - 1)/(z + 1)
+    c = wp / math.tan(wp * dt / 2)
+    w = np.geomspace(1.0, 0.99 * math.pi / dt, 50)
+    np.testing.assert_allclose(_resp(Sd, w), Hc(1j * c * np.tan(w * dt / 2)), rtol=1e-8)
