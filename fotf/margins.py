@@ -304,47 +304,66 @@ def _brent_log(func: Any, w0: float, w1: float) -> float:
     return min(ends)[1]
 
 
-def _sign_brackets(f: NDArray) -> tuple[NDArray, NDArray]:
-    """Indices ``i`` with a strict sign change in ``[i, i+1]``, and exact zeros."""
-    ok = np.isfinite(f)
-    s = np.sign(f)
-    change = (s[:-1] * s[1:] < 0) & ok[:-1] & ok[1:]
-    zeros = np.nonzero((f == 0) & ok)[0]
-    return np.nonzero(change)[0], zeros
+def _trusted_brackets(f: NDArray, noise: NDArray) -> tuple[NDArray, NDArray]:
+    """Index pairs ``(i, j)`` between which ``f`` changes sign beyond its rounding error.
+
+    Only grid values with ``|f| > noise`` have a trusted sign; a bracket joins two
+    consecutive trusted points of opposite sign (untrusted points, exact zeros
+    included, may lie between them) and never spans a point where ``f`` or the
+    bound is not finite (a pole, a zero or an overflow). So a function that is
+    zero to rounding over a range (``|L| = 1`` for an all-pass) gives no brackets
+    there, instead of one per sign flip of the noise.
+    """
+    with np.errstate(invalid="ignore"):
+        finite = np.isfinite(f) & np.isfinite(noise)
+        trusted = finite & (np.abs(np.where(finite, f, 0.0)) > noise)
+    det = np.nonzero(trusted)[0]
+    if det.size < 2:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    barriers = np.cumsum(~finite)
+    a, b = det[:-1], det[1:]
+    ok = (barriers[a] == barriers[b]) & (np.sign(f[a]) != np.sign(f[b]))
+    return a[ok], b[ok]
+
+
+def _value_noise(G: FOTF, w: NDArray) -> NDArray:
+    """Bound on the rounding error of ``|L(j w)|`` relative to ``|L(j w)|``."""
+    value, _, value_err, _ = _value_and_slope(G, w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return value_err / np.abs(value)
 
 
 # ------------------------------------------------------------------ crossings
 def _gain_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
     with np.errstate(divide="ignore"):
         g = np.log(np.abs(L))
-    idx, zeros = _sign_brackets(g)
+    a, b = _trusted_brackets(g, _value_noise(G, w))
 
     def logmag(om: float) -> float:
         return math.log(abs(complex(G(1j * om))))
 
-    roots = [_brent_log(logmag, w[i], w[i + 1]) for i in idx]
-    return np.sort(np.array(roots + list(w[zeros]), dtype=float))
+    roots = [_brent_log(logmag, w[i], w[j]) for i, j in zip(a, b, strict=True)]
+    return np.sort(np.array(roots, dtype=float))
 
 
 def _phase_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
     with np.errstate(invalid="ignore", divide="ignore"):
         f = L.imag / np.abs(L)
     f[~np.isfinite(L) | (L == 0)] = np.nan
-    idx, zeros = _sign_brackets(f)
+    a, b = _trusted_brackets(f, _value_noise(G, w))
 
     def sin_arg(om: float) -> float:
         val = complex(G(1j * om))
         return val.imag / abs(val)
 
     found = []
-    for i in idx:
-        root = _brent_log(sin_arg, w[i], w[i + 1])
+    for i, j in zip(a, b, strict=True):
+        root = _brent_log(sin_arg, w[i], w[j])
         val = complex(G(1j * root))
         # a jump of the phase (zero or pole on the axis) is not a crossing
         if np.isfinite(val) and val != 0 and abs(val.imag) <= 1e-6 * abs(val):
             if val.real < 0:
                 found.append(root)
-    found += [om for om in w[zeros] if L[w == om][0].real < 0]
     out = sorted(found)
     # the crossing at omega = 0 counted by python-control: L(0) real and <= 0
     L0 = complex(G(0.0))
@@ -410,20 +429,9 @@ def _stationary(G: FOTF, w: NDArray, offset: float, kind: str) -> NDArray:
     with np.errstate(invalid="ignore", over="ignore"):
         f = np.real(np.conj(offset + value) * slope)
         noise = np.abs(offset + value) * slope_err + np.abs(slope) * value_err
-        finite = np.isfinite(f) & np.isfinite(noise)
-        trusted = finite & (np.abs(f) > noise)
-    sign = np.where(trusted, np.sign(np.where(finite, f, 0.0)), 0.0)
-    det = np.nonzero(trusted)[0]
-    if det.size < 2:
-        return np.zeros(0)
-    barriers = np.cumsum(~finite)
-    a, b = det[:-1], det[1:]
-    ok = barriers[b] == barriers[a]
-    if kind == "min":
-        ok &= (sign[a] < 0) & (sign[b] > 0)
-    else:
-        ok &= (sign[a] > 0) & (sign[b] < 0)
-    pairs = zip(a[ok], b[ok], strict=True)
+    a, b = _trusted_brackets(f, noise)
+    keep = f[a] < 0 if kind == "min" else f[a] > 0
+    pairs = zip(a[keep], b[keep], strict=True)
     return np.array([_brent_log(lambda om: float(deriv(om)[0]), w[i], w[j]) for i, j in pairs])
 
 

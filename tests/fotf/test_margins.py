@@ -446,3 +446,32 @@ def test_margins_family_against_brute_force(name):
         assert w[i - 1] <= om <= w[i + 1]
         assert value <= d[i] * (1 + 1e-12)
         assert value == pytest.approx(d[i], rel=1e-3)
+
+
+@pytest.mark.parametrize(
+    ("num", "den"), [([1, -1], [1, 1]), ([1, -2, 2], [1, 2, 2]), ([-1, 3], [1, 3])]
+)
+def test_all_pass_has_no_gain_crossover(num, den):
+    # regression: |L| = 1 to rounding gave one "gain crossover" per noise sign flip
+    L = ct.tf(num, den)
+    ours = stability_margins(L, returnall=True)
+    ref = ct.stability_margins(L, returnall=True)
+    for a, b in zip(ours, ref, strict=True):
+        assert a.shape == b.shape
+        assert np.allclose(a, b, rtol=1e-9)
+
+
+def test_all_pass_with_delay():
+    # L = e^{-s} (1 - s)/(1 + s): |L| = 1, so no gain crossover; the phase
+    # -w - 2 atan(w) reaches -180 mod 360 at the phase crossings, each with gain margin 1
+    L = fotf.fotf("exp(-s)*(1 - s)/(1 + s)")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        gm, pm, sm, wpc, wgc, wms = stability_margins(L, returnall=True, omega_limits=(1e-3, 50))
+    assert wgc.size == 0 and pm.size == 0
+    assert np.allclose(gm, 1.0, rtol=1e-12)
+    phase = -wpc - 2 * np.arctan(wpc)
+    k = np.arange(wpc.size)
+    assert np.allclose(phase, -math.pi - 2 * math.pi * k, rtol=0, atol=1e-9)
+    # the last crossing below 50 rad/s: -50 - 2 atan(50) = -53.1 rad
+    assert wpc.size == int((50 + 2 * math.atan(50) - math.pi) // (2 * math.pi)) + 1
