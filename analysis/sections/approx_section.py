@@ -112,6 +112,7 @@ def build(outdir: Path) -> Section:
         f"| exact | {_fmt(gm)} | {_fmt(pm)} | {_fmt(wgc)} | – | – |",
     ]
     approx = {}
+    gms = [gm]
     dpm: dict[str, float] = {}
     for method, band, order in CASES:
         label = _label(method, band, order)
@@ -120,12 +121,25 @@ def build(outdir: Path) -> Section:
         agm, apm, _, _, awgc, _ = control.stability_margins(H)
         err = fotf.approximation_error(L, H, band=band)
         dpm[method] = max(dpm.get(method, 0.0), abs(apm - pm))
+        gms.append(agm)
         rows.append(
             f"| {label} | {_fmt(agm)} | {_fmt(apm)} | {_fmt(awgc)} "
             f"| {err.max_mag_error_db:.3g} | {err.max_phase_error_deg:.3g} |"
         )
     path = outdir / "approx_bode.png"
     _bode(L, approx, path)
+    inside = all(b[0] * 10 <= wgc <= b[1] / 10 for _, b, _ in CASES)
+    where = "lies at least a decade inside" if inside else "is not a decade inside"
+    if all(math.isinf(g) for g in gms):
+        gm_text = (
+            "There is no phase crossover, exact or approximated, so the gain margin "
+            "is infinite."
+        )
+    else:
+        gm_text = (
+            "The gain margins are compared in the table (finite where a phase "
+            "crossover exists)."
+        )
     text = f"""
 The open loop of one error axis with the paper's FOPID,
 L(s) = (s^0.8 + 3 + 0.1 s^-0.1)/s, replaced by rational approximations of each
@@ -137,14 +151,14 @@ largest over each approximation's own band (`fotf.approximation_error`).
 
 {chr(10).join(rows)}
 
-The gain crossover (about {wgc:.3g} rad/s) lies deep inside both bands. The
+The gain crossover (about {wgc:.3g} rad/s) {where} every band. The
 Oustaloup loops reproduce the exact phase margin within {dpm["oustaloup"]:.2g} degrees.
 The refined filter carries a constant magnitude bias of 20·r·log10(d/b) dB for each
 power (b = 10, d = 9, as published), which moves the crossover and changes the phase
 margin by up to {dpm["refined_oustaloup"]:.2g} degrees, in exchange for a flatter phase
 near the band edges. The in-band maxima occur at the band edges; outside its band each
 approximation tends to integer-order behaviour (dashed lines: band edges).
-There is no phase crossover, exact or approximated, so the gain margin is infinite.
+{gm_text}
 
 ![Bode plot: exact loop and its approximations]({path.name})
 """

@@ -5,6 +5,7 @@ Writes into ``docs/_static/generated/``:
 * ``approx_error.png``: error against the exact ``(j omega)^0.5`` versus the order
   (left) and versus the position in the band for order 5 (right), for each method;
 * ``approx_error_table.rst``: the same maxima as a table (included by the page);
+* ``approx_error_position_table.rst``: the error of order 5 by position in the band;
 * ``discretize_error.png``: error of each discretisation method of ``s^0.5`` up to
   Nyquist.
 """
@@ -78,6 +79,40 @@ def _write_table(path: Path) -> None:
             f"     - {mag:.3g}",
             f"     - {ph:.3g}",
         ]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+#: positions in the band [1e-3, 1e3] (decades from the centre 1 rad/s)
+POSITIONS = (
+    ("centre decade [1e-0.5, 1e0.5]", -0.5, 0.5),
+    ("1-2 decades from centre", 1.0, 2.0),
+    ("2-2.5 decades (inner half of the edge decade)", 2.0, 2.5),
+    ("2.5-3 decades (up to the band edge)", 2.5, 3.0),
+)
+
+
+def _write_position_table(path: Path) -> None:
+    """Largest error in sub-ranges of the band, order 5 (both sides of the centre)."""
+    lines = [
+        ".. list-table:: Largest error against (j omega)^0.5 by position in the band "
+        "[1e-3, 1e3] (Oustaloup and refined N = 5, CRONE and Matsuda 11; "
+        "magnitude dB / phase deg)",
+        "   :header-rows: 1",
+        "",
+        "   * - position",
+    ]
+    methods = _methods(5)
+    lines += [f"     - ``{name}``" for name in methods]
+    for label, lo, hi in POSITIONS:
+        if lo < 0:
+            omega = np.logspace(lo, hi, 201)
+        else:  # the same distance from the centre on both sides
+            up = np.logspace(lo, hi, 201)
+            omega = np.r_[1.0 / up, up]
+        lines.append(f"   * - {label}")
+        for H in methods.values():
+            mag, ph = _errors(H, omega)
+            lines.append(f"     - {np.abs(mag).max():.2g} / {np.abs(ph).max():.2g}")
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
@@ -158,6 +193,7 @@ def _discretize_figure(path: Path) -> None:
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     _write_table(OUT / "approx_error_table.rst")
+    _write_position_table(OUT / "approx_error_position_table.rst")
     _approx_figure(OUT / "approx_error.png")
     _discretize_figure(OUT / "discretize_error.png")
 
