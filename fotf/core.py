@@ -264,6 +264,11 @@ class FOTF:
     cancelled (``(G*H)/H == G``); ``G == H``
     compares the normalised terms (after scaling both so that the leading
     denominator coefficient is one) within a relative ``1e-12`` and the delays.
+    Orders and the delay within ``1e-12`` (relative) of a number with at most 10
+    decimals are snapped to it, so ``s**0.8 * s**0.1`` has the order ``0.9``.
+    ``tf / G`` with a python-control ``tf`` on the left raises python-control's
+    own ``TypeError`` (its ``__truediv__`` does not return ``NotImplemented``);
+    write ``fotf.fotf(tf) / G``.
 
     Examples
     --------
@@ -305,6 +310,8 @@ class FOTF:
         delay = float(delay)
         if not np.isfinite(delay) or delay < 0:
             raise ValueError(f"delay must be a finite number >= 0, got {delay}")
+        # -0.0 -> 0.0, and 0.1 + 0.2 -> 0.3 like the orders
+        delay = float(_snap_orders(np.array([delay]))[0])
         b, nb = _normalise_terms(b, _snap_orders(nb))
         a, na = _normalise_terms(a, _snap_orders(na))
         if a.size == 0:

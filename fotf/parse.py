@@ -17,6 +17,7 @@ back as well.
 
 from __future__ import annotations
 
+import math
 import numbers
 import re
 from dataclasses import dataclass
@@ -209,7 +210,10 @@ class _Parser:
     def primary(self) -> FOTF:
         tok = self.take()
         if tok.kind == "num":
-            return FOTF([float(tok.text)], [0.0], [1.0], [0.0])
+            value = float(tok.text)
+            if not math.isfinite(value):
+                raise self.error(f"number {tok.text!r} overflows a float (max ~1.8e308)", tok.pos)
+            return FOTF([value], [0.0], [1.0], [0.0])
         if tok.kind == "name":
             if tok.text == "s":
                 return _S

@@ -381,3 +381,10 @@ def test_orders_not_near_short_decimals_are_kept():
     assert G.num_orders[0] == third and G.den_orders[0] == 2 * third
     # 1e-11 away from a short decimal is a real order, not round-off
     assert FOTF([1.0], [0.5 + 1e-11], [1.0], [0.0]).num_orders[0] == 0.5 + 1e-11
+
+
+def test_delays_from_arithmetic_are_snapped():
+    G = fotf.fotf("exp(-0.1*s)") * fotf.fotf("exp(-0.2*s)/(s + 1)")
+    assert G.delay == 0.3 and "0.3" in str(G) and "0000" not in repr(G)
+    assert repr(fotf.fotf("s^-0.5")).endswith("delay=0.0)")  # was delay=-0.0
+    assert FOTF([1.0], [0.0], [1.0], [0.0], delay=1 / 3).delay == 1 / 3

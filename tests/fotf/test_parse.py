@@ -134,3 +134,9 @@ def test_factory_numbers():
     assert fotf.fotf(2.5) == FOTF([2.5], [0.0], [1.0], [0.0])
     assert fotf.fotf(np.int64(3)).dcgain() == 3.0
     assert fotf.fotf(0).is_zero()
+
+
+def test_number_overflow_points_at_the_number():
+    with pytest.raises(fotf.FOTFParseError, match="overflows") as info:
+        fotf.fotf("1/(s + 1e400)")
+    assert info.value.position == 7
