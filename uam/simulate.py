@@ -879,7 +879,12 @@ def simulate_batch(
     All controllers must share their type, realisation and feed-forward (their
     gains and fractional orders may differ); the loop runs over the batch
     inside one compiled kernel and the FFT far field of the ``"exact"``
-    operators is batched.
+    operators is batched. The results equal separate :func:`simulate` runs.
+
+    This is a convenience, not a speed-up: the cost is the members' own work,
+    so a batch takes about as long as the same runs one by one
+    (``benchmarks/bench_uam.py``: 16 exact-FOPID runs of 60 s, 9.3 s batched
+    against 8.2 s separately). See :doc:`/uam_simulation` (Sweeps).
 
     Parameters
     ----------
