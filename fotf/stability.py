@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .config import get_default, register_default
-from .core import FOTF, _convert
+from .core import FOTF, _convert, _snap_orders
 
 __all__ = ["StabilityResult", "commensurate_order", "poles", "stability", "zeros"]
 
@@ -82,6 +82,7 @@ def _commensurate(orders: NDArray, tol: float | None, max_degree: int | None) ->
     q = ref * gcd_num / lcm_den
     if q > 1.0:  # Matignon's theorem needs 0 < q <= 1: use the largest divisor <= 1
         q = q / math.ceil(q)
+    q = float(_snap_orders(np.array([q]))[0])  # 2.1/3 is 0.7, not 0.7000000000000001
     degree = max(abs(o) for o in nonzero) / q
     if degree > max_degree + 0.5:
         raise ValueError(

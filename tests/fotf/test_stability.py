@@ -300,3 +300,10 @@ def test_pole_beyond_float_range_is_reported():
     assert G.is_stable() is False  # w = 5 has arg 0 < q pi/2
     with pytest.raises(ArithmeticError, match="floating-point range"):
         G.poles()
+
+
+@pytest.mark.parametrize(("expr", "q"), [("1/(s^2.1 + 1)", 0.7), ("1/(s^2.01 + 1)", 0.67)])
+def test_commensurate_order_is_a_clean_decimal(expr, q):
+    # 2.1/3 = 0.7000000000000001 in floating point; the order reported is 0.7
+    assert fotf.fotf(expr).commensurate_order() == q
+    assert fotf.fotf(expr).stability().q == q
