@@ -170,6 +170,32 @@ def test_fopid_exact_matches_laplace_inversion(model):
     np.testing.assert_allclose(ise, ise_ref, rtol=5e-3)
 
 
+@pytest.mark.parametrize(
+    ("kp", "ki", "kd", "lam", "mu"),
+    [
+        (1.0, 2.0, 0.5, 1.0, 0.5),   # lam = 1: the integer integral
+        (2.0, 1.0, 1.0, 0.0, 0.3),   # lam = 0: D^0 e = e, a second P term
+        (1.0, 1.0, 1.0, 0.5, 0.05),  # derivative order near 0
+        (1.0, 1.0, 2.0, 0.9, 0.99),  # derivative order near 1
+        (0.0, 1.0, 0.0, 0.5, 0.5),   # pure fractional integral, oscillatory
+        ([3.0, 0.0, 1.0], [0.1, 1.0, 0.0], [1.0, 0.0, 2.0], 0.1, 0.8),  # per-axis gains
+    ],
+)
+def test_fopid_exact_edge_orders_match_laplace_inversion(model, kp, ki, kd, lam, mu):
+    # step of 1 at ts on every axis: e = g(t - ts), g the impulse response of
+    # 1 / (s + kp + ki s^-lam + kd s^mu) per axis (mpmath Talbot inversion)
+    ts, T = 0.5, 2.5
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(ts, 1.0)])
+    res = simulate(model, FOPIDController(kp, ki, kd, lam, mu), traj, ts + T, 1e-3)
+    gains = np.broadcast_to(np.array([kp, ki, kd], dtype=float).T, (3, 3))
+    k = int(np.searchsorted(res.t, ts))
+    for axis, (p, i, d) in enumerate(gains):
+        F = lambda s, p=p, i=i, d=d: 1 / (s + p + i * s ** (-lam) + d * s**mu)  # noqa: E731
+        for tau in (0.1, 0.5, 1.5, 2.5):
+            ref = float(mp.invertlaplace(F, tau, method="talbot"))
+            assert abs(res.e[k + int(round(tau / 1e-3)), axis] - ref) < 5e-4
+
+
 def test_fopid_oustaloup_matches_python_control(model):
     traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
     c = FOPIDController(KP, KI, KD, LAM, MU, realisation="oustaloup", band=(1e-2, 1e2), order=3)
