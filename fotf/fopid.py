@@ -37,6 +37,17 @@ def _order(value: Any, name: str) -> float:
     return value
 
 
+def _term(c: float, s: np.ndarray, q: float) -> np.ndarray:
+    """``c s^q`` (principal branch, ``c > 0``) with its limit at ``s = 0``: 0, c or inf."""
+    out = np.full(s.shape, c, dtype=complex)
+    if q == 0:
+        return out
+    nonzero = s != 0
+    out[nonzero] = c * np.exp(q * np.log(s[nonzero]))
+    out[~nonzero] = 0.0 if q > 0 else np.inf
+    return out
+
+
 class FOPID:
     r"""Fractional-order PID controller.
 
@@ -148,7 +159,8 @@ class FOPID:
         Parameters
         ----------
         s : complex or array_like of complex
-            Points of the complex plane (not 0 when ``ki > 0``).
+            Points of the complex plane; at ``s = 0`` the integral term is
+            infinite (``ki > 0``, ``lam > 0``) and the result is ``inf``.
 
         Returns
         -------
@@ -164,16 +176,15 @@ class FOPID:
         s_arr = np.asarray(s, dtype=complex)
         scalar = s_arr.ndim == 0
         s_arr = np.atleast_1d(s_arr)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            log_s = np.log(s_arr)
-            value = np.full(s_arr.shape, self.kp, dtype=complex)
-            if self.ki:
-                value = value + self.ki * np.exp(-self.lam * log_s)
-            if self.kd:
-                deriv = self.kd * np.exp(self.mu * log_s)
-                if self.N is not None:
+        value = np.full(s_arr.shape, self.kp, dtype=complex)
+        if self.ki:
+            value = value + _term(self.ki, s_arr, -self.lam)
+        if self.kd:
+            deriv = _term(self.kd, s_arr, self.mu)
+            if self.N is not None:
+                with np.errstate(divide="ignore", invalid="ignore"):
                     deriv = deriv * (self.N / (s_arr + self.N)) ** self.filter_order
-                value = value + deriv
+            value = value + deriv
         return complex(value[0]) if scalar else value
 
     def to_fotf(self) -> FOTF:

@@ -102,3 +102,12 @@ def test_validation(kwargs, exc, match):
 def test_frequency_response_rejects_bad_omega():
     with pytest.raises(ValueError, match="omega"):
         FOPID(**PAPER).frequency_response([-1.0, 1.0])
+
+
+def test_value_at_the_origin_is_the_limit_not_nan():
+    # s -> 0: ki s^-lam -> inf (lam > 0), kd s^mu -> 0 (mu > 0); as the FOTF gives
+    C = FOPID(**PAPER)
+    assert C(0.0) == complex(np.inf, 0.0) and C.to_fotf()(0.0) == C(0.0)
+    assert FOPID(**{**PAPER, "ki": 0.0})(0.0) == 3.0
+    assert FOPID(2.0, 0.5, 1.5, 0.0, 0.0)(0.0) == 4.0  # orders 0: constants
+    np.testing.assert_allclose(C(np.array([0.0, 1j]))[1], _closed_form(1j, **PAPER))
