@@ -475,3 +475,24 @@ def test_all_pass_with_delay():
     assert np.allclose(phase, -math.pi - 2 * math.pi * k, rtol=0, atol=1e-9)
     # the last crossing below 50 rad/s: -50 - 2 atan(50) = -53.1 rad
     assert wpc.size == int((50 + 2 * math.atan(50) - math.pi) // (2 * math.pi)) + 1
+
+
+@pytest.mark.parametrize(
+    "L",
+    [
+        ct.tf([2], [1, 1, 0]),
+        ct.tf([1], [1, 2, 3, 4]),
+        ct.tf([2, 2], [1, 0.6, 4, 0]),
+        ct.tf([1, 3, 0.1], [1, 0, 0]),
+        ct.tf([0.5], [1, 2, 2, 1]),
+        ct.tf([1, 0.5], [1, 0.1, 1]),
+    ],
+    ids=lambda L: str(L.den[0][0]),
+)
+def test_hinf_of_integer_closed_loops_against_python_control(L):
+    T, S = ct.feedback(L), ct.feedback(1, L)
+    for ref_sys, ours_sys in ((T, fotf.feedback(L)), (S, 1 / (1 + fotf.fotf(L)))):
+        assert np.all(ct.poles(ref_sys).real < 0)  # norm() needs a stable system
+        assert hinf_norm(ours_sys)[0] == pytest.approx(
+            ct.norm(ref_sys, "inf", tol=1e-12), rel=1e-9
+        )
