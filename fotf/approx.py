@@ -165,7 +165,7 @@ def _check_stable_minphase(z: _Zpk, what: str) -> None:
         if bad.size:
             raise ArithmeticError(
                 f"{what}: numerical failure, {name} {bad[0]:.6g} is not in the open left "
-                "half-plane"
+                "half-plane; lower the order or narrow the band"
             )
 
 

@@ -373,3 +373,10 @@ def test_approximation_error_rejects_mimo_and_frequencies_above_nyquist():
     ref = 1.0 / (np.exp(1j * w * 0.1) - 0.5) / np.sqrt(1j * w)
     np.testing.assert_allclose(err.mag_error_db, 20 * np.log10(np.abs(ref)), rtol=1e-12)
     np.testing.assert_allclose(err.phase_error_deg, np.angle(ref, deg=True), rtol=1e-12)
+
+
+def test_numerical_failure_is_raised_with_a_remedy():
+    # Thiele's fraction of order 30 over six decades loses its digits: a pole lands
+    # in the right half-plane; that must be raised, not returned
+    with pytest.raises(ArithmeticError, match="lower the order"):
+        fotf.matsuda(0.5, (1e-3, 1e3), 30)
