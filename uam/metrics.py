@@ -170,7 +170,13 @@ def compute_metrics(
     Raises
     ------
     ValueError
-        On inconsistent shapes or a window outside the run.
+        On inconsistent shapes, non-finite values or a window outside the run.
+
+    Notes
+    -----
+    A window end between two samples gets a sample of its own, linearly
+    interpolated (the line the trapezoid integrates), so the window is
+    ``[t_start, t_end]`` exactly.
 
     Examples
     --------
@@ -222,21 +228,48 @@ def compute_metrics(
     ):
         raise ValueError(f"settle_tol must be a positive finite number, got {settle_tol!r}")
 
+    for name, arr in (("e", e), ("e_left", e_left), ("U", U)):
+        if arr is not None and not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite; the run holds NaN or inf")
+
     i0 = int(np.searchsorted(t, t0 - 1e-12, side="left"))
     i1 = int(np.searchsorted(t, t1 + 1e-12, side="right"))
-    tw, ew, elw = t[i0:i1], e[i0:i1], e_left[i0:i1]
+    Uall = np.zeros((t.size, 7)) if U is None else U
+    tw, ew, elw, Uw = t[i0:i1], e[i0:i1], e_left[i0:i1], Uall[i0:i1]
+    # a window end between two samples: add the sample there, on the line from e(t_k)
+    # to e(t_k+1^-) that the trapezoid integrates (the error is continuous inside)
+    head = bool(t[i0] > t0 + 1e-12)
+    tail = bool(t[i1 - 1] < t1 - 1e-12)
+    if head:
+        k = i0 - 1
+        f = (t0 - t[k]) / (t[i0] - t[k])
+        e0 = e[k] + f * (e_left[i0] - e[k])
+        tw, ew, elw = np.r_[t0, tw], np.vstack([e0, ew]), np.vstack([e0, elw])
+        Uw = np.vstack([Uall[k] + f * (Uall[i0] - Uall[k]), Uw])
+    if tail:
+        k = i1 - 1
+        f = (t1 - t[k]) / (t[k + 1] - t[k])
+        e1 = e[k] + f * (e_left[k + 1] - e[k])
+        tw, ew, elw = np.r_[tw, t1], np.vstack([ew, e1]), np.vstack([elw, e1])
+        Uw = np.vstack([Uw, Uall[k] + f * (Uall[k + 1] - Uall[k])])
     tau = (tw - t0)[:, None]
     if ise_method == "state":
         if ise_state is None:
             raise ValueError("ise_method='state' needs a SimulationResult with ise_state")
-        ise = np.asarray(ise_state[i1 - 1] - ise_state[i0], dtype=float)
+        if i1 - 1 > i0:  # grid points inside the window: states there, trapezoid pieces
+            ise = np.asarray(ise_state[i1 - 1] - ise_state[i0], dtype=float)
+            if head:
+                ise = ise + _trapz_left(tw[:2], ew[:2] ** 2, elw[:2] ** 2)
+            if tail:
+                ise = ise + _trapz_left(tw[-2:], ew[-2:] ** 2, elw[-2:] ** 2)
+        else:
+            ise = _trapz_left(tw, ew**2, elw**2)
     else:
         ise = _trapz_left(tw, ew**2, elw**2)
     iae = _trapz_left(tw, np.abs(ew), np.abs(elw))
     itae = _trapz_left(tw, tau * np.abs(ew), tau * np.abs(elw))
     itse = _trapz_left(tw, tau * ew**2, tau * elw**2)
     if U is not None:
-        Uw = U[i0:i1]
         per_input = np.sum(0.5 * np.diff(tw)[:, None] * (Uw[:-1] ** 2 + Uw[1:] ** 2), axis=0)
     else:
         per_input = np.zeros(7)

@@ -87,3 +87,42 @@ def test_ise_state_agrees_with_closed_form():
     np.testing.assert_allclose(trap, exact, rtol=1e-3)    # trapezoid, O(dt^2)
     with pytest.raises(ValueError, match="ise_method"):
         res.metrics(ise_method="simpson")
+
+
+def test_window_ends_between_samples_are_exact():
+    # the integrals run over [t_start, t_end] itself, not the samples inside it
+    t = np.linspace(0, 2, 21)
+    e = np.column_stack([t, np.ones_like(t), 2 * t])
+    U = np.ones((t.size, 7)) * np.arange(7)
+    for t0, t1 in ((0.05, 1.37), (0.51, 0.52), (0.0, 1.95), (0.33, 2.0)):
+        m = compute_metrics(t=t, e=e, U=U, t_start=t0, t_end=t1)
+        # trapezoids are exact for linear |e| and constant e^2, U^2
+        np.testing.assert_allclose(m.iae[[0, 2]], [1, 2] * np.array((t1**2 - t0**2) / 2),
+                                   rtol=1e-12)
+        np.testing.assert_allclose(m.ise[1], t1 - t0, rtol=1e-12)
+        np.testing.assert_allclose(m.effort_per_input, np.arange(7) ** 2 * (t1 - t0),
+                                   rtol=1e-12)
+        assert m.window == (t0, t1)
+
+
+def test_window_between_samples_with_ise_state():
+    import uam
+
+    kp, a, ts = 2.0, 0.3, 0.25
+    traj = uam.Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(ts, a)])
+    res = uam.simulate(uam.UAM(), uam.PIDController(kp, 0, 0), traj, 1.5, 0.01)
+    for t0, t1 in ((ts + 0.033, ts + 0.771), (ts + 0.412, ts + 0.418)):
+        exact = a**2 / (2 * kp) * (math.exp(-2 * kp * (t0 - ts)) - math.exp(-2 * kp * (t1 - ts)))
+        np.testing.assert_allclose(res.metrics(t_start=t0, t_end=t1, ise_method="state").ise,
+                                   exact, rtol=2e-4)
+        np.testing.assert_allclose(res.metrics(t_start=t0, t_end=t1).ise, exact, rtol=2e-3)
+
+
+def test_non_finite_errors_are_rejected():
+    t = np.linspace(0, 1, 11)
+    e = np.zeros((11, 3))
+    e[4, 1] = np.nan
+    with pytest.raises(ValueError, match="e must be finite"):
+        compute_metrics(t=t, e=e)
+    with pytest.raises(ValueError, match="U must be finite"):
+        compute_metrics(t=t, e=np.zeros((11, 3)), U=np.full((11, 7), np.inf))
