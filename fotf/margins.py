@@ -816,6 +816,11 @@ def h2_norm(G: Any) -> float:
     breaks = set(np.arange(x[0], x[-1], step).tolist()) | {x[-1]}
     for i in peaks:
         breaks |= {x[i - 1], x[i], x[i + 1]}
+    # where the adaptive grid was refined (a sharp resonance) every grid point is a
+    # break: quadrature on a long segment can miss a peak narrower than its first nodes
+    base = math.log(10) / get_default("margins.points_per_decade")
+    refined = np.nonzero(np.diff(x) < 0.9 * base)[0]
+    breaks |= set(x[refined].tolist()) | set(x[refined + 1].tolist())
     pts = np.array(sorted(breaks))
 
     def integrand(t: float) -> float:

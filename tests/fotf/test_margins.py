@@ -496,3 +496,12 @@ def test_hinf_of_integer_closed_loops_against_python_control(L):
         assert hinf_norm(ours_sys)[0] == pytest.approx(
             ct.norm(ref_sys, "inf", tol=1e-12), rel=1e-9
         )
+
+
+@pytest.mark.parametrize(("k", "a1", "a0"), [(1e6, 1e-3, 1e6), (1.0, 1e-5, 1.0), (2.0, 0.01, 4.0)])
+def test_h2_sharp_resonance_closed_form(k, a1, a0):
+    # regression: the quadrature missed a peak of relative width 1e-6 (RuntimeError)
+    # ||k/(s^2 + a1 s + a0)||_2^2 = k^2/(2 a1 a0)
+    G = FOTF([k], [0.0], [1.0, a1, a0], [2.0, 1.0, 0.0])
+    assert h2_norm(G) == pytest.approx(k / math.sqrt(2 * a1 * a0), rel=1e-9)
+    assert h2_norm(G) == pytest.approx(ct.norm(ct.tf([k], [1, a1, a0]), 2), rel=1e-9)
