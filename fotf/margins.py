@@ -36,6 +36,15 @@ crossings, so unbounded delay phase is handled) are then refined with Brent's me
 ``log omega``. Stationary points of ``|1 + L|`` and ``|G|`` are sign changes of the exact
 derivative ``Re(conj(1 + L) dL/d omega)``, with ``dL/ds = L (N'/N - D'/D - tau)``.
 
+**Rounding.** The sign of a grid value is only used where the value exceeds a bound
+on its rounding error (``eps`` times the sums of the magnitudes of the terms added,
+times a factor for the number of terms, the conditioning ``|order log omega|`` of
+each power and the delay phase). Where ``|L|`` is 1 to rounding (an all-pass) or
+``|T|`` is flat at 1 (a closed loop at low frequency) the computed signs are noise
+and make no crossing; a bracket joins the nearest trusted grid points of opposite
+sign. The bracket ends are evaluated again before Brent's method; if they no longer
+differ in sign, the grid end with the smaller residual is kept.
+
 With a delay the phase crossovers never end. For a strictly proper loop only those at
 which ``|L| >= margins.delay_gain_floor`` (``1e-3``) are enumerated (beyond, the gain
 margin exceeds ``1/floor`` and cannot be the one ``returnall=False`` returns); the same
