@@ -19,23 +19,34 @@ def _num(x: float) -> str:
     return repr(x)
 
 
+def _latex_num(x: float) -> str:
+    """:func:`_num` with an exponent written ``m \\times 10^{e}`` for LaTeX."""
+    text = _num(x)
+    if "e" not in text:
+        return text
+    mantissa, exponent = text.split("e")
+    power = f"10^{{{int(exponent)}}}"
+    return power if mantissa == "1" else f"{mantissa} \\times {power}"
+
+
 def _terms(coef: NDArray, orders: NDArray, latex: bool = False) -> str:
     """``b1 s^o1 + b2 s^o2 ...`` (``0`` if there are no terms)."""
     if coef.size == 0:
         return "0"
+    num = _latex_num if latex else _num
     parts: list[str] = []
     for i, (c, o) in enumerate(zip(coef, orders, strict=True)):
         mag = abs(float(c))
         if o == 0.0:
-            body = _num(mag)
+            body = num(mag)
         else:
             if o == 1.0:
                 power = "s"
             elif latex:
-                power = f"s^{{{_num(o)}}}"
+                power = f"s^{{{num(o)}}}"
             else:
                 power = f"s^{_num(o)}"
-            body = power if mag == 1.0 else f"{_num(mag)} {power}"
+            body = power if mag == 1.0 else f"{num(mag)} {power}"
         if i == 0:
             parts.append(("-" if c < 0 else "") + body)
         else:
@@ -79,5 +90,5 @@ def fraction_latex(
     num_orders, den_orders = _shifted(num_orders, den_orders)
     top = _terms(num, num_orders, latex=True)
     bottom = _terms(den, den_orders, latex=True)
-    tail = f" e^{{-{_num(delay)}\\,s}}" if delay else ""
+    tail = f" e^{{-{_latex_num(delay)}\\,s}}" if delay else ""
     return f"$$\\dfrac{{{top}}}{{{bottom}}}{tail}$$"

@@ -310,6 +310,9 @@ def test_str_two_lines_and_delay_prefix():
 def test_repr_html_latex():
     html = fotf.fotf("exp(-0.5*s) (s^0.5+1)/(2s^1.3+0.5)")._repr_html_()
     assert html == r"$$\dfrac{s^{0.5} + 1}{2 s^{1.3} + 0.5} e^{-0.5\,s}$$"
+    # exponent notation is LaTeX, not the text "1e-20"
+    html = FOTF([1.0], [1e-5], [2.5e-20, 1.0], [1.0, 0.0], delay=1e-7)._repr_html_()
+    assert html == r"$$\dfrac{s^{10^{-5}}}{2.5 \times 10^{-20} s + 1} e^{-10^{-7}\,s}$$"
 
 
 # --------------------------------------------------------- property tests
