@@ -136,7 +136,8 @@ def test_fopid_closed_loop_stable_by_matignon_for_paper_gains():
     coeffs[0], coeffs[2], coeffs[10], coeffs[11] = 1.0, gains["kd"], gains["kp"], gains["ki"]
     roots = np.roots(coeffs)
     margin = np.min(np.abs(np.angle(roots))) - 0.1 * math.pi / 2
-    assert margin > 0.05  # Matignon: stable iff all |arg w| > q pi / 2
+    assert margin > 0  # Matignon: stable iff all |arg w| > q pi / 2
+    assert margin == pytest.approx(0.19, abs=5e-3)  # the margin quoted in the docs
     # the same check flags an unstable loop (kp = -1: a root w on the positive real axis)
     coeffs_bad = coeffs.copy()
     coeffs_bad[10] = -1.0
