@@ -31,6 +31,7 @@ loops (see :mod:`uam.kinematics`).
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -156,6 +157,8 @@ def _as_vector(x: ArrayLike, name: str, size: int) -> NDArray[np.float64]:
 
 
 def _positive(value: float, name: str, allow_zero: bool = False) -> float:
+    if isinstance(value, str | bytes | bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
     value = float(value)
     ok = value >= 0.0 if allow_zero else value > 0.0
     if not (math.isfinite(value) and ok):

@@ -153,6 +153,8 @@ def test_pinv_raises_at_singularity_and_dls_keeps_working():
         ({"null_task": np.ones(3)}, ValueError, r"null_task must have shape \(7,\)"),
         ({"method": "dls", "threshold": -1.0}, ValueError, "threshold must be a positive"),
         ({"method": "dls", "damping": math.nan}, ValueError, "damping must be a positive"),
+        ({"tol": "1e-6"}, TypeError, "tol must be a real number, got '1e-6'"),
+        ({"method": "dls", "damping": "0.1"}, TypeError, "damping must be a real number"),
     ],
 )
 def test_resolve_rejects_bad_options(kwargs, exc, match):
