@@ -95,6 +95,8 @@ class ControllerSpec:
         Whether the reference steps enter the feed-forward as impulses.
     scheme : str
         Grid scheme of ``EXACT`` channels, ``"product"``, ``"gl"`` or ``"flmm"``.
+    winv : numpy.ndarray
+        Diagonal of ``W^-1`` of the weighted inverse, shape ``(7,)``.
     """
 
     kp: NDArray[np.float64]
@@ -109,6 +111,7 @@ class ControllerSpec:
     lam2: float
     impulsive: bool
     scheme: str = "product"
+    winv: NDArray[np.float64] = field(default_factory=lambda: np.ones(7))
 
 
 def _gains(value: Any, name: str) -> NDArray[np.float64]:
@@ -126,6 +129,20 @@ def _gains(value: Any, name: str) -> NDArray[np.float64]:
         )
     if not np.all(np.isfinite(arr)) or np.any(arr < 0):
         raise ValueError(f"{name} must be finite and >= 0, got {arr.tolist()}")
+    return arr
+
+
+def _weights(value: Any) -> NDArray[np.float64]:
+    if value is None:
+        return np.ones(7)
+    arr = np.asarray(value)
+    if isinstance(value, str | bytes) or arr.dtype.kind not in "iuf":
+        raise TypeError(f"weights must be 7 positive numbers (one per input), got {value!r}")
+    arr = arr.astype(float)
+    if arr.shape != (7,):
+        raise ValueError(f"weights must have 7 entries (one per input), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr) & (arr > 0)):
+        raise ValueError(f"weights must be positive and finite, got {arr.tolist()}")
     return arr
 
 
@@ -151,7 +168,7 @@ class _TaskSpaceController:
 
     name: str = ""
 
-    def __init__(self, kp, ki, kd, ik, damping, feedforward) -> None:
+    def __init__(self, kp, ki, kd, ik, damping, feedforward, weights=None) -> None:
         self.kp = _gains(kp, "kp")
         self.ki = _gains(ki, "ki")
         self.kd = _gains(kd, "kd")
@@ -159,6 +176,7 @@ class _TaskSpaceController:
         damping = get_default("uam.control.dls_damping", damping)
         self.damping = _real(damping, "damping", 0.0, math.inf, hi_open=True)
         self.feedforward = _choice(feedforward, "feedforward", FEEDFORWARDS)
+        self.weights = _weights(weights)
 
     @property
     def _lam2(self) -> float:
@@ -208,6 +226,13 @@ class PIDController(_TaskSpaceController):
         or that plus the steps as Dirac impulses (the configuration is then
         moved instantaneously so that ``h`` jumps with the reference; see
         :func:`uam.simulate`).
+    weights : array_like, optional
+        Positive diagonal of ``W`` (7 entries, one per input) for the weighted
+        inverse ``J# = W^-1 J^T (J W^-1 J^T + damping^2 I)^-1`` (Whitney, IEEE
+        Trans. Man-Machine Systems, 1969; see :func:`uam.ik.resolve`): a large
+        weight makes that input expensive, e.g. ``[100] * 3 + [1] * 4`` lets
+        the arm do the small corrections. ``J J# = I`` still holds for
+        ``"pinv"``. Default: all ones (Moore–Penrose).
 
     Attributes
     ----------
@@ -248,8 +273,9 @@ class PIDController(_TaskSpaceController):
         ik: Literal["pinv", "dls"] = "pinv",
         damping: float | None = None,
         feedforward: Literal["smooth", "impulsive"] = "smooth",
+        weights: ArrayLike | None = None,
     ) -> None:
-        super().__init__(kp, ki, kd, ik, damping, feedforward)
+        super().__init__(kp, ki, kd, ik, damping, feedforward, weights)
         self.derivative = _choice(derivative, "derivative", PID_DERIVATIVES)
         N = get_default("uam.control.filter_N", N)
         if not isinstance(N, numbers.Real) or isinstance(N, bool):
@@ -275,6 +301,7 @@ class PIDController(_TaskSpaceController):
             return ControllerSpec(
                 self.kp * scale, self.ki * scale, np.zeros(3), LTI, LTI,
                 _INTEGRATOR, _ZERO, -1.0, 1.0, self._lam2, self.feedforward == "impulsive",
+                winv=1.0 / self.weights,
             )
         if self.derivative == "filtered":
             n = self.N
@@ -284,7 +311,7 @@ class PIDController(_TaskSpaceController):
             dfilt, kind = _IDENTITY, LTI_SIMDERIV
         return ControllerSpec(
             self.kp, self.ki, self.kd, LTI, kind, _INTEGRATOR, dfilt, -1.0, 1.0,
-            self._lam2, self.feedforward == "impulsive",
+            self._lam2, self.feedforward == "impulsive", winv=1.0 / self.weights,
         )
 
 
@@ -335,6 +362,8 @@ class FOPIDController(_TaskSpaceController):
         Damping of ``"dls"``; default ``"uam.control.dls_damping"``.
     feedforward : {"smooth", "impulsive"}, default "smooth"
         See :class:`PIDController`.
+    weights : array_like, optional
+        See :class:`PIDController`.
 
     Attributes
     ----------
@@ -381,8 +410,9 @@ class FOPIDController(_TaskSpaceController):
         ik: Literal["pinv", "dls"] = "pinv",
         damping: float | None = None,
         feedforward: Literal["smooth", "impulsive"] = "smooth",
+        weights: ArrayLike | None = None,
     ) -> None:
-        super().__init__(kp, ki, kd, ik, damping, feedforward)
+        super().__init__(kp, ki, kd, ik, damping, feedforward, weights)
         self.scheme = _choice(scheme, "scheme", ("product", "gl", "flmm"))
         self.lam = _real(lam, "lam", 0.0, 1.0)
         self.mu = _real(mu, "mu", 0.0, 1.0, hi_open=True)
@@ -425,15 +455,16 @@ class FOPIDController(_TaskSpaceController):
         if self._realisation == "exact":
             return ControllerSpec(
                 self.kp, self.ki, self.kd, EXACT, EXACT, _ZERO, _ZERO, -self.lam, self.mu,
-                self._lam2, imp, self.scheme,
+                self._lam2, imp, self.scheme, 1.0 / self.weights,
             )
         ifilt = self._oustaloup(-self.lam)
         if self._realisation == "oustaloup":
             return ControllerSpec(
                 self.kp, self.ki, self.kd, LTI, LTI, ifilt, self._oustaloup(self.mu),
-                -self.lam, self.mu, self._lam2, imp,
+                -self.lam, self.mu, self._lam2, imp, winv=1.0 / self.weights,
             )
         return ControllerSpec(
             self.kp, self.ki, self.kd, LTI, LTI_SIMDERIV, ifilt,
             self._oustaloup(self.mu - 1.0), -self.lam, self.mu, self._lam2, imp,
+            winv=1.0 / self.weights,
         )

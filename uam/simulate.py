@@ -294,7 +294,7 @@ def _build(fk: Any, jac: Any) -> Any:
 
     @numba.njit
     def _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, kp, ki, kd, iA, iB, iC, iD,
-             dA, dB, dC, dD, i_kind, d_kind, lam2, sat, tau, lag, jlo, jhi, impulsive, dprev,
+             dA, dB, dC, dD, i_kind, d_kind, lam2, Wi, sat, tau, lag, jlo, jhi, impulsive, dprev,
              dheld, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
              E, EM, HD, Fo, IS, status, fail_n):  # pragma: no cover - compiled
         """Integrate grid points ``n0 <= n < n1`` for every batch member."""
@@ -335,6 +335,8 @@ def _build(fk: Any, jac: Any) -> Any:
             y = Y[b]
             ctrl = (kp[b], ki[b], kd[b], iA[b], iB[b], iC[b], iD[b], dA[b], dB[b], dC[b], dD[b],
                     lam2[b])
+            for j in range(7):
+                winv[j] = Wi[b, j]  # diagonal of W^-1 of this member (shared by work)
             for n in range(n0, n1):
                 # --- left limit of the error (reference before the step, h before an impulse)
                 fk(y[:7], h)
@@ -811,6 +813,7 @@ def _stack_specs(controllers: list) -> dict[str, Any]:
         "dC": np.array([s.d_filter.C for s in specs]).reshape(len(specs), -1),
         "dD": np.array([s.d_filter.D for s in specs]),
         "lam2": np.array([s.lam2 for s in specs]),
+        "winv": np.array([s.winv for s in specs]),
         "i_kind": first.i_kind,
         "d_kind": first.d_kind,
         "i_order": np.array([s.i_order for s in specs]),
@@ -999,7 +1002,8 @@ def simulate_batch(
         e0 = pos[0] + stepv[0] - model.fkine(q_init)
         for b in range(B):
             v = hds[0, 0] + spec["kp"][b] * e0
-            Pb = J.T @ np.linalg.inv(J @ J.T + spec["lam2"][b] * np.eye(3))
+            Jw = J * spec["winv"][b]
+            Pb = Jw.T @ np.linalg.inv(Jw @ J.T + spec["lam2"][b] * np.eye(3))
             u = np.clip(Pb @ v, -sat, sat)
             Y[b, ia:ia + 7] = np.where(tau > 0, u, 0.0)
     Npad = ((N + _BLOCK - 1) // _BLOCK) * _BLOCK if exact else 1
@@ -1038,6 +1042,7 @@ def simulate_batch(
         _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, spec["kp"], spec["ki"],
              spec["kd"], spec["iA"], spec["iB"], spec["iC"], spec["iD"], spec["dA"],
              spec["dB"], spec["dC"], spec["dD"], spec["i_kind"], spec["d_kind"], spec["lam2"],
+             spec["winv"],
              sat, tau, lag, jlo, jhi, spec["impulsive"], dprev, dheld, Fbar, wts["kI"],
              wts["jI"], wts["kD"], wts["jD"], sig, jmpI, jmpD, farI, farD, eprev, Q, Uo,
              H, E, EM, HD, Fo, IS, status, fail_n)

@@ -18,6 +18,7 @@ from uam import (
     simulate,
     simulate_batch,
 )
+from uam.ik import resolve
 
 sim_mod = importlib.import_module("uam.simulate")
 
@@ -393,6 +394,51 @@ def test_batch_results_record_each_members_ik(model):
     runs = simulate_batch(model, [PIDController(1, 0, 0), PIDController(1, 0, 0, ik="dls")],
                           traj, 1.0, 0.01)
     assert [r.options["ik"] for r in runs] == ["pinv", "dls"]
+
+
+def test_weighted_inverse_matches_ik_resolve(model):
+    # small helix-like motion plus a step; the quadrotor 1000x as expensive as the arm
+    w = np.array([1e3] * 3 + [1.0] * 4)
+    traj = Trajectory(lambda t: np.array([0.05 * np.cos(t / 2), 0.0, 0.02 * t]),
+                      lambda t: np.array([-0.025 * np.sin(t / 2), 0.0, 0.02]),
+                      steps=[(0.5, [0.02, -0.01, 0.01])])
+    kp = 2.0
+    res = simulate(model, PIDController(kp, 0, 0, weights=w), traj, 2.0, 1e-3)
+    plain = simulate(model, PIDController(kp, 0, 0), traj, 2.0, 1e-3)
+    for n in (0, 499, 500, 1200, 1999):
+        v = traj.hd_dot(res.t[n]) + kp * res.e[n]
+        ref = resolve(model.jacobian(res.q[n]), v, weights=w).u
+        np.testing.assert_allclose(res.U[n], ref, rtol=1e-10, atol=1e-13)
+    # J J#_W = I: the task-space error is the unweighted one; the quadrotor barely moves
+    np.testing.assert_allclose(res.e, plain.e, atol=1e-12)
+    assert np.abs(res.U[:, :3]).max() < 0.2 * np.abs(plain.U[:, :3]).max()
+    # batch members with different weights: each equals its single run
+    runs = simulate_batch(model, [PIDController(kp, 0, 0), PIDController(kp, 0, 0, weights=w)],
+                          traj, 2.0, 1e-3)
+    np.testing.assert_array_equal(runs[0].U, plain.U)
+    np.testing.assert_array_equal(runs[1].U, res.U)
+    # with a velocity lag the lag states start at the weighted command
+    lagged = simulate(model, PIDController(kp, 0, 0, weights=w), traj, 0.1, 1e-3,
+                      velocity_lag=0.05)
+    v0 = traj.hd_dot(0.0) + kp * lagged.e[0]
+    np.testing.assert_allclose(lagged.U[0], resolve(model.jacobian(lagged.q[0]), v0,
+                                                    weights=w).u, atol=1e-13)
+
+
+@pytest.mark.parametrize(
+    ("weights", "exc", "match"),
+    [
+        (np.ones(6), ValueError, "weights must have 7 entries"),
+        ([1, 1, 1, 0, 1, 1, 1], ValueError, "weights must be positive and finite"),
+        ([np.inf] * 7, ValueError, "weights must be positive and finite"),
+        ("heavy", TypeError, "weights must be 7 positive numbers"),
+    ],
+)
+def test_bad_weights(weights, exc, match):
+    with pytest.raises(exc, match=match):
+        PIDController(1, 0, 0, weights=weights)
+    with pytest.raises(exc, match=match):
+        FOPIDController(1, 0, 1, 0.5, 0.5, weights=weights)
 
 
 def test_bad_combinations(model):
