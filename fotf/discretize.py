@@ -12,7 +12,8 @@ Three families, selected by ``method`` in :func:`discretize`:
     convergents of the continued fraction expansion, IIR).
 ``"gl"``
     Grunwald-Letnikov: the power series of the backward difference
-    ``((1 - z^{-1})/T)^alpha`` truncated to a FIR of given length.
+    ``((1 - z^{-1})/T)^alpha`` truncated to a FIR of given length (for
+    ``alpha <= -1`` the integer part is an exact accumulator).
 """
 
 from __future__ import annotations
@@ -153,15 +154,15 @@ def _direct(G, dt: float, method: str, order: int, delay_steps: int) -> control.
         return cache[r]
 
     def term(c: float, alpha: float) -> _Rational:
-        if method == "gl":
-            n, r = 0, alpha
-        elif method == "pse_tustin":
+        n, r = _split_trunc(alpha)
+        if method == "gl" and alpha > -1.0:
+            n, r = 0, alpha  # the Grunwald-Letnikov FIR of the whole order
+        elif method == "pse_tustin" and r > 0:
             # r in (-1, 0]: the Nyquist singularity of (1 + x)^(-r) becomes a zero
-            n, r = _split_trunc(alpha)
-            if r > 0:
-                n, r = n + 1, r - 1.0
-        else:
-            n, r = _split_trunc(alpha)
+            n, r = n + 1, r - 1.0
+        elif method == "pse_al_alaoui" and r < 0:
+            # r in [0, 1): the series coefficients decay as k^(-1 - r), at least 1/k
+            n, r = n - 1, r + 1.0
         num = np.array([c * gain**alpha])
         den: dict[Any, int] = {}
         if n > 0:
@@ -288,11 +289,15 @@ def discretize(
         ``(tan(theta)/theta)^r``; Al-Alaoui's has a magnitude within 2 % of
         ``omega`` up to ``0.78 omega_N`` and a phase lag of about ``0.38 r omega T``
         rad (``6.8 r`` degrees at ``0.1 omega_N``, ``90 r`` at Nyquist). Truncation
-        (finite memory ``order * T``) spoils frequencies below about
-        ``1 / (order T)``; for Tustin,
-        whose series is singular at ``z = -1``, the fractional part is taken in
-        ``(-1, 0]`` and the truncation error decays only as
-        ``(omega order T)^-(1 + r)`` (ripple).
+        (finite memory ``order * T``): the coefficients of the series of ``w^r``
+        decay as ``k^-(1 + r)``, so the relative truncation error at ``omega`` is
+        about ``(omega order T)^-(1 + r)``. Al-Alaoui takes ``r`` in ``[0, 1)``
+        (integer part ``floor``, exact: a fractional integrator keeps a pole at
+        ``z = 1``, i.e. its integral action), so the error falls at least as
+        ``1 / (omega order T)`` and spoils only frequencies below about
+        ``1 / (order T)``. Tustin's series is singular at ``z = -1`` for ``r > 0``,
+        so its ``r`` is taken in ``(-1, 0]`` and the error decays only as
+        ``(omega order T)^-(1 + r)`` (ripple; slow for ``r`` near -1).
     ``"cfe_tustin"``, ``"cfe_al_alaoui"``
         The ``[order/order]`` Pade approximant of the same series, i.e. the even
         convergents of the continued fraction expansion of Chen & Moore (2002);
@@ -303,11 +308,15 @@ def discretize(
         order, unlike ``"tustin"``.
     ``"gl"``
         Grunwald-Letnikov: ``T^{-alpha} sum_{k=0}^{order} (-1)^k binom(alpha, k)
-        x^k`` for the whole order (FIR of ``order + 1`` taps). The backward
-        difference ``(1 - e^{-j omega T})/T = j omega (sin(theta)/theta)
+        x^k`` for the whole order ``alpha > -1`` (FIR of ``order + 1`` taps). The
+        backward difference ``(1 - e^{-j omega T})/T = j omega (sin(theta)/theta)
         e^{-j theta}`` gives exactly a phase lag ``alpha omega T / 2`` rad and a
         magnitude factor ``(sin(theta)/theta)^alpha`` (first order in ``T``); plus
-        the memory truncation below ``1 / (order T)``.
+        the memory truncation, relative error about ``(omega order T)^-(1 +
+        alpha)`` (slow for ``alpha`` near -1). For ``alpha <= -1`` the weights do
+        not decay and the FIR would not converge: the integer part (``trunc``) is
+        then the exact accumulator ``(T / (1 - x))^n`` and only the fractional
+        part is a FIR.
 
     A delay that is an integer number of samples is exact (``z^{-m}``); any other
     delay is Pade-approximated in continuous time for ``"tustin"`` and rejected by

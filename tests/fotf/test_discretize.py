@@ -269,3 +269,33 @@ def test_discretize_ss_prewarp_is_exact_at_the_prewarp_frequency():
     c = wp / math.tan(wp * dt / 2)
     w = np.geomspace(1.0, 0.99 * math.pi / dt, 50)
     np.testing.assert_allclose(_resp(Sd, w), Hc(1j * c * np.tan(w * dt / 2)), rtol=1e-8)
+
+
+@pytest.mark.parametrize(
+    ("method", "alpha"), [("gl", -1.0), ("gl", -1.3), ("pse_al_alaoui", -0.9)]
+)
+def test_negative_orders_converge_to_the_operator_power(method, alpha):
+    # the series of an order <= -1 does not converge on the unit circle (its
+    # coefficients grow), and one of r near -1 converges as (omega L T)^-(1 + r):
+    # integer parts are exact accumulators and the series part must have decaying
+    # coefficients, so the error falls with the length L
+    dt = 0.01
+    w = np.array([0.05, 0.2, 0.6]) * math.pi / dt
+    x = np.exp(-1j * w * dt)
+    op = (1 - x) / dt if method == "gl" else 8 / (7 * dt) * (1 - x) / (1 + x / 7)
+    Gx = FOTF([1.0], [alpha], [1.0], [0.0])
+    errs = [
+        np.max(np.abs(_resp(discretize(Gx, dt, method, order=L), w) / op**alpha - 1))
+        for L in (200, 20000)
+    ]
+    assert errs[1] < errs[0] / 10 or errs[1] < 1e-12
+    assert errs[1] < 2e-3
+
+
+def test_default_method_keeps_the_integral_action():
+    # C(s) -> inf as s -> 0 (ki s^-0.1): the discrete controller has a pole at z = 1
+    H = discretize(PAPER_FOPID, 0.01)
+    den = np.asarray(H.den[0][0], float)
+    assert abs(np.polyval(den, 1.0)) <= 1e-12 * np.sum(np.abs(den))
+    num = np.asarray(H.num[0][0], float)
+    assert np.polyval(num, 1.0) > 1e-9 * np.sum(np.abs(num))  # not cancelled, sign of ki
