@@ -17,12 +17,16 @@ r"""Time responses of fractional transfer functions.
     :func:`fotf.laplace.inverse_laplace_response` (step and impulse only, any
     time points).
 ``"approx"``
-    A rational approximation :func:`fotf.approximate` simulated by python-control.
+    A rational approximation :func:`fotf.approximate` simulated by python-control
+    (step and impulse responses at times that are not a uniform grid from 0 by
+    exact matrix-exponential propagation of its state).
 ``"auto"``
-    ``"flmm"`` (order 3) whenever ``timepts`` is a uniform grid from 0 (and a delay
-    is a whole number of steps): it handles any set of orders, to about ``1e-9`` or
-    better at ``h = 1e-3``, in ``O(N log N)``. Otherwise ``"laplace"`` (step and
-    impulse responses only), which accepts any time points.
+    Step and impulse responses: ``"laplace"`` whenever it applies (relative order
+    ``>= 0`` for a step, ``> 0`` for an impulse, denominator orders commensurate
+    with a pseudo-polynomial degree within ``"stability.max_degree"``): it is
+    exact to about ``1e-14`` on any time points, coarse grids included, like
+    python-control's responses of rational systems. Otherwise ``"flmm"`` (order 3)
+    on a uniform grid from 0. Forced responses: ``"flmm"``.
 
 Grid methods (``"flmm"``, ``"gl"``) need ``timepts`` uniform and starting at 0. A
 delay ``tau`` that is a multiple of the step ``h`` is an exact shift. Otherwise the
@@ -35,6 +39,7 @@ shifts exactly).
 from __future__ import annotations
 
 import math
+import sys
 import warnings
 from typing import Any
 
@@ -44,8 +49,10 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 from scipy.special import gamma as gamma_fn
 
+from .config import get_default
 from .core import FOTF
 from .laplace import _check_timepts as _check_times
+from .stability import _commensurate
 from .weights import lubich_weights
 
 __all__ = ["step_response", "impulse_response", "forced_response"]
@@ -111,12 +118,29 @@ def _check_method(method: Any, kind: str, G: FOTF, t: NDArray[np.float64]) -> st
     if method == "auto":
         if kind == "forced":
             return "flmm"
+        if _laplace_applies(G, kind):
+            return "laplace"
         h = _uniform_step(t)
         on_grid = h is not None and (not G.delay or _delay_steps(G, h) is not None)
         return "flmm" if on_grid else "laplace"
     if method == "laplace" and kind == "forced":
         raise ValueError("method 'laplace' supports step and impulse responses, not forced")
     return method
+
+
+def _laplace_applies(G: FOTF, kind: str) -> bool:
+    """Whether :func:`fotf.laplace.inverse_laplace_response` can invert `G` (auto)."""
+    if G.is_zero():
+        return True
+    rel = G.relative_order()
+    if (kind == "step" and rel < 0) or (kind == "impulse" and rel <= 0):
+        return False
+    orders = np.asarray(G.den_orders, dtype=float)
+    if not np.any(orders):
+        return True
+    # the poles come from a polynomial in s^q: its degree must stay within the limit
+    q = _commensurate(orders, None, sys.maxsize).q
+    return bool(np.max(orders) / q <= float(get_default("stability.max_degree")) + 0.5)
 
 
 def _check_order(order: Any, method: str) -> int:
@@ -322,7 +346,12 @@ def _grid_solve(
             u_series = [(1.0, float(u[0]))]
             poly = np.full(n, float(u[0]))
             if order == 3:
-                d1 = (-3.0 * u[0] + 4.0 * u[1] - u[2]) / (2.0 * h)
+                # one-sided difference of order 2 (fewer samples: lower order, exact
+                # for the tiny grids where it applies)
+                if n >= 3:
+                    d1 = (-3.0 * u[0] + 4.0 * u[1] - u[2]) / (2.0 * h)
+                else:
+                    d1 = (u[1] - u[0]) / h if n == 2 else 0.0
                 u_series.append((2.0, float(d1)))
                 poly = poly + d1 * t
             u_rem = u - poly
@@ -456,12 +485,49 @@ def _approx(
     ts = t[mask] - G.delay
     if ts.size == 0:
         return y
-    pad = ts[0] != 0.0
-    tt = np.concatenate([[0.0], ts]) if pad else ts
-    fun = control.step_response if kind == "step" else control.impulse_response
-    out = np.asarray(fun(H, tt).outputs, dtype=float)
-    y[mask] = out[1:] if pad else out
+    if ts.size >= 2 and ts[0] == 0.0 and _uniform_step(ts) is not None:
+        fun = control.step_response if kind == "step" else control.impulse_response
+        y[mask] = np.asarray(fun(H, ts).outputs, dtype=float)
+    else:
+        y[mask] = _lti_response_at(H, ts, kind)
     return y
+
+
+def _lti_response_at(
+    H: control.TransferFunction, ts: NDArray[np.float64], kind: str
+) -> NDArray[np.float64]:
+    """Step or impulse response of a rational `H` at any increasing times ``>= 0``.
+
+    Exact propagation of the state with the matrix exponential (for the step, of
+    the state augmented by the constant input); on a uniform stretch one
+    exponential serves every step. As in python-control, the impulse response
+    leaves out the Dirac part ``D delta(t)``.
+    """
+    from scipy.linalg import expm
+
+    S = control.ss(H)
+    A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (S.A, S.B, S.C, S.D))
+    n = A.shape[0] if A.size else 0
+    if kind == "step":
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n:] = A.reshape(n, n), B.reshape(n, 1)
+        x = np.zeros(n + 1)
+        x[n] = 1.0
+        out_row = np.concatenate([C.reshape(-1)[:n], D.reshape(-1)[:1]])
+    else:
+        if n == 0:
+            return np.zeros(ts.size)
+        M, x, out_row = A, B.reshape(n).copy(), C.reshape(n)
+    h = np.diff(ts)
+    uniform = h.size > 0 and np.max(np.abs(h - h.mean())) <= 1e-9 * h.mean()
+    Ph = expm(M * h.mean()) if uniform else None
+    x = expm(M * ts[0]) @ x
+    out = np.empty(ts.size)
+    out[0] = out_row @ x
+    for k in range(1, ts.size):
+        x = (Ph if uniform else expm(M * h[k - 1])) @ x
+        out[k] = out_row @ x
+    return out
 
 
 def _delay_steps(G: FOTF, h: float) -> int | None:
@@ -557,8 +623,8 @@ def step_response(
         Times ``>= 0``, increasing; uniform and starting at 0 for ``"flmm"`` and
         ``"gl"``.
     method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
-        See the module docstring; ``"auto"`` is ``"flmm"`` on a uniform grid from
-        0, else ``"laplace"``.
+        See the module docstring; ``"auto"`` is ``"laplace"`` where the inversion
+        applies, else ``"flmm"`` (uniform grid from 0).
     order : {2, 3}, optional
         Order of the ``"flmm"`` method (default 3).
     approx_options : dict, optional
@@ -630,7 +696,7 @@ def impulse_response(
     timepts : array_like
         Times ``>= 0``, increasing; uniform and starting at 0 for grid methods.
     method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
-        ``"auto"`` is ``"flmm"`` on a uniform grid from 0, else ``"laplace"``.
+        ``"auto"`` is ``"laplace"`` where the inversion applies, else ``"flmm"``.
     order : {2, 3}, optional
         Order of the ``"flmm"`` method (default 3).
     approx_options : dict, optional

@@ -245,11 +245,74 @@ def test_laplace_method_any_timepts_and_delay():
     assert np.max(np.abs(r.outputs - exact)) < 1e-10
 
 
-def test_auto_uses_flmm_on_uniform_grids():
-    t = grid(5.0, 1e-3)
+@pytest.mark.parametrize("n", [3, 11, 60001])
+def test_auto_is_exact_on_any_uniform_grid(n):
+    # regression: auto used flmm on every uniform grid, so a coarse grid such as
+    # linspace(0, 60, 3) gave errors of 2.8 (python-control's step_response is exact
+    # on any grid; so must ours be where the inversion applies)
+    t = np.linspace(0.0, 60.0, n)
     r = step_response(HALF, t)
+    assert r.title.endswith("(laplace)")
+    assert np.max(np.abs(r.outputs - half_step(t))) < 1e-12
+    ri = impulse_response(HALF, t)
+    exact = 1.0 / np.sqrt(np.pi * t[1:]) - erfcx(np.sqrt(t[1:]))
+    assert np.max(np.abs(ri.outputs[1:] - exact)) < 1e-12
+
+
+def test_auto_falls_back_to_flmm_where_inversion_does_not_apply():
+    t = grid(5.0, 1e-3)
+    # incommensurate orders (no pseudo-polynomial of bounded degree): flmm
+    G = FOTF([1.0], [0.0], [1.0, 0.5, 1.0], [np.sqrt(2.0), 0.5, 0.0])
+    r = step_response(G, t)
     assert r.title.endswith("(flmm)")
-    assert np.max(np.abs(r.outputs - half_step(t))) < 1e-9
+
+    def F(s):
+        return 1 / (s * (s ** mp.sqrt(2) + mp.mpf("0.5") * mp.sqrt(s) + 1))
+
+    pts = [0.5, 2.0, 5.0]
+    idx = np.round(np.array(pts) / 1e-3).astype(int)
+    assert np.max(np.abs(r.outputs[idx] - talbot(F, pts, dps=30))) < 1e-8
+    # improper system: the step response s^0.5 -> t^-0.5 / Gamma(0.5) on the grid
+    r = step_response(FOTF([1.0], [0.5], [1.0], [0.0]), t)
+    assert r.title.endswith("(flmm)")
+    assert np.max(np.abs(r.outputs[1:] - 1 / np.sqrt(np.pi * t[1:]))) < 1e-12
+
+
+def test_forced_response_on_tiny_grids():
+    # regression: order 3 read u[2] and raised IndexError on a 2-point grid, and on a
+    # delayed system that leaves fewer than 3 samples after the delay
+    y = forced_response(HALF, [0.0, 0.05, 0.1], [1.0, 1.0, 1.0]).outputs
+    y2 = forced_response(HALF, [0.0, 0.1], [1.0, 1.0]).outputs
+    assert abs(y[-1] - half_step(0.1)) < 1e-5  # a single step of 0.05 / 0.1
+    assert abs(y2[-1] - half_step(0.1)) < 1e-5
+    Gd = FOTF(HALF.num, HALF.num_orders, HALF.den, HALF.den_orders, delay=0.2)
+    yd = forced_response(Gd, [0.0, 0.1, 0.2, 0.3], np.ones(4)).outputs
+    assert np.array_equal(yd[:3], np.zeros(3))
+    assert abs(yd[3] - half_step(0.1)) < 1e-5
+
+
+@pytest.mark.parametrize("kind", ["step", "impulse"])
+def test_approx_on_timepts_not_from_zero_and_non_uniform(kind):
+    # regression: padding t = 0 in front of a uniform grid from t0 > 0 made it
+    # non-uniform and python-control refused it. Reference: python-control's
+    # simulation of the same rational approximation on a grid from 0
+    opts = {"band": (1e-2, 1e2), "order": 3}
+    H = fotf.approximate(HALF, method="oustaloup", band=(1e-2, 1e2), order=3)
+    t = grid(10.0, 1e-2)
+    fun = {"step": control.step_response, "impulse": control.impulse_response}[kind]
+    ours = {"step": step_response, "impulse": impulse_response}[kind]
+    with pytest.warns(UserWarning) if kind == "impulse" else _nothing():
+        ref = fun(H, t).outputs
+    idx = np.sort(np.random.default_rng(7).choice(t.size, 60, replace=False))
+    for sel in (slice(250, None), idx):
+        y = ours(HALF, t[sel], method="approx", approx_options=opts).outputs
+        assert np.max(np.abs(y - ref[sel])) < 1e-12 * max(1.0, np.max(np.abs(ref)))
+
+
+def _nothing():
+    import contextlib
+
+    return contextlib.nullcontext()
 
 
 def test_flmm_agrees_with_inverse_laplace_on_the_whole_grid():
