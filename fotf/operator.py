@@ -203,7 +203,9 @@ class FractionalOperator:
         Sample time ``> 0``.
     method : {"gl", "flmm", "oustaloup"}, optional
         ``"gl"``: Grünwald–Letnikov (first order); ``"flmm"``: Lubich's fractional
-        BDF weights of order `order` (2 or 3, default 2); ``"oustaloup"``: an
+        BDF weights of order `order` (2 or 3, default 2; without starting
+        weights, so the achieved order depends on the signal at ``t = 0``, see
+        Notes); ``"oustaloup"``: an
         Oustaloup rational approximation of ``s^alpha`` (``0 < |alpha| < 1``) in
         `band` with `order` (``2 order + 1`` pole/zero pairs), realised as a
         diagonal state-space filter discretised exactly for a piecewise-linear
@@ -223,6 +225,18 @@ class FractionalOperator:
 
     Notes
     -----
+    Accuracy: no starting weights are applied (the output is exactly the
+    convolution sum, see the module docstring), so the order of ``"flmm"`` is
+    that of the working signal ``z`` at ``t = 0``: order ``p`` needs
+    ``z(t) = O(t^{p-1})``. For a smooth signal this gives
+
+    * Caputo (``z(0) = 0``): order 2 for BDF2 and for BDF3 (order 3 only if
+      also ``x'(0) = 0``);
+    * Riemann-Liouville, and every integral (``alpha < 0``), of a signal with
+      ``x(0) != 0`` (e.g. of a step): order 1, like ``"gl"``.
+
+    :func:`fotf.forced_response` treats the start exactly and keeps order ``p``.
+
     Fast convolution: E. Hairer, C. Lubich, M. Schlichte, "Fast numerical solution
     of nonlinear Volterra convolution equations", SIAM J. Sci. Stat. Comput. 6(3),
     532-541, 1985. Weights: C. Lubich, "Discretized fractional calculus", SIAM J.

@@ -83,6 +83,40 @@ def test_derivative_of_power_converges_with_method_order(method, order, p):
     assert 0.8 * 2**p < errs[0] / errs[1] < 1.25 * 2**p
 
 
+def _ml_1b(t, b):
+    """E_{1,b}(t) = sum t^k / Gamma(k + b) by mpmath (independent of fotf)."""
+    import mpmath as mp
+
+    with mp.workdps(30):
+        return float(mp.nsum(lambda k: mp.mpf(t) ** k / mp.gamma(k + b), [0, mp.inf]))
+
+
+@pytest.mark.parametrize(
+    "alpha,definition,order,p",
+    [
+        (0.6, "caputo", 2, 2),
+        (0.6, "caputo", 3, 2),  # z = e^t - 1 = O(t): BDF3 stays at order 2
+        (0.6, "riemann-liouville", 3, 1),  # z(0) = 1: first order
+        (-0.5, "caputo", 3, 1),  # integral of a signal with x(0) != 0
+    ],
+)
+def test_flmm_order_for_a_generic_smooth_signal(alpha, definition, order, p):
+    # no starting weights: the achieved order on x = e^t is what the docstring says.
+    # Closed forms at t = 1: Caputo D^a e^t = t^(1-a) E_{1,2-a}(t), RL D^a e^t =
+    # t^-a E_{1,1-a}(t), I^b e^t = t^b E_{1,1+b}(t)
+    if alpha < 0:
+        exact = _ml_1b(1.0, 1.0 - alpha)
+    else:
+        exact = _ml_1b(1.0, (2.0 if definition == "caputo" else 1.0) - alpha)
+    errs = []
+    for n in (200, 400):
+        t = np.arange(n + 1) / n
+        op = FractionalOperator(alpha, 1.0 / n, method="flmm", order=order,
+                                definition=definition)
+        errs.append(abs(op.process(np.exp(t))[-1] - exact))
+    assert 0.85 * 2**p < errs[0] / errs[1] < 1.2 * 2**p
+
+
 def test_integral_of_step_is_power_first_order():
     # I^0.7 1 = t^0.7 / Gamma(1.7); GL (rectangle-like) converges with order 1
     errs = []
