@@ -320,7 +320,7 @@ def pid_controller(variant: str = "exact", gains: dict[str, float] | None = None
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "oustaloup"}, default "exact"
+    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
         Reproduction variant (see :data:`VARIANTS`).
     gains : dict, optional
         Overrides of :data:`GAINS` (keys ``kp``, ``ki``, ``kd``).
@@ -355,7 +355,7 @@ def fopid_controller(variant: str = "exact", gains: dict[str, float] | None = No
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "oustaloup"}, default "exact"
+    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
         Reproduction variant (see :data:`VARIANTS`).
     gains : dict, optional
         Overrides of :data:`GAINS` (keys ``kp``, ``ki``, ``kd``, ``lam``, ``mu``).
@@ -494,7 +494,7 @@ def run(
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "oustaloup"}, default "exact"
+    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
         Reproduction variant (see :data:`VARIANTS`).
     model : UAM, optional
         The manipulator (default ``UAM()``).
@@ -674,7 +674,7 @@ def table1(variant: str = "exact", **run_options: Any) -> Table1Result:
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "oustaloup"}, default "exact"
+    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
         Reproduction variant (see :data:`VARIANTS`).
     **run_options
         Passed to :func:`run` (``initial_error``, ``q0``, ``dt``, ...).
