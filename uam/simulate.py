@@ -854,7 +854,7 @@ def _grid(trajectory: Trajectory, t_final: float, dt: float, hold: bool, exact: 
         t = np.union1d(t, np.array(extra))
     # snap grid points that are step times (within round-off) onto the step times
     st = np.array([ts for ts in trajectory.step_times if 0 < ts <= t_final])
-    if st.size and not hold:
+    if st.size:  # also with hold: a step "on" the grid up to round-off is seen there
         idx = np.clip(np.searchsorted(t, st), 1, t.size - 1)
         for i, ts in zip(idx, st, strict=True):
             j = i if abs(t[i] - ts) < abs(t[i - 1] - ts) else i - 1

@@ -269,6 +269,21 @@ def test_step_between_grid_points_is_split_or_held(model):
         simulate(model, FOPIDController(1, 0, 1, 0.5, 0.5), traj, 1.0, 1e-3)
 
 
+@pytest.mark.parametrize("realisation", ["pid", "exact"])
+def test_step_on_grid_up_to_round_off_is_seen_at_its_time_with_hold(model, realisation):
+    # 11 * 0.03 = 0.32999999999999996 < 0.33: the step is on the grid up to round-off, so
+    # hold_steps_in_stages must not delay it by a step (both settings agree on the grid)
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.33, 1.0)])
+    c = PIDController(1, 0, 0) if realisation == "pid" else FOPIDController(1, 0.5, 0.5,
+                                                                             0.3, 0.6)
+    held = simulate(model, c, traj, 0.6, 0.03, hold_steps_in_stages=True)
+    split = simulate(model, c, traj, 0.6, 0.03)
+    assert held.e[11, 0] == 1.0 and held.e[10, 0] == 0.0
+    np.testing.assert_allclose(held.e, split.e, atol=1e-14)
+    if realisation == "pid":  # e = exp(-(t - 0.33)) after the step (RK4 at dt = 0.03)
+        np.testing.assert_allclose(held.e[11:, 0], np.exp(-(held.t[11:] - 0.33)), rtol=1e-6)
+
+
 def test_impulsive_feedforward_moves_with_reference(model):
     traj = helix(steps=[(0.5, [2.0, 2.0, 2.0])])
     for c in (PIDController(3, 0.1, 1, feedforward="impulsive"),
