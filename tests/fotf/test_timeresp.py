@@ -1,5 +1,7 @@
 """Time responses against closed forms, mpmath inverse Laplace and python-control."""
 
+import math
+
 import control
 import mpmath as mp
 import numpy as np
@@ -321,3 +323,18 @@ def test_flmm_agrees_with_inverse_laplace_on_the_whole_grid():
     a = step_response(THREE, t, method="flmm").outputs
     b = step_response(THREE, t, method="laplace").outputs
     assert np.max(np.abs(a - b)) < 1e-7
+
+
+@pytest.mark.parametrize("method", ["flmm", "laplace"])
+def test_poles_at_the_origin(method):
+    # 1/s^1.5: step t^1.5 / Gamma(2.5) exactly (the start expansion terminates);
+    # 1/(s (s^0.5 + 1)): a ramp-like response, against mpmath's Talbot inversion
+    t = grid(20.0, 1e-3)
+    y = step_response(FOTF([1.0], [0.0], [1.0], [1.5]), t, method=method).outputs
+    assert np.max(np.abs(y - t**1.5 / math.gamma(2.5))) < 1e-12 * t[-1] ** 1.5
+    G = FOTF([1.0], [0.0], [1.0, 1.0], [1.5, 1.0])
+    y = step_response(G, t, method=method).outputs
+    pts = [0.5, 3.0, 20.0]
+    ref = talbot(lambda s: 1 / (s * s * (mp.sqrt(s) + 1)), pts, dps=40)
+    idx = np.round(np.array(pts) / 1e-3).astype(int)
+    assert np.max(np.abs(y[idx] - ref) / np.maximum(1.0, np.abs(ref))) < 1e-10
