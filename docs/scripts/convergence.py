@@ -1,13 +1,15 @@
 """Figure for docs/time_domain.rst: error versus step size for each grid method.
 
-Writes ``docs/_static/generated/convergence.png`` with three panels:
+Writes ``docs/_static/generated/convergence.png`` with four panels:
 
 * step response of ``1/(s^0.5 + 1)`` on ``[0, 20]``, max error against the exact
   ``1 - erfcx(sqrt(t))`` over the whole grid;
 * step response of ``1/(0.8 s^2.2 + 0.5 s^0.9 + 1)``, max error at seven times
   against mpmath's Talbot inversion at 50 digits;
 * the streaming operator: Caputo ``D^0.6 t^3`` at ``t = 1`` against
-  ``Gamma(4)/Gamma(3.4)``, with the Oustaloup filter for comparison.
+  ``Gamma(4)/Gamma(3.4)``, with the Oustaloup filter for comparison;
+* the streaming operator on a generic smooth signal, Caputo ``D^0.6 e^t`` at
+  ``t = 1`` (no starting weights: BDF3 drops to order 2).
 """
 
 from __future__ import annotations
@@ -80,14 +82,29 @@ def operator() -> dict[str, list[float]]:
     return errs
 
 
+def operator_generic() -> dict[str, list[float]]:
+    """Caputo D^0.6 e^t at t = 1: z = e^t - 1 = O(t), so BDF3 drops to order 2."""
+    with mp.workdps(30):
+        # D^a e^t = t^(1-a) E_{1,2-a}(t)
+        exact = float(mp.nsum(lambda k: 1 / mp.gamma(k + 2 - mp.mpf("0.6")), [0, mp.inf]))
+    errs: dict[str, list[float]] = {}
+    for method, order, label in METHODS:
+        for h in STEPS:
+            t = _grid(1.0, h)
+            op = fotf.FractionalOperator(0.6, h, method=method, order=order)
+            errs.setdefault(label, []).append(abs(float(op.process(np.exp(t))[-1]) - exact))
+    return errs
+
+
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     panels = [
         (half_order(), r"step of $1/(s^{0.5}+1)$, max over $[0, 20]$"),
         (three_term(), r"step of $1/(0.8s^{2.2}+0.5s^{0.9}+1)$ vs Talbot"),
         (operator(), r"operator: Caputo $D^{0.6}t^3$ at $t=1$"),
+        (operator_generic(), r"operator: Caputo $D^{0.6}e^t$ at $t=1$"),
     ]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharex=True)
+    fig, axes = plt.subplots(1, 4, figsize=(17, 4), sharex=True)
     for ax, (errs, title) in zip(axes, panels, strict=True):
         for label, e in errs.items():
             ax.loglog(STEPS, np.maximum(e, 1e-16), "o-", label=label)
