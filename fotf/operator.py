@@ -206,7 +206,7 @@ class FractionalOperator:
         BDF weights of order `order` (2 or 3, default 2; without starting
         weights, so the achieved order depends on the signal at ``t = 0``, see
         Notes); ``"oustaloup"``: an
-        Oustaloup rational approximation of ``s^alpha`` (``0 < |alpha| < 1``) in
+        Oustaloup rational approximation of ``s^alpha`` (``|alpha| < 1``) in
         `band` with `order` (``2 order + 1`` pole/zero pairs), realised as a
         diagonal state-space filter discretised exactly for a piecewise-linear
         (first-order-hold) input. Only ``"gl"`` and ``"flmm"`` have full memory
@@ -295,9 +295,10 @@ class FractionalOperator:
         self._subtract = definition == "caputo" and self.alpha > 0
         self._scalar_fast = self.shape == () and method != "oustaloup" and self.alpha != 0.0
         if method == "oustaloup":
-            if not 0.0 < abs(self.alpha) < 1.0:
+            if not abs(self.alpha) < 1.0:
                 raise ValueError(
-                    f"method='oustaloup' needs 0 < |alpha| < 1, got alpha = {self.alpha}"
+                    f"method='oustaloup' needs |alpha| < 1 (alpha = 0 is the identity), "
+                    f"got alpha = {self.alpha}"
                 )
             band = get_default("approx.band", band)
             try:
@@ -654,6 +655,9 @@ class FractionalOperator:
 
     # -------------------------------------------------------------- oustaloup
     def _setup_oustaloup(self) -> None:
+        if self.alpha == 0.0:  # the identity: no filter state
+            self._E = np.zeros(0)
+            return
         zeros, poles, gain = _oustaloup_zpk(self.alpha, self.band, self.order)
         # s^r ~ gain * prod (s + z_k)/(s + p_k) = gain * (1 + sum_k res_k / (s + p_k))
         res = np.empty(poles.size)

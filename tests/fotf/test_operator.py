@@ -174,10 +174,14 @@ def test_oustaloup_approximates_the_operator_in_band():
     assert np.max(np.abs(y[sel] - exact[sel]) / exact[sel]) < 2e-2
 
 
-def test_alpha_zero_is_identity():
-    op = FractionalOperator(0.0, 0.1, shape=(2,))
-    x = np.array([[1.0, 2.0], [3.0, -4.0]])
+@pytest.mark.parametrize("method", ["gl", "flmm", "oustaloup"])
+def test_alpha_zero_is_identity(method):
+    # regression: method='oustaloup' rejected alpha = 0 instead of the identity
+    op = FractionalOperator(0.0, 0.1, method=method, shape=(2,))
+    x = np.array([[1.0, 2.0], [3.0, -4.0], [0.5, 7.0]])
     assert np.array_equal(op.process(x), x)
+    op = FractionalOperator(0.0, 0.1, method=method)
+    assert [op.step(v) for v in (2.0, -1.0)] == [2.0, -1.0]
 
 
 def test_reset_restarts_memory():
@@ -198,7 +202,7 @@ def test_bad_input():
         FractionalOperator(0.5, 0.1, definition="gl")
     with pytest.raises(ValueError, match="caputo"):
         FractionalOperator(1.5, 0.1)
-    with pytest.raises(ValueError, match="0 < |alpha| < 1"):
+    with pytest.raises(ValueError, match=r"needs \|alpha\| < 1"):
         FractionalOperator(1.2, 0.1, method="oustaloup", definition="riemann-liouville")
     with pytest.raises(ValueError, match="order must be 2 or 3"):
         FractionalOperator(0.5, 0.1, method="flmm", order=4)
