@@ -479,6 +479,13 @@ def _approx(
     H = _approx_system(G, options)
     if kind == "forced":
         assert u is not None
+        d = np.diff(t)
+        if np.max(np.abs(d - d.mean())) > 1e-9 * d.mean():
+            raise ValueError(
+                "method 'approx' simulates forced responses with control.forced_response, "
+                "which needs uniformly spaced timepts; got steps from "
+                f"{d.min():.6g} to {d.max():.6g}"
+            )
         return np.asarray(control.forced_response(H, t, u).outputs, dtype=float)
     y = np.zeros_like(t)
     mask = t >= G.delay
