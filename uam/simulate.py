@@ -128,10 +128,11 @@ class SimulationDivergedError(RuntimeError):
 
 # ----------------------------------------------------------------------------- kernel
 def _build(fk: Any, jac: Any) -> Any:
-    """Compile the simulation loop around one model's kinematics kernels.
+    """Compile the simulation loop around one convention's kinematics kernels.
 
-    ``fk`` and ``jac`` are closed over (not passed as arguments), so numba
-    calls them directly.
+    ``fk(q, l1, l2, l3, lc, out)`` and ``jac(...)`` are closed over (not passed
+    as arguments), so numba calls them directly; the link lengths are a run-time
+    argument ``L``, so one compilation serves every :class:`UAMParams`.
     """
 
     @numba.njit
@@ -140,11 +141,11 @@ def _build(fk: Any, jac: Any) -> Any:
         kp, ki, kd, iA, iB, iC, iD, dA, dB, dC, dD, lam2 = ctrl
         i_kind, d_kind, lag = kinds
         sat, tau, jlo, jhi = opts
-        h, J, P, winv, U, e = work
+        h, J, P, winv, U, e, L = work
         nI = iA.shape[0]
         nD = dA.shape[0]
-        fk(y[:7], h)
-        jac(y[:7], J)
+        fk(y[:7], L[0], L[1], L[2], L[3], h)
+        jac(y[:7], L[0], L[1], L[2], L[3], J)
         if pinv_nb(J, winv, lam2, P) < 0.0:
             return False
         v0 = 0.0
@@ -259,7 +260,7 @@ def _build(fk: Any, jac: Any) -> Any:
 
 
     @numba.njit
-    def _impulse(y, a, lam2, jlo, jhi, J, P, winv):  # pragma: no cover - compiled
+    def _impulse(y, a, lam2, jlo, jhi, J, P, winv, L):  # pragma: no cover - compiled
         """Move ``q`` along ``dq/ds = T(q) J#(q) a``, ``s`` in [0, 1] (RK4, 16 substeps)."""
         m = 16
         ds = 1.0 / m
@@ -273,7 +274,7 @@ def _build(fk: Any, jac: Any) -> Any:
                         q[j] += 0.5 * ds * k[st - 1, j]
                     elif st == 3:
                         q[j] += ds * k[2, j]
-                jac(q, J)
+                jac(q, L[0], L[1], L[2], L[3], J)
                 if pinv_nb(J, winv, lam2, P) < 0.0:
                     return False
                 u = np.empty(7)
@@ -296,7 +297,7 @@ def _build(fk: Any, jac: Any) -> Any:
     def _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, kp, ki, kd, iA, iB, iC, iD,
              dA, dB, dC, dD, i_kind, d_kind, lam2, Wi, sat, tau, lag, jlo, jhi, impulsive, dprev,
              dheld, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
-             E, EM, HD, Fo, IS, status, fail_n):  # pragma: no cover - compiled
+             E, EM, HD, Fo, IS, status, fail_n, L):  # pragma: no cover - compiled
         """Integrate grid points ``n0 <= n < n1`` for every batch member."""
         nb = Y.shape[0]
         ny = Y.shape[1]
@@ -328,7 +329,7 @@ def _build(fk: Any, jac: Any) -> Any:
         traj = (hs, hds, stepv)
         kinds = (i_kind, d_kind, lag)
         opts = (sat, tau, jlo, jhi)
-        work = (h, J, P, winv, U, e)
+        work = (h, J, P, winv, U, e, L)
         for b in range(nb):
             if status[b] != 0:
                 continue
@@ -339,7 +340,7 @@ def _build(fk: Any, jac: Any) -> Any:
                 winv[j] = Wi[b, j]  # diagonal of W^-1 of this member (shared by work)
             for n in range(n0, n1):
                 # --- left limit of the error (reference before the step, h before an impulse)
-                fk(y[:7], h)
+                fk(y[:7], L[0], L[1], L[2], L[3], h)
                 for i in range(3):
                     prev = stepv[n - 1, i] if n > 0 else stepv[0, i]
                     EM[b, n, i] = pos[n, i] + prev - h[i]
@@ -349,11 +350,11 @@ def _build(fk: Any, jac: Any) -> Any:
                 dh2 = 0.0
                 if impulsive and (jump[n, 0] != 0.0 or jump[n, 1] != 0.0 or jump[n, 2] != 0.0):
                     hb0, hb1, hb2 = h[0], h[1], h[2]
-                    if not _impulse(y, jump[n], lam2[b], jlo, jhi, J, P, winv):
+                    if not _impulse(y, jump[n], lam2[b], jlo, jhi, J, P, winv, L):
                         status[b] = 3
                         fail_n[b] = n
                         break
-                    fk(y[:7], h)
+                    fk(y[:7], L[0], L[1], L[2], L[3], h)
                     dh0, dh1, dh2 = h[0] - hb0, h[1] - hb1, h[2] - hb2
                 dh = (dh0, dh1, dh2)
                 # --- record the grid point
@@ -438,7 +439,7 @@ def _build(fk: Any, jac: Any) -> Any:
                                       opts, work, U0, e0, K, ytmp, ynew, hdv)
                         if not ok:
                             break
-                        fk(ynew[:7], h)
+                        fk(ynew[:7], L[0], L[1], L[2], L[3], h)
                         worst = 0.0
                         for i in range(3):
                             e_new = pos[n + 1, i] + stepv[n, i] - h[i]
@@ -494,11 +495,12 @@ def _build(fk: Any, jac: Any) -> Any:
 
 
 @functools.cache
-def _kernel(params: Any, convention: str) -> Any:
-    from .kinematics import _kernels
+def _kernel(convention: str) -> Any:
+    """The simulation kernels of one convention (link lengths are arguments)."""
+    from .kinematics import _generic_nb
 
-    kin = _kernels(params, convention)
-    return _build(kin.fkine, kin.jacobian)
+    fk, jac = _generic_nb(convention)
+    return _build(fk, jac)
 
 
 # ---------------------------------------------------------------------- weights
@@ -994,7 +996,8 @@ def simulate_batch(
     ny = ia + 7 + 3  # q, filter states, lag states, ISE integrators
     Y = np.zeros((B, ny))
     Y[:, :7] = q_init
-    _run = _kernel(model.params, model.convention)[0]
+    _run = _kernel(model.convention)[0]
+    lengths = model.params.as_array()
     if lag:
         # the lag starts in steady state with the command at t = 0 (terms of the
         # derivative/fractional channels taken as zero)
@@ -1045,7 +1048,7 @@ def simulate_batch(
              spec["winv"],
              sat, tau, lag, jlo, jhi, spec["impulsive"], dprev, dheld, Fbar, wts["kI"],
              wts["jI"], wts["kD"], wts["jD"], sig, jmpI, jmpD, farI, farD, eprev, Q, Uo,
-             H, E, EM, HD, Fo, IS, status, fail_n)
+             H, E, EM, HD, Fo, IS, status, fail_n, lengths)
 
     if exact:
         far = _FarField(wts, _BLOCK)

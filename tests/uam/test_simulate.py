@@ -15,6 +15,7 @@ from uam import (
     PIDController,
     SimulationDivergedError,
     Trajectory,
+    UAMParams,
     simulate,
     simulate_batch,
 )
@@ -438,6 +439,21 @@ def test_weighted_inverse_matches_ik_resolve(model):
     v0 = traj.hd_dot(0.0) + kp * lagged.e[0]
     np.testing.assert_allclose(lagged.U[0], resolve(model.jacobian(lagged.q[0]), v0,
                                                     weights=w).u, atol=1e-13)
+
+
+@pytest.mark.parametrize("convention", ["paper", "geometric"])
+def test_link_lengths_of_each_model_are_used(convention):
+    # one compiled kernel per convention, the lengths passed at run time: runs of
+    # models with different lengths, one after the other, each follow their own model
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 0.05)])
+    kp = 2.0
+    for params in (UAMParams(), UAMParams(l1=0.3, l2=0.5, l3=0.1, lc=0.0), UAMParams()):
+        m = UAM(params, convention=convention)
+        res = simulate(m, PIDController(kp, 0, 0), traj, 0.5, 1e-3, q0=m.qh)
+        np.testing.assert_allclose(res.h, m.fkine(res.q), atol=1e-14)
+        for n in (0, 100, 499):
+            ref = resolve(m.jacobian(res.q[n]), kp * res.e[n]).u
+            np.testing.assert_allclose(res.U[n], ref, rtol=1e-10, atol=1e-13)
 
 
 @pytest.mark.parametrize(
