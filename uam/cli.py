@@ -164,7 +164,10 @@ def run_simulate(args: argparse.Namespace) -> int:
         f"ISE x {ise[0]:.4f} y {ise[1]:.4f} z {ise[2]:.4f}"
     )
     if args.out is not None:
-        _save(result, Path(args.out))
+        try:
+            _save(result, Path(args.out))
+        except OSError as err:  # unwritable path, a folder of that name, ...
+            _fail(args, ValueError(f"cannot write --out {args.out!r}: {err}"))
         print(f"wrote {args.out}")
     if args.plot is not None:
         import matplotlib.pyplot as plt
@@ -172,7 +175,10 @@ def run_simulate(args: argparse.Namespace) -> int:
         from . import plots
 
         folder = Path(args.plot)
-        folder.mkdir(parents=True, exist_ok=True)
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as err:  # e.g. a file of that name
+            _fail(args, ValueError(f"cannot use --plot {args.plot!r} as a folder: {err}"))
         both = {"PID": runs.pid, "FOPID": runs.fopid}
         for name, fn in (
             ("fig6.png", plots.trajectory_plot),

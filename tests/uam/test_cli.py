@@ -53,7 +53,7 @@ def test_simulate_writes_npz_csv_and_figures(tmp_path, capsys):
     assert table.dtype.names[:2] == ("t", "q0") and table["t"][1] == pytest.approx(0.005)
 
 
-def test_cli_rejects_bad_options(capsys):
+def test_cli_rejects_bad_options(capsys, tmp_path):
     for argv in (
         ["table1", "--variant", "matlab"],
         ["simulate", "--controller", "lqr"],
@@ -76,6 +76,17 @@ def test_cli_rejects_bad_options(capsys):
         assert exc.value.code == 2
         err = capsys.readouterr().err
         assert "fopid-uam simulate: error:" in err and match in err
+    # an output path that cannot be written: a usage error too, after the run
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    for argv, match in (
+        (["simulate", "--t-final", "0.1", "--plot", str(blocker)], "cannot use --plot"),
+        (["simulate", "--t-final", "0.1", "--out", str(blocker / "run.npz")],
+         "cannot write --out"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2 and match in capsys.readouterr().err
     # called as a function (no parser in the namespace) the exception itself is raised
     ns = argparse.Namespace(controller="pid", variant="exact", t_final=1.0, dt=0.3,
                             solver=None, out=None, plot=None)
