@@ -8,7 +8,7 @@ Rows (see ``benchmarks/run.py``):
   FOPID run against the Laplace-inversion reference ``e = 2 g(t-20) - 2 g(t-40)``,
   ``g`` the impulse response of ``1 / (s + C(s))`` (mpmath Talbot);
 * a batched sweep of 16 FOPID gain sets against 16 single runs. Expect a ratio
-  near 1 (measured 0.89): ``simulate_batch`` is a convenience, not a speed-up;
+  near 1 (measured 0.89 and 0.96): ``simulate_batch`` is a convenience, not a speed-up;
   the time is the members' own work (see ``docs/uam_simulation.rst``, Sweeps).
 """
 
