@@ -178,6 +178,17 @@ class _TaskSpaceController:
         self.feedforward = _choice(feedforward, "feedforward", FEEDFORWARDS)
         self.weights = _weights(weights)
 
+    def _repr_options(self) -> str:
+        """``, name=value`` for the shared options that differ from the defaults."""
+        out = ""
+        if self.ik != "pinv":
+            out += f", ik={self.ik!r}, damping={self.damping!r}"
+        if self.feedforward != "smooth":
+            out += f", feedforward={self.feedforward!r}"
+        if np.any(self.weights != 1.0):
+            out += f", weights={self.weights.tolist()}"
+        return out
+
     @property
     def _lam2(self) -> float:
         return self.damping**2 if self.ik == "dls" else 0.0
@@ -292,7 +303,9 @@ class PIDController(_TaskSpaceController):
     def __repr__(self) -> str:
         return (
             f"PIDController(kp={self.kp.tolist()}, ki={self.ki.tolist()}, "
-            f"kd={self.kd.tolist()}, derivative={self.derivative!r}, ik={self.ik!r})"
+            f"kd={self.kd.tolist()}, derivative={self.derivative!r}"
+            + (f", N={self.N!r}" if self.derivative == "filtered" else "")
+            + f"{self._repr_options()})"
         )
 
     def _spec(self) -> ControllerSpec:
@@ -438,8 +451,11 @@ class FOPIDController(_TaskSpaceController):
     def __repr__(self) -> str:
         return (
             f"FOPIDController(kp={self.kp.tolist()}, ki={self.ki.tolist()}, "
-            f"kd={self.kd.tolist()}, lam={self.lam}, mu={self.mu}, "
-            f"realisation={self._realisation!r}, ik={self.ik!r})"
+            f"kd={self.kd.tolist()}, lam={self.lam!r}, mu={self.mu!r}, "
+            f"realisation={self._realisation!r}"
+            + (f", scheme={self.scheme!r}" if self._realisation == "exact"
+               else f", band={self.band!r}, order={self.order!r}")
+            + f"{self._repr_options()})"
         )
 
     def _oustaloup(self, alpha: float) -> _Filter:

@@ -85,3 +85,27 @@ def test_per_axis_gains_and_dls():
 def test_bad_input(make, exc, match):
     with pytest.raises(exc, match=match):
         make()
+
+
+@pytest.mark.parametrize(
+    "controller",
+    [
+        PIDController(3, 0.1, 1),
+        PIDController([1, 2, 3], 0, 0.5, derivative="filtered", N=40.0, ik="dls", damping=0.2),
+        PIDController(1, 0, 0, feedforward="impulsive", weights=[100] * 3 + [1] * 4),
+        FOPIDController(3, 0.1, 1, 0.1, 0.8, scheme="gl"),
+        FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="simulink", band=(1e-3, 1e3), order=3,
+                        weights=[2.0] * 7),
+    ],
+)
+def test_repr_rebuilds_an_equal_controller(controller):
+    again = eval(repr(controller), {"PIDController": PIDController,
+                                    "FOPIDController": FOPIDController})
+    a, b = controller._spec(), again._spec()
+    for name in ("kp", "ki", "kd", "winv"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    for name in ("i_kind", "d_kind", "i_order", "d_order", "lam2", "impulsive", "scheme"):
+        assert getattr(a, name) == getattr(b, name)
+    for fa, fb in ((a.i_filter, b.i_filter), (a.d_filter, b.d_filter)):
+        np.testing.assert_array_equal(fa.A, fb.A)
+        np.testing.assert_array_equal(fa.C, fb.C)
