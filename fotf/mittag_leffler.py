@@ -108,7 +108,11 @@ def mittag_leffler(
     -----
     The accuracy is about :math:`10^{-14}` relative to the size of the value (absolute,
     about :math:`10^{-16}`, where the value is exponentially small, e.g.
-    :math:`E_1(-30)`). For integer ``gamma > 1`` the singularities
+    :math:`E_1(-30)`). For ``beta < -1`` the integrand :math:`s^{\alpha\gamma-\beta}`
+    grows along the contour and cancels digits: about :math:`10^{-11}` relative for
+    ``beta = -2.5`` (the recurrence
+    :math:`E_{\alpha,\beta} = 1/\Gamma(\beta) + z E_{\alpha,\alpha+\beta}`
+    cancels about as much). For integer ``gamma > 1`` the singularities
     :math:`s^\alpha = z` are poles of order ``gamma``, whose residues are computed by
     the trapezoidal rule on small circles (accuracy about :math:`10^{-12}`). For
     non-integer ``gamma`` they are branch points, which cannot be passed by residues:

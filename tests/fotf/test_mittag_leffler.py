@@ -162,3 +162,11 @@ def test_bad_z():
 def test_overflow_is_reported():
     with pytest.raises(ValueError, match="overflows"):
         mittag_leffler(1000.0, 0.5)          # about exp(1e6)
+
+
+@pytest.mark.parametrize("z,alpha,beta", [(-5.0, 0.7, -2.5), (-10.0, 0.7, -2.5),
+                                          (-60.0, 0.9, -2.0), (3.0 + 4.0j, 0.9, -1.5)])
+def test_negative_beta_below_minus_one_to_the_documented_accuracy(z, alpha, beta):
+    # the Notes promise about 1e-11 relative for beta < -1 (digits lost on the contour)
+    assert abs(mittag_leffler(z, alpha, beta) - ml_series(z, alpha, beta)) <= 2e-11 * abs(
+        ml_series(z, alpha, beta))
