@@ -971,7 +971,11 @@ def simulate_batch(
         )
     q_init = _initial_configuration(model, trajectory, q0)
     if joint_limits is not None and np.any((q_init[4:] < jlo) | (q_init[4:] > jhi)):
-        raise ValueError(f"q0 joints {q_init[4:].tolist()} lie outside joint_limits")
+        which = "q0" if q0 is not None else "the default q0 (arm at model.qh)"
+        raise ValueError(
+            f"{which} has joints theta1..theta3 = {q_init[4:].tolist()} outside joint_limits "
+            f"{np.column_stack([jlo, jhi]).tolist()}; pass a q0 inside the limits"
+        )
 
     t = _grid(trajectory, t_final, dt, hold_steps_in_stages, exact)
     N = t.size - 1

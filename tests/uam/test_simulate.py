@@ -396,6 +396,17 @@ def test_bad_argument_types_name_the_argument(model, kwargs, exc, match):
         simulate(model, PIDController(1, 0, 0), helix(), 1.0, 0.01, **kwargs)
 
 
+def test_start_outside_joint_limits_says_which_start(model):
+    limits = [[-1, 1], [-0.2, 0.2], [-1, 1]]  # the home pose has theta2 = pi/4
+    with pytest.raises(ValueError, match=r"the default q0 \(arm at model.qh\) has joints"):
+        simulate(model, PIDController(1, 0, 0), helix(), 1.0, 0.01, joint_limits=limits)
+    q0 = model.qh.copy()
+    q0[6] = 2.0
+    with pytest.raises(ValueError, match=r"q0 has joints .* outside joint_limits"):
+        simulate(model, PIDController(1, 0, 0), helix(), 1.0, 0.01, q0=q0,
+                 joint_limits=[[-1, 1]] * 3)
+
+
 def test_saturation_may_be_infinite_per_input(model):
     sat = np.full(7, np.inf)
     sat[0] = 0.05
