@@ -48,7 +48,11 @@ differ in sign, the grid end with the smaller residual is kept.
 With a delay the phase crossovers never end. For a strictly proper loop only those at
 which ``|L| >= margins.delay_gain_floor`` (``1e-3``) are enumerated (beyond, the gain
 margin exceeds ``1/floor`` and cannot be the one ``returnall=False`` returns); the same
-cut applies to the minima of ``|1 + L|``. For a loop with delay that is not strictly
+cut applies to the minima of ``|1 + L|``. Since ``|L(j omega)|`` does not depend on the
+delay, the gain crossovers and the range where ``|L| >= floor`` are found on the
+delay-free part, over its full asymptotic range, and the delayed grid only spans that
+range (a ``ValueError`` names the floor when it would hold too many crossovers); the
+norms and the bandwidth are computed without the delay. For a loop with delay that is not strictly
 proper they accumulate at infinity and are listed up to the upper grid limit (a warning
 says so).
 """
@@ -342,6 +346,13 @@ def _value_noise(G: FOTF, w: NDArray) -> NDArray:
         return value_err / np.abs(value)
 
 
+def _without_delay(G: FOTF) -> FOTF:
+    """``G`` with the delay removed: the same ``|G(j omega)|``."""
+    if not G.delay:
+        return G
+    return FOTF(G.num, G.num_orders, G.den, G.den_orders)
+
+
 # ------------------------------------------------------------------ crossings
 def _gain_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
     with np.errstate(divide="ignore"):
@@ -509,12 +520,32 @@ def stability_margins(
     """
     G = _as_fotf(L)
     floor = get_default("margins.delay_gain_floor")
-    lo, hi = _limits(G, omega_limits, levels=(1.0,), delay_floor=floor)
-    if G.is_zero():
-        w = np.array([lo, hi])
-        resp = np.zeros(2, dtype=complex)
-    else:
+    wgc = None
+    if G.delay and omega_limits is None and G.relative_order() > 0:
+        # |L| does not depend on the delay: the gain crossovers, and the range where
+        # |L| >= floor, come from the delay-free part on its own grid (which may reach
+        # far beyond what the delay phase lets a grid resolve)
+        R = _without_delay(G)
+        lo, hi_r = _limits(R, None, levels=(1.0, floor))
+        w_r, resp_r = _adaptive_grid(R, lo, hi_r)
+        wgc = _gain_crossings(R, w_r, resp_r)
+        above = np.nonzero(np.abs(resp_r) >= floor)[0]
+        hi = max(float(w_r[min(above[-1] + 1, w_r.size - 1)]) if above.size else 0.0, 10 * lo)
+        crossings = G.delay * hi / (2 * math.pi)  # the grid needs ~16 points for each
+        if 16 * crossings > get_default("margins.max_points"):
+            raise ValueError(
+                f"|L| stays above margins.delay_gain_floor={floor:g} up to {hi:.3g} rad/s, "
+                f"so the delay {G.delay:g} s makes about {crossings:.3g} phase crossovers "
+                "to enumerate; raise margins.delay_gain_floor or pass omega_limits"
+            )
         w, resp = _adaptive_grid(G, lo, hi)
+    else:
+        lo, hi = _limits(G, omega_limits, levels=(1.0,), delay_floor=floor)
+        if G.is_zero():
+            w = np.array([lo, hi])
+            resp = np.zeros(2, dtype=complex)
+        else:
+            w, resp = _adaptive_grid(G, lo, hi)
     if G.delay and omega_limits is None and G.relative_order() <= 0:
         warnings.warn(
             "phase crossovers of a loop with delay that is not strictly proper "
@@ -527,7 +558,8 @@ def stability_margins(
         # enumerate delay crossings only down to the documented gain floor
         with np.errstate(divide="ignore"):
             wpc = wpc[np.abs(G(1j * wpc)) >= floor]
-    wgc = _gain_crossings(G, w, resp)
+    if wgc is None:
+        wgc = _gain_crossings(G, w, resp)
     wms = _stationary(G, w, 1.0, "min") if not G.is_zero() else np.zeros(0)
     if G.delay and omega_limits is None and G.relative_order() > 0 and wms.size:
         wms = wms[np.abs(G(1j * wms)) >= floor]
@@ -638,7 +670,7 @@ def bandwidth(G: Any, dbdrop: float = -3) -> float:
         or dbdrop >= 0
     ):
         raise ValueError(f"dbdrop must be a strictly negative number of dB, got {dbdrop!r}")
-    sys = _as_fotf(G, "G")
+    sys = _without_delay(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
     dc = abs(complex(sys(0.0)))
     if not np.isfinite(dc):
         return math.nan
@@ -714,7 +746,7 @@ def hinf_norm(G: Any) -> tuple[float, float]:
     >>> print(round(peak, 10), round(w, 8))          # at sqrt(1 - 2 zeta^2)
     5.0251890763 0.98994949
     """
-    sys = _as_fotf(G, "G")
+    sys = _without_delay(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
     if sys.is_zero():
         return 0.0, 0.0
     r = sys.relative_order()
@@ -805,7 +837,7 @@ def h2_norm(G: Any) -> float:
     >>> round(h2_norm(G) * math.sqrt(2), 12)
     1.0
     """
-    sys = _as_fotf(G, "G")
+    sys = _without_delay(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
     if sys.is_zero():
         return 0.0
     r = sys.relative_order()

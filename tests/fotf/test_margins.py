@@ -505,3 +505,35 @@ def test_h2_sharp_resonance_closed_form(k, a1, a0):
     G = FOTF([k], [0.0], [1.0, a1, a0], [2.0, 1.0, 0.0])
     assert h2_norm(G) == pytest.approx(k / math.sqrt(2 * a1 * a0), rel=1e-9)
     assert h2_norm(G) == pytest.approx(ct.norm(ct.tf([k], [1, a1, a0]), 2), rel=1e-9)
+
+
+def test_norms_ignore_the_delay():
+    # regression: with a delay the grid had to resolve the delay phase up to the
+    # asymptotic regime (here ~1e34 rad/s, orders 1.2 and 1.15): ValueError
+    G = fotf.fotf("exp(-0.5*s)/(s^1.2 + 0.05*s^1.15 + 1)")
+    R = fotf.fotf("1/(s^1.2 + 0.05*s^1.15 + 1)")
+    peak, w = hinf_norm(G)
+    assert (peak, w) == hinf_norm(R)
+    assert peak == pytest.approx(_brute_hinf(R), rel=1e-10)
+    assert bandwidth(G) == bandwidth(R)
+    assert abs(R(1j * bandwidth(R))) == pytest.approx(10 ** (-3 / 20), rel=1e-12)
+    assert h2_norm(G) == h2_norm(R)
+
+
+def test_delay_loop_with_far_asymptotic_regime_against_brute_force():
+    # regression: the grid for the delay phase reached 6e9 rad/s (ValueError); the gain
+    # crossover now comes from the delay-free part and the phase crossovers are
+    # enumerated while |L| >= margins.delay_gain_floor
+    L = FOTF([1.72], [-0.69], [0.228, 2.1], [0.45, 0.0], delay=0.3)
+    gm, pm, sm, wpc, wgc, wms = stability_margins(L, returnall=True)
+    w = np.logspace(-6, 5, 400001)
+    Lw = L(1j * w)
+    g = np.abs(Lw) - 1
+    idx = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
+    assert wgc.size == idx.size == 1
+    assert w[idx[0]] <= wgc[0] <= w[idx[0] + 1]
+    assert abs(L(1j * wgc[0])) == pytest.approx(1.0, rel=1e-12)
+    floor = fotf.get_default("margins.delay_gain_floor")
+    cross = (np.sign(Lw.imag[:-1]) != np.sign(Lw.imag[1:])) & (Lw.real[:-1] < 0)
+    assert wpc.size == np.count_nonzero(cross & (np.abs(Lw[:-1]) >= floor))
+    assert np.allclose(np.abs(np.angle(L(1j * wpc))), math.pi, atol=1e-9)
