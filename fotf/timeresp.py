@@ -600,7 +600,7 @@ def _response(
     if kind == "forced":
         inputs = np.asarray(U, dtype=float) * np.ones_like(t)  # as given (undelayed)
     elif kind == "step":
-        inputs = (t >= sys.delay).astype(float)
+        inputs = np.ones_like(t)  # the unit step at t = 0 (the delay is part of G)
     return control.TimeResponseData(
         t,
         y,

@@ -117,7 +117,10 @@ def test_delay_multiple_of_step_is_exact_shift():
     Gd = FOTF(HALF.num, HALF.num_orders, HALF.den, HALF.den_orders, delay=0.5)
     t = grid(5.0, 1e-3)
     exact = np.where(t >= 0.5, half_step(np.maximum(t - 0.5, 0.0)), 0.0)
-    assert np.max(np.abs(step_response(Gd, t, method="flmm").outputs - exact)) < 1e-9
+    r = step_response(Gd, t, method="flmm")
+    assert np.max(np.abs(r.outputs - exact)) < 1e-9
+    # the input is the unit step at t = 0 (regression: it was shown delayed by G's delay)
+    assert np.array_equal(r.inputs, np.ones_like(t))
     yf = forced_response(Gd, t, np.ones_like(t), method="flmm").outputs
     assert np.max(np.abs(yf - exact)) < 1e-9
 
