@@ -11,7 +11,7 @@ import math
 import control
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import fotf
@@ -233,8 +233,7 @@ def test_matignon_agrees_with_argument_principle(multiples, coefs, const):
     orders = [0.2 * m for m in multiples] + [0.0]
     G = FOTF([1.0], [0.0], coefs[: len(multiples)] + [const], orders)
     res = G.stability()
-    if abs(res.min_margin) < 1e-6:
-        return  # a root on the imaginary axis: winding not defined
+    assume(abs(res.min_margin) >= 1e-6)  # a root on the imaginary axis: no winding number
     n_rhp = rhp_zero_count(G.den, G.den_orders, _radius(G))
     assert res.stable is (n_rhp == 0)
     assert int(np.sum(G.poles().real > 0)) == n_rhp
