@@ -477,6 +477,14 @@ def _approx(
     G: FOTF, t: NDArray[np.float64], kind: str, u: NDArray | None, options: dict | None
 ) -> NDArray[np.float64]:
     H = _approx_system(G, options)
+    num = np.trim_zeros(np.atleast_1d(np.squeeze(H.num[0][0])), "f")
+    den = np.trim_zeros(np.atleast_1d(np.squeeze(H.den[0][0])), "f")
+    if num.size > den.size:
+        raise ValueError(
+            f"method 'approx' needs a proper rational approximation for python-control, "
+            f"got numerator degree {num.size - 1} > denominator degree {den.size - 1} "
+            f"(G has relative order {G.relative_order():g}); use method='flmm'"
+        )
     if kind == "forced":
         assert u is not None
         d = np.diff(t)

@@ -190,6 +190,8 @@ def test_bad_input():
         step_response(HALF, t, method="flmm", approx_options={"order": 3})
     with pytest.raises(ValueError, match="uniformly spaced timepts"):
         forced_response(HALF, [0.0, 0.1, 0.3], np.ones(3), method="approx")
+    with pytest.raises(ValueError, match="proper rational approximation"):
+        step_response(FOTF([1.0], [1.0], [1.0, 1.0], [0.5, 0.0]), t, method="approx")
     with pytest.raises(TypeError, match="G must be"):
         step_response("1/(s+1)", t)
 
