@@ -45,6 +45,7 @@ array([1.5526, 1.9318, 2.5807])
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -290,8 +291,11 @@ def trajectory(
 
     Raises
     ------
+    TypeError
+        If `amplitude` or `step_times` is not made of real numbers.
     ValueError
-        If `step_times` is not two increasing times.
+        If `step_times` is not two finite increasing times, or `amplitude`
+        is not finite.
 
     Examples
     --------
@@ -302,12 +306,20 @@ def trajectory(
     >>> tr.hd(30.0) - tr.smooth(30.0)
     array([2., 2., 2.])
     """
+    if isinstance(step_times, str | bytes) or not all(
+        isinstance(v, numbers.Real) and not isinstance(v, bool) for v in step_times
+    ):
+        raise TypeError(f"step_times must be two real numbers (start, end), got {step_times!r}")
     times = tuple(float(v) for v in step_times)
-    if len(times) != 2 or not times[0] < times[1]:
+    if len(times) != 2 or not times[0] < times[1] or not all(map(math.isfinite, times)):
         raise ValueError(
-            f"step_times must be two increasing times (start, end), got {step_times!r}"
+            f"step_times must be two finite increasing times (start, end), got {step_times!r}"
         )
+    if not isinstance(amplitude, numbers.Real) or isinstance(amplitude, bool):
+        raise TypeError(f"amplitude must be a real number (metres), got {amplitude!r}")
     amp = float(amplitude)
+    if not math.isfinite(amp):
+        raise ValueError(f"amplitude must be finite, got {amplitude!r}")
     steps = [(times[0], amp), (times[1], -amp)] if amp != 0.0 else []
     if not isinstance(feedforward, bool):
         raise TypeError(f"feedforward must be True or False, got {feedforward!r}")

@@ -302,6 +302,14 @@ def test_bad_input_surfaces():
         paper.fopid_controller("exact", gains={"mu": 1.5})
     with pytest.raises(ValueError, match="step_times"):
         paper.trajectory(step_times=(40.0, 20.0))
+    with pytest.raises(TypeError, match="step_times must be two real numbers"):
+        paper.trajectory(step_times="ab")
+    with pytest.raises(TypeError, match="amplitude must be a real number"):
+        paper.trajectory(amplitude=[1, 2, 3])
+    with pytest.raises(TypeError, match="amplitude must be a real number"):
+        paper.trajectory(amplitude="2")
+    with pytest.raises(ValueError, match="amplitude must be finite"):
+        paper.trajectory(amplitude=np.nan)
     with pytest.raises(ValueError, match="q0 or initial_error"):
         paper.fit_initial_errors("simulink", q0=np.zeros(7))
 
