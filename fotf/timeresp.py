@@ -28,7 +28,9 @@ r"""Time responses of fractional transfer functions.
     python-control's responses of rational systems. Otherwise ``"flmm"`` (order 3)
     on a uniform grid from 0. Forced responses: ``"flmm"``.
 
-Grid methods (``"flmm"``, ``"gl"``) need ``timepts`` uniform and starting at 0. A
+Grid methods (``"flmm"``, ``"gl"``) need ``timepts`` uniform, and for step and
+impulse responses starting at 0 (a forced response starts at rest at
+``timepts[0]``, as in :func:`control.forced_response`). A
 delay ``tau`` that is a multiple of the step ``h`` is an exact shift. Otherwise the
 forced response shifts the *input* by linear interpolation (so its accuracy is that
 of the interpolation, ``O(h^2)`` for smooth inputs and first order near jumps), and
@@ -586,7 +588,9 @@ def _response(
         y = _approx(sys, t, kind, u, approx_options)
     else:
         p = _check_order(order, method)
-        h = _grid_step(t, method)
+        # a forced response starts at rest at timepts[0], as in control.forced_response
+        # (time invariance: solve on t - t[0]); step and impulse start at t = 0
+        h = _grid_step(t - t[0] if kind == "forced" else t, method)
         m = _delay_steps(sys, h) if sys.delay else 0
         if m is None:
             if kind != "forced":
@@ -752,10 +756,11 @@ def forced_response(
     G : FOTF
         The system (proper or not: improper parts use derivative weights).
     timepts : array_like
-        Uniform times starting at 0 (``"flmm"``, ``"gl"``; ``"approx"`` takes any
-        increasing times).
+        Uniform, increasing times (``"flmm"``, ``"gl"``, ``"approx"``); they may
+        start after 0.
     U : array_like
-        Input samples at `timepts` (a scalar is a constant input).
+        Input samples at `timepts` (a scalar is a constant input). The system is
+        at rest at ``timepts[0]``, as in :func:`control.forced_response`.
     method : {"auto", "flmm", "gl", "approx"}, optional
         ``"auto"`` is ``"flmm"``.
     order : {2, 3}, optional

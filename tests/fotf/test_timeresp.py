@@ -345,3 +345,20 @@ def test_poles_at_the_origin(method):
     ref = talbot(lambda s: 1 / (s * s * (mp.sqrt(s) + 1)), pts, dps=40)
     idx = np.round(np.array(pts) / 1e-3).astype(int)
     assert np.max(np.abs(y[idx] - ref) / np.maximum(1.0, np.abs(ref))) < 1e-10
+
+
+@pytest.mark.parametrize("method", ["flmm", "gl", "approx"])
+def test_forced_response_from_a_later_start_time(method):
+    # regression: grid methods refused timepts starting after 0. As in
+    # control.forced_response the system is at rest at timepts[0]; by time
+    # invariance the result equals the response on the grid shifted to 0
+    t0 = grid(5.0, 1e-2)
+    u = np.cos(t0)
+    ref = forced_response(HALF, t0, u, method=method).outputs
+    r = forced_response(HALF, t0 + 2.5, u, method=method)
+    assert np.array_equal(r.time, t0 + 2.5)
+    assert np.max(np.abs(r.outputs - ref)) < 1e-12
+    if method == "flmm":  # and the shifted response is the right one
+        H = fotf.approximate(HALF, method="oustaloup", band=(1e-4, 1e4), order=8)
+        sim = control.forced_response(H, t0 + 2.5, u).outputs
+        assert np.max(np.abs(r.outputs - sim)[t0 >= 1.0]) < 2e-3
