@@ -91,19 +91,10 @@ _MAX_DLOGMAG = 0.25
 
 # ----------------------------------------------------------------- conversion
 def _as_fotf(sys: Any, name: str = "L") -> FOTF:
-    """Return `sys` as an :class:`FOTF` through :func:`fotf.fotf`."""
-    if isinstance(sys, FOTF):
-        return sys
-    from .parse import fotf
+    """Return `sys` as an :class:`FOTF` (as :func:`fotf.fotf`), errors naming `name`."""
+    from .parse import _to_fotf
 
-    try:
-        return fotf(sys)
-    except TypeError as exc:
-        raise TypeError(
-            f"{name} must be an FOTF, a string, a SISO continuous-time "
-            f"control.TransferFunction/StateSpace or a real number, got "
-            f"{type(sys).__name__}"
-        ) from exc
+    return _to_fotf(sys, name)
 
 
 # ---------------------------------------------------------------- asymptotics

@@ -348,23 +348,28 @@ def fotf(x: Any) -> FOTF:
     -----
     s + 2
     """
+    return _to_fotf(x, "x")
+
+
+def _to_fotf(x: Any, name: str) -> FOTF:
+    """:func:`fotf` with error messages naming the argument `name`."""
     if isinstance(x, FOTF):
         return x
     if isinstance(x, str):
         return parse(x)
     if isinstance(x, control.TransferFunction):
-        return _from_transfer_function(x, "x")
+        return _from_transfer_function(x, name)
     if isinstance(x, control.StateSpace):
         if not x.issiso():
             raise ValueError(
-                f"x must be a SISO system, got {x.noutputs} outputs and {x.ninputs} inputs"
+                f"{name} must be a SISO system, got {x.noutputs} outputs and {x.ninputs} inputs"
             )
         if control.isdtime(x, strict=True):
-            raise ValueError(f"x must be a continuous-time system (dt=0), got dt={x.dt}")
-        return _from_transfer_function(control.ss2tf(x), "x")
+            raise ValueError(f"{name} must be a continuous-time system (dt=0), got dt={x.dt}")
+        return _from_transfer_function(control.ss2tf(x), name)
     if isinstance(x, (numbers.Real, np.floating, np.integer)) and not isinstance(x, bool):
-        return _convert(x, "x")
+        return _convert(x, name)
     raise TypeError(
-        "x must be a string, an FOTF, a SISO control.TransferFunction or StateSpace, or "
-        f"a real number, got {type(x).__name__}"
+        f"{name} must be a string, an FOTF, a SISO control.TransferFunction or StateSpace, "
+        f"or a real number, got {type(x).__name__}"
     )

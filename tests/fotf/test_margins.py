@@ -537,3 +537,16 @@ def test_delay_loop_with_far_asymptotic_regime_against_brute_force():
     cross = (np.sign(Lw.imag[:-1]) != np.sign(Lw.imag[1:])) & (Lw.real[:-1] < 0)
     assert wpc.size == np.count_nonzero(cross & (np.abs(Lw[:-1]) >= floor))
     assert np.allclose(np.abs(np.angle(L(1j * wpc))), math.pi, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("func", "name"), [(stability_margins, "L"), (margin, "L"), (hinf_norm, "G"), (h2_norm, "G")]
+)
+def test_bad_system_errors_name_the_argument(func, name):
+    # regression: the messages named the factory's argument "x"
+    with pytest.raises(ValueError, match=rf"^{name} must be a continuous-time .* got dt=0.1"):
+        func(ct.tf([1], [1, 1], dt=0.1))
+    with pytest.raises(ValueError, match=rf"^{name} must be a SISO system, got 2 outputs"):
+        func(ct.ss(-np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2))))
+    with pytest.raises(TypeError, match=rf"^{name} must be a string, an FOTF.*got NoneType"):
+        func(None)
