@@ -250,19 +250,22 @@ def _adaptive_grid(G: FOTF, lo: float, hi: float) -> tuple[NDArray, NDArray]:
             dphi = np.abs(np.angle(rational[1:] / rational[:-1])) + tau * np.diff(w)
             dmag = np.abs(np.diff(np.log(np.abs(rational))))
         need = np.maximum(dphi / _MAX_DPHI, dmag / _MAX_DLOGMAG)
-        need = np.where(np.isfinite(need), np.ceil(need), 1.0).astype(np.int64)
-        need = np.minimum(need, 256)
+        need = np.where(np.isfinite(need), np.ceil(need), 1.0)
         if np.all(need <= 1):
             return w, L
-        if int(need.sum()) + 1 > max_points:
+        # the uncapped count: the delay phase alone may ask for 1e30 points
+        if float(need.sum()) + 1 > max_points:
             raise ValueError(
                 f"resolving the response on [{lo:g}, {hi:g}] rad/s needs more than "
                 f"margins.max_points={max_points} points; pass narrower omega_limits"
             )
-        pieces = [x[:1]]
-        for i in np.nonzero(need > 1)[0]:
-            pieces.append(np.linspace(x[i], x[i + 1], need[i] + 1)[1:-1])
-        x = np.sort(np.concatenate([x, *pieces[1:]]))
+        need = np.minimum(need, 256).astype(np.int64)
+        idx = np.nonzero(need > 1)[0]
+        k = need[idx] - 1  # new points in interval idx
+        rep = np.repeat(idx, k)
+        j = np.arange(rep.size) - np.repeat(np.cumsum(k) - k, k) + 1
+        new = x[rep] + (x[rep + 1] - x[rep]) * j / need[rep]
+        x = np.sort(np.concatenate([x, new]))
     w = np.exp(x)
     return w, G(1j * w)
 

@@ -550,3 +550,24 @@ def test_bad_system_errors_name_the_argument(func, name):
         func(ct.ss(-np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2))))
     with pytest.raises(TypeError, match=rf"^{name} must be a string, an FOTF.*got NoneType"):
         func(None)
+
+
+def test_unresolvable_delay_grid_is_refused_at_once():
+    # regression: the per-interval cap of 256 hid a need of ~1e30 points, so the grid
+    # grew for minutes before failing; the uncapped count is checked first
+    import time
+
+    L = FOTF([1.087, 2.392], [1.97, 1.86], [4.01, 4.888, 0.453], [1.48, 0.47, 0.0], delay=0.3)
+    start = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        with pytest.raises(ValueError, match="margins.max_points"):
+            stability_margins(L)
+    assert time.perf_counter() - start < 5.0
+    # with a range given the loop is analysed; a dense grid sees one gain crossover
+    gm, pm, sm, wpc, wgc, wms = stability_margins(L, returnall=True, omega_limits=(1e-3, 1e3))
+    w = np.logspace(-3, 3, 600001)
+    g = np.abs(L(1j * w)) - 1
+    i = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
+    assert wgc.size == i.size == 1 and w[i[0]] <= wgc[0] <= w[i[0] + 1]
+    assert abs(L(1j * wgc[0])) == pytest.approx(1.0, rel=1e-12)
