@@ -83,6 +83,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 
+from .approx import _oustaloup_frac
 from .config import get_default
 from .weights import _check_real, gl_weights, lubich_weights
 
@@ -175,16 +176,6 @@ def direct_convolution(weights: ArrayLike, x: ArrayLike) -> NDArray[np.float64]:
     for c in range(flat.shape[1]):
         out[:, c] = np.convolve(flat[:, c], w[:n])[:n]
     return out.reshape(xa.shape)
-
-
-def _oustaloup_zpk(r: float, band: tuple[float, float], order: int):
-    """Oustaloup zeros, poles (positive numbers: s + w) and gain for s^r, |r| < 1."""
-    wb, wh = band
-    k = np.arange(-order, order + 1, dtype=float)
-    n2 = 2 * order + 1
-    zeros = wb * (wh / wb) ** ((k + order + (1.0 - r) / 2.0) / n2)
-    poles = wb * (wh / wb) ** ((k + order + (1.0 + r) / 2.0) / n2)
-    return zeros, poles, wh**r
 
 
 class FractionalOperator:
@@ -658,7 +649,9 @@ class FractionalOperator:
         if self.alpha == 0.0:  # the identity: no filter state
             self._E = np.zeros(0)
             return
-        zeros, poles, gain = _oustaloup_zpk(self.alpha, self.band, self.order)
+        # the shared Oustaloup kernel of fotf.approx; here as positive corners s + w
+        ou = _oustaloup_frac(self.alpha, self.band, self.order)
+        zeros, poles, gain = -ou.zeros.real, -ou.poles.real, ou.gain
         # s^r ~ gain * prod (s + z_k)/(s + p_k) = gain * (1 + sum_k res_k / (s + p_k))
         res = np.empty(poles.size)
         for k, p in enumerate(poles):
