@@ -38,6 +38,7 @@ from .approx import (
     _zpk_to_ss,
 )
 from .config import get_default, register_default
+from .weights import _binomial_series
 
 __all__ = ["discretize", "discretize_ss"]
 
@@ -66,20 +67,11 @@ def _operator(kind: str, dt: float) -> tuple[float, float]:
     return 1.0 / dt, 0.0
 
 
-def _binomial_series(r: float, a: float, n: int) -> NDArray[np.float64]:
-    """First ``n`` coefficients of ``(1 + a x)^r`` in powers of ``x``."""
-    c = np.empty(n)
-    c[0] = 1.0
-    for k in range(1, n):
-        c[k] = c[k - 1] * (r - k + 1) / k * a
-    return c
-
-
 def _operator_series(r: float, a: float, n: int) -> NDArray[np.float64]:
     """First ``n`` coefficients of ``((1 - x)/(1 + a x))^r``."""
-    s = _binomial_series(r, -1.0, n)
+    s = _binomial_series(r, n)  # the Grunwald-Letnikov weights
     if a != 0.0:
-        t = _binomial_series(-r, a, n)
+        t = _binomial_series(-r, n, -a)
         s = (np.convolve(s, t) if n <= 512 else fftconvolve(s, t))[:n]
     return s
 
