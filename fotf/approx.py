@@ -29,6 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .config import get_default, register_default
 from .core import FOTF
+from .weights import _check_real
 
 __all__ = [
     "oustaloup",
@@ -121,15 +122,6 @@ def _to_tf(z: _Zpk) -> control.TransferFunction:
 
 
 # --------------------------------------------------------------------- checking
-def _check_alpha(alpha: Any) -> float:
-    if isinstance(alpha, bool) or not isinstance(alpha, numbers.Real):
-        raise TypeError(f"alpha must be a real number, got {alpha!r}")
-    alpha = float(alpha)
-    if not math.isfinite(alpha):
-        raise ValueError(f"alpha must be finite, got {alpha}")
-    return alpha
-
-
 def _check_band(band: Any) -> tuple[float, float]:
     band = get_default("approx.band", band)
     try:
@@ -408,7 +400,7 @@ def _cancel_origin(z: _Zpk) -> _Zpk:
 
 
 def _single(method: str, alpha: Any, band: Any, order: Any, options: dict) -> Any:
-    alpha = _check_alpha(alpha)
+    alpha = _check_real(alpha, "alpha")
     band = _check_band(band)
     order = _default_order(method, order)
     options = _check_options(method, options)
