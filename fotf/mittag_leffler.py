@@ -22,6 +22,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.special import rgamma
 
+from .weights import _check_real as _check_finite_real
+
 __all__ = ["mittag_leffler", "mittag_leffler_derivative"]
 
 #: log of the target accuracy of one contour integral (Garrappa's default 1e-15)
@@ -35,11 +37,7 @@ _MAX_NODES = 200
 
 
 def _check_real(value: Any, name: str, positive: bool) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value}")
+    value = _check_finite_real(value, name)
     if positive and value <= 0:
         raise ValueError(f"{name} must be > 0, got {value}")
     return value
