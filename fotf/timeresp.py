@@ -52,7 +52,7 @@ from scipy import fft as sfft
 from scipy.special import gamma as gamma_fn
 
 from .config import get_default
-from .core import FOTF
+from .core import FOTF, _from_transfer_function
 from .laplace import _check_timepts as _check_times
 from .stability import _commensurate
 from .weights import lubich_weights
@@ -73,11 +73,7 @@ def _as_system(G: Any) -> FOTF:
     if hasattr(G, "to_fotf"):
         return G.to_fotf()
     if isinstance(G, control.TransferFunction) and G.ninputs == 1 and G.noutputs == 1:
-        if G.isdtime(strict=True):
-            raise ValueError("G must be a continuous-time system, got a discrete-time one")
-        num = np.atleast_1d(np.squeeze(G.num[0][0]))
-        den = np.atleast_1d(np.squeeze(G.den[0][0]))
-        return FOTF(num, np.arange(num.size - 1, -1, -1), den, np.arange(den.size - 1, -1, -1))
+        return _from_transfer_function(G, "G")
     raise TypeError(
         f"G must be an FOTF (or a SISO control.TransferFunction), got {type(G).__name__}"
     )
