@@ -20,6 +20,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.signal import fftconvolve
 from scipy.special import gamma as gamma_fn
 
+from .laplace import _check_timepts
+
 __all__ = ["FDEResult", "solve_fde"]
 
 _METHODS = ("pece", "trapezoidal")
@@ -111,21 +113,10 @@ def _check_alpha(alpha: ArrayLike) -> NDArray[np.float64]:
 
 
 def _check_grid(timepts: ArrayLike) -> tuple[NDArray[np.float64], float]:
-    if isinstance(timepts, str):
-        raise TypeError(f"timepts must be an array of times, got the string {timepts!r}")
-    t = np.asarray(timepts)
-    if t.ndim != 1 or t.dtype.kind not in "biuf":
-        raise ValueError(f"timepts must be a 1-D array of real times, got shape {t.shape}")
-    t = t.astype(float)
+    t = _check_timepts(timepts)  # real, finite, >= 0, strictly increasing
     if t.size < 2:
         raise ValueError(f"timepts must hold at least two times, got {t.size}")
-    if not np.all(np.isfinite(t)):
-        raise ValueError("timepts must be finite, got nan or inf")
-    if t[0] < 0:
-        raise ValueError(f"timepts must start at a time >= 0, got {t[0]}")
     steps = np.diff(t)
-    if np.any(steps <= 0):
-        raise ValueError("timepts must be strictly increasing (dt > 0)")
     h = (t[-1] - t[0]) / (t.size - 1)
     if np.max(np.abs(steps - h)) > 1e-9 * max(h, abs(t[-1]) * 1e-6):
         raise ValueError(
