@@ -14,36 +14,26 @@ from __future__ import annotations
 
 import importlib
 import math
-import time
 
 import numpy as np
+from run import best_of
 
 from fotf import FOTF
 
 _stab = importlib.import_module("fotf.stability")
 
 
-def _best(fun, repeat=3):
-    fun()  # warm-up
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fun()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
-
-
 def run() -> list[tuple]:
     """Time Aberth against np.roots at degree 1393; the stability call."""
     coef = np.array([1.0, 0.5, 1.0])
     powers = np.array([0, 985, 1393])
-    t_aberth, roots = _best(lambda: _stab._roots(coef, powers, "bench"))
+    t_aberth, roots = best_of(lambda: _stab._roots(coef, powers, "bench"))
     dense = np.zeros(1394)
     dense[1393 - powers] = coef
-    t_dense, ref = _best(lambda: np.roots(dense), repeat=1)
+    t_dense, ref = best_of(lambda: np.roots(dense), repeat=1)
     err = float(np.max(np.min(np.abs(ref[:, None] - roots[None, :]), axis=1) / np.abs(ref)))
     G = FOTF([1.0], [0.0], [1.0, 0.5, 1.0], [math.sqrt(2), 1.0, 0.0])
-    t_stab, _ = _best(G.stability, repeat=1)
+    t_stab, _ = best_of(G.stability, repeat=1)
     return [
         (
             "roots, degree 1393 (Aberth vs np.roots)",

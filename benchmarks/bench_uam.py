@@ -18,29 +18,12 @@ import time
 
 import mpmath as mp
 import numpy as np
+from run import best_of
 
 import uam
 
 KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
 T_FINAL, DT = 60.0, 1e-3
-
-
-def _trajectory():
-    return uam.Trajectory(
-        lambda t: np.array([np.cos(t / 2) + 2, np.sin(t / 2) + 2, t / 2]),
-        lambda t: np.array([-np.sin(t / 2) / 2, np.cos(t / 2) / 2, 0.5 + 0 * t]),
-        steps=[(20.0, [2, 2, 2]), (40.0, [-2, -2, -2])],
-        vectorized=True,
-    )
-
-
-def _best(fn, repeat=3):
-    best, out = np.inf, None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def _python_pid(model, traj, t_final, dt):
@@ -91,7 +74,7 @@ def _reference_ise():
 def run():
     """Rows ``(name, seconds, baseline_seconds, ratio, error, target)``."""
     model = uam.UAM()
-    traj = _trajectory()
+    traj = uam.paper.trajectory()
     pid = uam.PIDController(KP, KI, KD)
     fopid = uam.FOPIDController(KP, KI, KD, LAM, MU)
 
@@ -99,8 +82,7 @@ def run():
         return (uam.simulate(model, pid, traj, T_FINAL, DT),
                 uam.simulate(model, fopid, traj, T_FINAL, DT))
 
-    scenario()  # compile
-    sec, (r_pid, r_fo) = _best(scenario)
+    sec, (r_pid, r_fo) = best_of(scenario)  # after a compiling warm-up call
     t_base = 2.0
     t0 = time.perf_counter()
     _python_pid(model, traj, t_base, DT)
