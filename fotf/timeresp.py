@@ -54,6 +54,7 @@ from scipy.special import gamma as gamma_fn
 from .config import get_default
 from .core import FOTF, _from_transfer_function
 from .laplace import _check_timepts as _check_times
+from .laplace import inverse_laplace_response
 from .stability import _commensurate
 from .weights import lubich_weights
 
@@ -447,13 +448,6 @@ def _undelayed(G: FOTF) -> FOTF:
 
 
 def _laplace(G: FOTF, t: NDArray[np.float64], kind: str) -> NDArray[np.float64]:
-    try:
-        from .laplace import inverse_laplace_response
-    except ImportError as exc:  # pragma: no cover - depends on the other module
-        raise ValueError(
-            "method 'laplace' needs fotf.laplace.inverse_laplace_response, which is not "
-            "available; use method='flmm'"
-        ) from exc
     y = np.zeros_like(t)
     mask = t >= G.delay
     if np.any(mask):
