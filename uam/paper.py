@@ -541,7 +541,7 @@ def run(
     --------
     >>> from uam import paper
     >>> r = paper.run("simulink", t_final=0.5)
-    >>> r.fopid.e.shape[-1] in (3, r.fopid.t.size)
+    >>> r.fopid.e.shape == (r.fopid.t.size, 3)
     True
     """
     from .simulate import simulate
@@ -572,9 +572,7 @@ def _improvement(pid: NDArray[np.float64], fopid: NDArray[np.float64]) -> NDArra
 
 
 def _ise(result: Any) -> NDArray[np.float64]:
-    m = result.metrics()
-    ise = m["ISE"] if isinstance(m, dict) else m.ise
-    ise = np.asarray(ise, dtype=float)
+    ise = np.asarray(result.metrics().ise, dtype=float)
     if ise.shape != (3,) or not np.all(np.isfinite(ise)):
         raise FloatingPointError(f"the simulation produced a non-finite ISE {ise!r}")
     return ise
