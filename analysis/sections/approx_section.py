@@ -18,7 +18,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import fotf
+from analysis.loop import fmt_value
 from analysis.report import Section
+from uam.paper import GAINS
 
 __all__ = ["build", "TITLE", "CASES"]
 
@@ -33,20 +35,9 @@ CASES: tuple[tuple[str, tuple[float, float], int], ...] = (
     ("refined_oustaloup", (1e-2, 1e2), 5),
 )
 
-_PAPER = {"kp": 3.0, "ki": 0.1, "kd": 1.0, "lam": 0.1, "mu": 0.8}
-
-
 def _loop() -> fotf.FOTF:
-    C = fotf.FOPID(**_PAPER).to_fotf()
+    C = fotf.FOPID(**GAINS).to_fotf()
     return fotf.FOTF(C.num, C.num_orders - 1.0, C.den, C.den_orders)
-
-
-def _fmt(x: float, digits: int = 4) -> str:
-    if math.isnan(x):
-        return "none"
-    if math.isinf(x):
-        return "∞"
-    return f"{x:.{digits}g}"
 
 
 def _label(method: str, band: tuple[float, float], order: int) -> str:
@@ -109,7 +100,7 @@ def build(outdir: Path) -> Section:
         "| loop | gain margin | phase margin (deg) | ω_gc (rad/s) "
         "| max in-band mag. error (dB) | max in-band phase error (deg) |",
         "|---|---|---|---|---|---|",
-        f"| exact | {_fmt(gm)} | {_fmt(pm)} | {_fmt(wgc)} | – | – |",
+        f"| exact | {fmt_value(gm)} | {fmt_value(pm)} | {fmt_value(wgc)} | – | – |",
     ]
     approx = {}
     gms = [gm]
@@ -123,7 +114,7 @@ def build(outdir: Path) -> Section:
         dpm[method] = max(dpm.get(method, 0.0), abs(apm - pm))
         gms.append(agm)
         rows.append(
-            f"| {label} | {_fmt(agm)} | {_fmt(apm)} | {_fmt(awgc)} "
+            f"| {label} | {fmt_value(agm)} | {fmt_value(apm)} | {fmt_value(awgc)} "
             f"| {err.max_mag_error_db:.3g} | {err.max_phase_error_deg:.3g} |"
         )
     path = outdir / "approx_bode.png"

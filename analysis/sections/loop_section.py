@@ -22,6 +22,7 @@ from analysis.loop import (
     pseudo_polynomial,
 )
 from analysis.report import Section
+from uam.paper import GAINS
 
 __all__ = ["build", "TITLE", "PAPER_GAINS"]
 
@@ -29,7 +30,7 @@ __all__ = ["build", "TITLE", "PAPER_GAINS"]
 TITLE = "Per-axis loop: exact frequency analysis"
 
 #: the paper's gains and orders (its section 4)
-PAPER_GAINS = {"kp": 3.0, "ki": 0.1, "kd": 1.0, "lam": 0.1, "mu": 0.8}
+PAPER_GAINS = dict(GAINS)
 
 
 def _poles_text(rep: LoopReport) -> str:
