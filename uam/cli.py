@@ -24,10 +24,9 @@ from typing import Any
 import numpy as np
 
 from . import paper
+from .simulate import SOLVERS
 
 __all__ = ["add_subcommands", "run_simulate", "run_table1"]
-
-_SOLVERS = ("rk4", "euler", "heun", "bogacki-shampine")
 
 
 def _positive_float(text: str) -> float:
@@ -68,7 +67,7 @@ def add_subcommands(subparsers: Any) -> None:
         "--t-final", type=_positive_float, default=paper.T_FINAL, help="seconds (default 60)"
     )
     sim.add_argument("--dt", type=_positive_float, default=None, help="step (default: variant's)")
-    sim.add_argument("--solver", choices=_SOLVERS, default=None, help="default: variant's")
+    sim.add_argument("--solver", choices=SOLVERS, default=None, help="default: variant's")
     sim.add_argument("--out", default=None, help="save t, q, U, h, hd, e to FILE.npz or FILE.csv")
     sim.add_argument("--plot", default=None, metavar="DIR", help="save fig6-8 PNGs into DIR")
     sim.set_defaults(func=run_simulate, parser=sim)
