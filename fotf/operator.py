@@ -83,7 +83,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 
-from .approx import _oustaloup_frac
+from .approx import _check_band, _check_int, _oustaloup_frac
 from .config import get_default
 from .weights import _check_real, gl_weights, lubich_weights
 
@@ -291,18 +291,9 @@ class FractionalOperator:
                     f"method='oustaloup' needs |alpha| < 1 (alpha = 0 is the identity), "
                     f"got alpha = {self.alpha}"
                 )
-            band = get_default("approx.band", band)
-            try:
-                wb, wh = (float(band[0]), float(band[1]))
-            except (TypeError, IndexError, ValueError):
-                raise ValueError(f"band must be (omega_b, omega_h), got {band!r}") from None
-            if not (0 < wb < wh and math.isfinite(wh)):
-                raise ValueError(f"band must satisfy 0 < omega_b < omega_h, got {band!r}")
-            self.band = (wb, wh)
-            order = get_default("approx.order", order)
-            if not isinstance(order, numbers.Integral) or order < 0:
-                raise ValueError(f"order must be an int >= 0 for 'oustaloup', got {order!r}")
-            self.order = int(order)
+            # the checks of fotf.oustaloup, with the same defaults and messages
+            self.band = _check_band(band)
+            self.order = _check_int(get_default("approx.order", order), "order", 0)
             self._setup_oustaloup()
         else:
             self.band = None
