@@ -228,8 +228,11 @@ def solve_fde(
 
     Raises
     ------
+    TypeError
+        For arguments of the wrong type (`f` or `jac` not callable, non-real `alpha`,
+        `y0` or `timepts`).
     ValueError
-        For invalid arguments (each message names the argument).
+        For invalid argument values (each message names the argument).
     RuntimeError
         If the solution becomes non-finite or Newton's method fails to converge.
 
