@@ -178,58 +178,15 @@ def _initial_value(G0: FOTF, kind: str) -> float:
 
 
 # ------------------------------------------------------------------- poles
-def _commensurate_multiplier(orders: NDArray[np.float64]) -> int:
-    """Smallest integer m such that m * orders are (nearly) integers."""
-    tol = float(get_default("stability.commensurate_tol"))
-    max_degree = int(get_default("stability.max_degree"))
-    top = float(np.max(orders))
-    for m in range(1, max_degree + 1):
-        if m * top > max_degree:
-            break
-        scaled = m * orders
-        if np.all(np.abs(scaled - np.round(scaled)) <= tol * np.maximum(1.0, scaled)):
-            return m
-    raise ValueError(
-        f"the denominator orders {orders.tolist()} have no commensurate order 1/m with "
-        f"degree m * max(order) <= {max_degree} ('stability.max_degree'), so its poles "
-        f"cannot be computed"
-    )
-
-
 def _poles_of(G0: FOTF) -> NDArray[np.complex128]:
     """Non-zero poles of G0 on the principal sheet (the origin is left to the contour).
 
-    ``G0.poles()`` is used where the class provides it; otherwise they are computed
-    here. Either way they are polished by Newton steps on the pseudo-polynomial.
+    The poles of :func:`fotf.poles`, polished by Newton steps on the pseudo-polynomial.
     """
-    method = getattr(G0, "poles", None)
-    if not callable(method):
-        return _principal_poles(G0)
-    p = np.asarray(method(), dtype=complex).ravel()
+    p = np.asarray(G0.poles(), dtype=complex).ravel()
     scale = max(1.0, float(np.max(np.abs(p)))) if p.size else 1.0
     p = p[np.abs(p) > 1e-12 * scale]
     return _polish(G0.den, G0.den_orders, p)
-
-
-def _principal_poles(G0: FOTF) -> NDArray[np.complex128]:
-    """Poles of G0 on the principal sheet, from the polynomial in w = s^(1/m)."""
-    a, orders = G0.den, G0.den_orders
-    if a.size == 1:
-        return np.zeros(0, dtype=complex)
-    m = _commensurate_multiplier(orders)
-    degree = int(round(m * orders[0]))
-    coef = np.zeros(degree + 1)
-    for c, o in zip(a, orders, strict=True):
-        coef[degree - int(round(m * o))] += c
-    w = np.roots(coef)
-    if m == 1:
-        s = w.astype(complex)
-    else:
-        # roots at |arg w| = pi/m map onto the cut; they are kept here and dropped
-        # with the other singularities on the cut by the caller
-        w = w[np.abs(np.angle(w)) < math.pi / m * (1 + 1e-9)]
-        s = w.astype(complex) ** m
-    return _polish(a, orders, s)
 
 
 def _polish(

@@ -156,22 +156,6 @@ def test_bad_arguments():
         inverse_laplace_response(biproper, [1.0], kind="impulse")
 
 
-@pytest.mark.parametrize(
-    ("den", "orders"),
-    [([1.0, 1.0], [1.5, 0.0]), ([0.8, 0.5, 1.0], [2.2, 0.9, 0.0]), ([1.0, 1.0], [3.2, 0.0]),
-     ([1.0, 0.5, 1.0], [2.0, 1.0, 0.0]), ([1.0, 1.0], [0.5, 0.0])],
-)
-def test_own_pole_finder_agrees_with_fotf_poles(den, orders):
-    # the module's fallback pole finder against the class's (independent) one
-    from fotf.laplace import _principal_poles
-
-    G = FOTF([1.0], [0.0], den, orders)
-    ours = np.sort_complex(_principal_poles(G))
-    theirs = np.sort_complex(np.asarray(G.poles(), dtype=complex))
-    assert ours.shape == theirs.shape
-    assert np.allclose(ours, theirs, rtol=1e-10, atol=0)
-
-
 def test_pole_on_a_contour_node():
     # place a pole pair exactly on a quadrature node of the contour of the last block;
     # the response must still match the closed form (no inf - inf)
