@@ -10,6 +10,7 @@ import control
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .approx import approximate
 from .core import FOTF
 
 __all__ = ["FOPID"]
@@ -274,6 +275,4 @@ class FOPID:
         >>> bool(abs(H(1j) / C(1j) - 1) < 1e-2)
         True
         """
-        from .approx import approximate
-
         return approximate(self.to_fotf(), method, band, order, **options)

@@ -70,6 +70,7 @@ from scipy import integrate, optimize
 
 from .config import get_default, register_default
 from .core import FOTF
+from .parse import _to_fotf
 
 __all__ = [
     "stability_margins",
@@ -92,8 +93,6 @@ _MAX_DLOGMAG = 0.25
 # ----------------------------------------------------------------- conversion
 def _as_fotf(sys: Any, name: str = "L") -> FOTF:
     """Return `sys` as an :class:`FOTF` (as :func:`fotf.fotf`), errors naming `name`."""
-    from .parse import _to_fotf
-
     return _to_fotf(sys, name)
 
 

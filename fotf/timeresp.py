@@ -51,6 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 from scipy.special import gamma as gamma_fn
 
+from .approx import approximate
 from .config import get_default
 from .core import FOTF, _from_transfer_function
 from .laplace import _check_timepts as _check_times
@@ -458,8 +459,6 @@ def _laplace(G: FOTF, t: NDArray[np.float64], kind: str) -> NDArray[np.float64]:
 
 
 def _approx_system(G: FOTF, options: dict[str, Any] | None) -> control.TransferFunction:
-    from .approx import approximate
-
     opts = dict(options or {})
     opts.setdefault("method", "oustaloup")
     return approximate(_undelayed(G), **opts)
