@@ -169,8 +169,6 @@ def run_simulate(args: argparse.Namespace) -> int:
             _fail(args, ValueError(f"cannot write --out {args.out!r}: {err}"))
         print(f"wrote {args.out}")
     if args.plot is not None:
-        import matplotlib.pyplot as plt
-
         from . import plots
 
         folder = Path(args.plot)
@@ -178,15 +176,7 @@ def run_simulate(args: argparse.Namespace) -> int:
             folder.mkdir(parents=True, exist_ok=True)
         except OSError as err:  # e.g. a file of that name
             _fail(args, ValueError(f"cannot use --plot {args.plot!r} as a folder: {err}"))
-        both = {"PID": runs.pid, "FOPID": runs.fopid}
-        for name, fn in (
-            ("fig6.png", plots.trajectory_plot),
-            ("fig7.png", plots.error_plot),
-            ("fig8.png", plots.velocity_plot),
-        ):
-            out = fn(both)
-            out.figure.savefig(folder / name, dpi=120)
-            plt.close(out.figure)
+        plots.save_paper_figures({"PID": runs.pid, "FOPID": runs.fopid}, folder, dpi=120)
         print(f"wrote fig6.png, fig7.png, fig8.png into {folder}")
     return 0
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -31,7 +32,7 @@ if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn, not with uam
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
-__all__ = ["PaperPlot", "trajectory_plot", "error_plot", "velocity_plot"]
+__all__ = ["PaperPlot", "trajectory_plot", "error_plot", "velocity_plot", "save_paper_figures"]
 
 _AXES = ("x", "y", "z")
 
@@ -303,3 +304,55 @@ def velocity_plot(
         [f"$V_{a}$ [m/s]" for a in _AXES],
         ylim,
     )
+
+
+def save_paper_figures(
+    results: Any, folder: str | Path, *, prefix: str = "", dpi: float = 110
+) -> list[Path]:
+    """Draw Figures 6-8 and save them as PNG files in a folder.
+
+    Draws :func:`trajectory_plot`, :func:`error_plot` and :func:`velocity_plot`
+    with their defaults, saves each as ``<prefix>fig6.png``, ``<prefix>fig7.png``
+    and ``<prefix>fig8.png`` in `folder` and closes the figures.
+
+    Parameters
+    ----------
+    results : mapping of str to SimulationResult, or sequence of them
+        The runs to draw; the keys are the legend labels.
+    folder : str or pathlib.Path
+        An existing folder.
+    prefix : str, default ""
+        Prepended to the file names.
+    dpi : float, default 110
+        Resolution of the PNG files.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The three files, in the order of the figures.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from uam import paper, plots
+    >>> runs = paper.run("exact", t_final=1.0, dt=0.01)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     paths = plots.save_paper_figures({"PID": runs.pid}, d, prefix="repro_")
+    ...     [p.name for p in paths]
+    ['repro_fig6.png', 'repro_fig7.png', 'repro_fig8.png']
+    """
+    import matplotlib.pyplot as plt
+
+    folder = Path(folder)
+    paths = []
+    for number, draw in ((6, trajectory_plot), (7, error_plot), (8, velocity_plot)):
+        out = draw(results)
+        path = folder / f"{prefix}fig{number}.png"
+        try:
+            out.figure.savefig(path, dpi=dpi)
+        finally:
+            plt.close(out.figure)
+        paths.append(path)
+    return paths

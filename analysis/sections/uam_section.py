@@ -22,26 +22,6 @@ def _fmt(values, digits: int = 4) -> str:
     return ", ".join(f"{v:.{digits}f}" for v in np.asarray(values, dtype=float))
 
 
-def _figures(outdir: Path, runs) -> list[Path]:
-    import matplotlib.pyplot as plt
-
-    from uam import plots
-
-    both = {"PID": runs.pid, "FOPID": runs.fopid}
-    paths = []
-    for name, fn in (
-        ("fig6.png", plots.trajectory_plot),
-        ("fig7.png", plots.error_plot),
-        ("fig8.png", plots.velocity_plot),
-    ):
-        out = fn(both)
-        path = outdir / name
-        out.figure.savefig(path, dpi=110)
-        plt.close(out.figure)
-        paths.append(path)
-    return paths
-
-
 def _tail(result) -> tuple[float, float]:
     """Last time (after the 20 s step) |e_x| > 1 cm before 40 s, and min e_x there."""
     t = np.asarray(result.t)
@@ -116,7 +96,11 @@ def build(outdir: Path) -> Section:
     T = paper.TABLE1
     tables = {name: paper.table1(name) for name in paper.VARIANTS}
     exact = tables["exact"]
-    figures = _figures(outdir, exact.run)
+    from uam import plots
+
+    figures = plots.save_paper_figures(
+        {"PID": exact.run.pid, "FOPID": exact.run.fopid}, outdir, dpi=110
+    )
 
     md: list[str] = []
     md.append(

@@ -5,8 +5,6 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 from uam import paper, plots  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "_static" / "generated"
@@ -49,15 +47,7 @@ def main() -> None:
     results = {name: paper.table1(name) for name in paper.VARIANTS}
     (OUT / "reproducibility_table1.rst").write_text(_table_rst(results), encoding="utf-8")
     runs = results["exact"].run
-    both = {"PID": runs.pid, "FOPID": runs.fopid}
-    for name, fn in (
-        ("repro_fig6.png", plots.trajectory_plot),
-        ("repro_fig7.png", plots.error_plot),
-        ("repro_fig8.png", plots.velocity_plot),
-    ):
-        out = fn(both)
-        out.figure.savefig(OUT / name, dpi=90)
-        plt.close(out.figure)
+    plots.save_paper_figures({"PID": runs.pid, "FOPID": runs.fopid}, OUT, prefix="repro_", dpi=90)
 
 
 if __name__ == "__main__":

@@ -66,3 +66,19 @@ def test_plot_bad_input(runs):
         plots.error_plot({"bad": np.zeros(3)})
     with pytest.raises(ValueError, match="at least one"):
         plots.error_plot({})
+
+
+def test_save_paper_figures_writes_three_pngs_and_closes_them(runs, tmp_path):
+    import struct
+
+    plt.close("all")
+    paths = plots.save_paper_figures(
+        {"PID": runs.pid, "FOPID": runs.fopid}, tmp_path, prefix="p_", dpi=50
+    )
+    assert [p.name for p in paths] == ["p_fig6.png", "p_fig7.png", "p_fig8.png"]
+    assert plt.get_fignums() == []
+    # PNG IHDR width and height: the figure sizes of the three plots at 50 dpi
+    for path, inches in zip(paths, [(7.0, 6.0), (7.0, 6.5), (7.0, 6.5)], strict=True):
+        head = path.read_bytes()[:24]
+        assert head[:8] == b"\x89PNG\r\n\x1a\n"
+        assert struct.unpack(">II", head[16:24]) == (round(50 * inches[0]), round(50 * inches[1]))
