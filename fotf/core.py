@@ -947,6 +947,11 @@ def _divide(a: FOTF, b: FOTF) -> FOTF:
     return FOTF(*num, *den, delay=delay)
 
 
+def _undelayed(G: FOTF) -> FOTF:
+    """``G`` without its delay (``G`` itself if it has none): the same ``|G(j omega)|``."""
+    return FOTF(G.num, G.num_orders, G.den, G.den_orders) if G.delay else G
+
+
 def _from_transfer_function(sys: control.TransferFunction, name: str) -> FOTF:
     """SISO continuous-time python-control TransferFunction -> FOTF."""
     if not sys.issiso():

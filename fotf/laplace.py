@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .config import get_default, register_default
-from .core import FOTF
+from .core import FOTF, _undelayed
 
 __all__ = ["inverse_laplace_response"]
 
@@ -139,7 +139,7 @@ def inverse_laplace_response(
             f"the impulse response needs a strictly proper G (relative order > 0), "
             f"got relative order {rel}"
         )
-    G0 = FOTF(G.num, G.num_orders, G.den, G.den_orders)
+    G0 = _undelayed(G)
     shift = 1.0 if kind == "step" else 0.0
 
     def F(s: NDArray[np.complex128]) -> NDArray[np.complex128]:

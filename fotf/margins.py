@@ -69,7 +69,7 @@ from numpy.typing import NDArray
 from scipy import integrate, optimize
 
 from .config import get_default, register_default
-from .core import FOTF
+from .core import FOTF, _undelayed
 from .parse import _to_fotf
 
 __all__ = [
@@ -339,13 +339,6 @@ def _value_noise(G: FOTF, w: NDArray) -> NDArray:
         return value_err / np.abs(value)
 
 
-def _without_delay(G: FOTF) -> FOTF:
-    """``G`` with the delay removed: the same ``|G(j omega)|``."""
-    if not G.delay:
-        return G
-    return FOTF(G.num, G.num_orders, G.den, G.den_orders)
-
-
 # ------------------------------------------------------------------ crossings
 def _gain_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
     with np.errstate(divide="ignore"):
@@ -518,7 +511,7 @@ def stability_margins(
         # |L| does not depend on the delay: the gain crossovers, and the range where
         # |L| >= floor, come from the delay-free part on its own grid (which may reach
         # far beyond what the delay phase lets a grid resolve)
-        R = _without_delay(G)
+        R = _undelayed(G)
         lo, hi_r = _limits(R, None, levels=(1.0, floor))
         w_r, resp_r = _adaptive_grid(R, lo, hi_r)
         wgc = _gain_crossings(R, w_r, resp_r)
@@ -663,7 +656,7 @@ def bandwidth(G: Any, dbdrop: float = -3) -> float:
         or dbdrop >= 0
     ):
         raise ValueError(f"dbdrop must be a strictly negative number of dB, got {dbdrop!r}")
-    sys = _without_delay(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
+    sys = _undelayed(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
     dc = abs(complex(sys(0.0)))
     if not np.isfinite(dc):
         return math.nan
@@ -739,7 +732,7 @@ def hinf_norm(G: Any) -> tuple[float, float]:
     >>> print(round(peak, 10), round(w, 8))          # at sqrt(1 - 2 zeta^2)
     5.0251890763 0.98994949
     """
-    sys = _without_delay(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
+    sys = _undelayed(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
     if sys.is_zero():
         return 0.0, 0.0
     r = sys.relative_order()
@@ -830,7 +823,7 @@ def h2_norm(G: Any) -> float:
     >>> round(h2_norm(G) * math.sqrt(2), 12)
     1.0
     """
-    sys = _without_delay(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
+    sys = _undelayed(_as_fotf(G, "G"))  # |G(j omega)| ignores the delay
     if sys.is_zero():
         return 0.0
     r = sys.relative_order()

@@ -53,7 +53,7 @@ from scipy.special import gamma as gamma_fn
 
 from .approx import approximate
 from .config import get_default
-from .core import FOTF, _from_transfer_function
+from .core import FOTF, _from_transfer_function, _undelayed
 from .laplace import _check_timepts as _check_times
 from .laplace import inverse_laplace_response
 from .stability import _commensurate
@@ -444,10 +444,6 @@ def _exponential_weight(g: NDArray[np.float64], t: NDArray[np.float64]) -> NDArr
 
 
 # ---------------------------------------------------------------- dispatchers
-def _undelayed(G: FOTF) -> FOTF:
-    return FOTF(G.num, G.num_orders, G.den, G.den_orders) if G.delay else G
-
-
 def _laplace(G: FOTF, t: NDArray[np.float64], kind: str) -> NDArray[np.float64]:
     y = np.zeros_like(t)
     mask = t >= G.delay
