@@ -53,15 +53,16 @@ def _printed_jacobian_coupling(result) -> float:
 
 
 def _diverges(variant) -> str:
-    from uam import UAM, FOPIDController, paper, simulate
+    """Whether `variant`'s FOPID with FOMCON's default band 1e-3..1e3 rad/s diverges."""
+    from dataclasses import replace
+
+    from uam import UAM, paper, simulate
     from uam.simulate import SimulationDivergedError
 
-    g = paper.GAINS
-    c = FOPIDController(g["kp"], g["ki"], g["kd"], g["lam"], g["mu"],
-                        realisation="simulink", band=(1e-3, 1e3))
+    c = paper.fopid_controller(replace(variant, band=(1e-3, 1e3)))
     try:
         simulate(UAM(), c, paper.trajectory(), paper.T_FINAL, variant.dt,
-                 solver=variant.solver, hold_steps_in_stages=True)
+                 solver=variant.solver, hold_steps_in_stages=variant.hold_steps_in_stages)
     except SimulationDivergedError as exc:
         return f"diverges ({exc})"
     return "does not diverge"
