@@ -9,7 +9,10 @@ Both laws map the task-space error ``e = h_d - h`` to the inputs through the
 
 with ``I[e] = \int e`` and ``D[e] = de/dt`` for the PID (eq. 5) and the Caputo
 operators ``I[e] = D^{-lambda} e``, ``D[e] = D^{mu} e`` for the FOPID (eq. 16).
-Gains act per axis (a scalar is used for the three axes).
+Gains act per axis (a scalar is used for the three axes). Optionally
+(``null_gain > 0``) a secondary task in the null space of ``J`` pulls the arm
+joints toward a target pose, ``U = J^\# v + (I - J^\# J) U_0``, as
+:func:`uam.ik.resolve` with :func:`uam.ik.home_task`.
 
 The controller objects only hold and validate the law and how its operators
 are realised; :func:`uam.simulate` integrates them with the kinematics. Each
@@ -24,7 +27,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -97,6 +100,10 @@ class ControllerSpec:
         Grid scheme of ``EXACT`` channels, ``"product"``, ``"gl"`` or ``"flmm"``.
     winv : numpy.ndarray
         Diagonal of ``W^-1`` of the weighted inverse, shape ``(7,)``.
+    null_gain : float
+        Gain ``k0`` of the null-space home task (0: off).
+    null_target : numpy.ndarray or None
+        Target of ``theta1..theta3`` (3,), ``None`` for the model's home pose.
     """
 
     kp: NDArray[np.float64]
@@ -112,6 +119,8 @@ class ControllerSpec:
     impulsive: bool
     scheme: str = "product"
     winv: NDArray[np.float64] = field(default_factory=lambda: np.ones(7))
+    null_gain: float = 0.0
+    null_target: NDArray[np.float64] | None = None
 
 
 def _gains(value: Any, name: str) -> NDArray[np.float64]:
@@ -146,6 +155,25 @@ def _weights(value: Any) -> NDArray[np.float64]:
     return arr
 
 
+def _null_target(value: Any) -> NDArray[np.float64] | None:
+    if value is None:
+        return None
+    arr = np.asarray(value)
+    if isinstance(value, str | bytes) or arr.dtype.kind not in "iuf":
+        raise TypeError(
+            f"null_target must be 3 real numbers (theta1, theta2, theta3 in rad), got {value!r}"
+        )
+    arr = arr.astype(float)
+    if arr.shape != (3,):
+        raise ValueError(
+            "null_target must have 3 entries (theta1, theta2, theta3 in rad), "
+            f"got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"null_target must be finite, got {arr.tolist()}")
+    return arr
+
+
 def _real(value: Any, name: str, lo: float, hi: float, hi_open: bool = False) -> float:
     if not isinstance(value, numbers.Real) or isinstance(value, bool):
         raise TypeError(f"{name} must be a real number, got {value!r}")
@@ -168,7 +196,8 @@ class _TaskSpaceController:
 
     name: str = ""
 
-    def __init__(self, kp, ki, kd, ik, damping, feedforward, weights=None) -> None:
+    def __init__(self, kp, ki, kd, ik, damping, feedforward, weights=None, null_gain=0.0,
+                 null_target=None) -> None:
         self.kp = _gains(kp, "kp")
         self.ki = _gains(ki, "ki")
         self.kd = _gains(kd, "kd")
@@ -177,6 +206,8 @@ class _TaskSpaceController:
         self.damping = _real(damping, "damping", 0.0, math.inf, hi_open=True)
         self.feedforward = _choice(feedforward, "feedforward", FEEDFORWARDS)
         self.weights = _weights(weights)
+        self.null_gain = _real(null_gain, "null_gain", 0.0, math.inf, hi_open=True)
+        self.null_target = _null_target(null_target)
 
     def _repr_options(self) -> str:
         """``, name=value`` for the shared options that differ from the defaults."""
@@ -187,6 +218,10 @@ class _TaskSpaceController:
             out += f", feedforward={self.feedforward!r}"
         if np.any(self.weights != 1.0):
             out += f", weights={self.weights.tolist()}"
+        if self.null_gain != 0.0:
+            out += f", null_gain={self.null_gain!r}"
+        if self.null_target is not None:
+            out += f", null_target={self.null_target.tolist()}"
         return out
 
     @property
@@ -198,8 +233,12 @@ class _TaskSpaceController:
         """How the integral and derivative actions are realised."""
         raise NotImplementedError
 
-    def _spec(self) -> ControllerSpec:
+    def _law_spec(self) -> ControllerSpec:
         raise NotImplementedError
+
+    def _spec(self) -> ControllerSpec:
+        target = None if self.null_target is None else self.null_target.copy()
+        return replace(self._law_spec(), null_gain=self.null_gain, null_target=target)
 
 
 class PIDController(_TaskSpaceController):
@@ -244,6 +283,21 @@ class PIDController(_TaskSpaceController):
         weight makes that input expensive, e.g. ``[100] * 3 + [1] * 4`` lets
         the arm do the small corrections. ``J J# = I`` still holds for
         ``"pinv"``. Default: all ones (Moore–Penrose).
+    null_gain : float, default 0.0
+        Gain ``k0 >= 0`` (1/s) of a secondary task in the null space of ``J``:
+        ``U = J# v + (I - J# J) U0`` with ``U0`` the input of
+        :func:`uam.ik.home_task` (``qdot0_k = k0 (target_k - q_k)`` for the arm
+        joints ``theta1..theta3``, ``k = 4, 5, 6``, zero for ``xE, yE, zE, psi``;
+        ``U0 = T(q)^-1 qdot0``, which for the arm joints is ``qdot0`` itself).
+        It pulls the arm toward `null_target` without changing ``hdot`` (for
+        ``"pinv"``, where ``J (I - J# J) = 0``; with ``"dls"`` the projection
+        is approximate). It acts before `saturation`, the velocity lag and the
+        joint limits of :func:`uam.simulate`, not on the impulses of
+        ``feedforward="impulsive"``. Default 0: off.
+    null_target : array_like, optional
+        Target ``[theta1, theta2, theta3]`` (rad) of the null-space task;
+        default the arm joints of the model's home pose ``model.qh[4:]``
+        (``[0, pi/4, pi/4]``).
 
     Attributes
     ----------
@@ -253,6 +307,10 @@ class PIDController(_TaskSpaceController):
         The derivative realisation.
     realisation : str
         Same as `derivative`.
+    null_gain : float
+        Gain of the null-space task (0: off).
+    null_target : numpy.ndarray or None
+        Its target ``theta1..theta3``; ``None``: the model's home pose.
 
     Notes
     -----
@@ -285,8 +343,10 @@ class PIDController(_TaskSpaceController):
         damping: float | None = None,
         feedforward: Literal["smooth", "impulsive"] = "smooth",
         weights: ArrayLike | None = None,
+        null_gain: float = 0.0,
+        null_target: ArrayLike | None = None,
     ) -> None:
-        super().__init__(kp, ki, kd, ik, damping, feedforward, weights)
+        super().__init__(kp, ki, kd, ik, damping, feedforward, weights, null_gain, null_target)
         self.derivative = _choice(derivative, "derivative", PID_DERIVATIVES)
         N = get_default("uam.control.filter_N", N)
         if not isinstance(N, numbers.Real) or isinstance(N, bool):
@@ -308,7 +368,7 @@ class PIDController(_TaskSpaceController):
             + f"{self._repr_options()})"
         )
 
-    def _spec(self) -> ControllerSpec:
+    def _law_spec(self) -> ControllerSpec:
         if self.derivative == "ideal":
             scale = 1.0 / (1.0 + self.kd)
             return ControllerSpec(
@@ -377,6 +437,10 @@ class FOPIDController(_TaskSpaceController):
         See :class:`PIDController`.
     weights : array_like, optional
         See :class:`PIDController`.
+    null_gain : float, default 0.0
+        See :class:`PIDController`.
+    null_target : array_like, optional
+        See :class:`PIDController`.
 
     Attributes
     ----------
@@ -386,6 +450,10 @@ class FOPIDController(_TaskSpaceController):
         Fractional orders.
     realisation : str
         The operator realisation.
+    null_gain : float
+        Gain of the null-space task (0: off).
+    null_target : numpy.ndarray or None
+        Its target ``theta1..theta3``; ``None``: the model's home pose.
 
     Notes
     -----
@@ -424,8 +492,10 @@ class FOPIDController(_TaskSpaceController):
         damping: float | None = None,
         feedforward: Literal["smooth", "impulsive"] = "smooth",
         weights: ArrayLike | None = None,
+        null_gain: float = 0.0,
+        null_target: ArrayLike | None = None,
     ) -> None:
-        super().__init__(kp, ki, kd, ik, damping, feedforward, weights)
+        super().__init__(kp, ki, kd, ik, damping, feedforward, weights, null_gain, null_target)
         self.scheme = _choice(scheme, "scheme", ("product", "gl", "flmm"))
         self.lam = _real(lam, "lam", 0.0, 1.0)
         self.mu = _real(mu, "mu", 0.0, 1.0, hi_open=True)
@@ -466,7 +536,7 @@ class FOPIDController(_TaskSpaceController):
                     band=self.band, order=self.order)
         return _ss_filter(sys)
 
-    def _spec(self) -> ControllerSpec:
+    def _law_spec(self) -> ControllerSpec:
         imp = self.feedforward == "impulsive"
         if self._realisation == "exact":
             return ControllerSpec(

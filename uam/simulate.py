@@ -138,7 +138,7 @@ def _build(fk: Any, jac: Any) -> Any:
     @numba.njit
     def _rhs(y, hd, hdd, Fi, Fd, dheld, ctrl, kinds, opts, work, dy):  # pragma: no cover
         """Right-hand side; writes ``dy``, the applied input ``U`` and ``e``."""
-        kp, ki, kd, iA, iB, iC, iD, dA, dB, dC, dD, lam2 = ctrl
+        kp, ki, kd, iA, iB, iC, iD, dA, dB, dC, dD, lam2, k0, qt = ctrl
         i_kind, d_kind, lag = kinds
         sat, tau, jlo, jhi = opts
         h, J, P, winv, U, e, L = work
@@ -190,9 +190,27 @@ def _build(fk: Any, jac: Any) -> Any:
                 v1 = vi
             else:
                 v2 = vi
+        # null-space home task (uam.ik.home_task): U = U0 + J# (v - J U0),
+        # U0 = k0 (qt - q) on theta1..theta3 (T(q)^-1 is the identity there)
+        n4 = 0.0
+        n5 = 0.0
+        n6 = 0.0
+        if k0 > 0.0:
+            n4 = k0 * (qt[0] - y[4])
+            n5 = k0 * (qt[1] - y[5])
+            n6 = k0 * (qt[2] - y[6])
+            v0 -= J[0, 4] * n4 + J[0, 5] * n5 + J[0, 6] * n6
+            v1 -= J[1, 4] * n4 + J[1, 5] * n5 + J[1, 6] * n6
+            v2 -= J[2, 4] * n4 + J[2, 5] * n5 + J[2, 6] * n6
         ia = 7 + 3 * nI + 3 * nD
         for j in range(7):
             u = P[j, 0] * v0 + P[j, 1] * v1 + P[j, 2] * v2
+            if j == 4:
+                u += n4
+            elif j == 5:
+                u += n5
+            elif j == 6:
+                u += n6
             if u > sat[j]:
                 u = sat[j]
             elif u < -sat[j]:
@@ -295,8 +313,8 @@ def _build(fk: Any, jac: Any) -> Any:
 
     @numba.njit
     def _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, kp, ki, kd, iA, iB, iC, iD,
-             dA, dB, dC, dD, i_kind, d_kind, lam2, Wi, sat, tau, lag, jlo, jhi, impulsive, dprev,
-             dheld, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
+             dA, dB, dC, dD, i_kind, d_kind, lam2, Wi, K0, QT, sat, tau, lag, jlo, jhi, impulsive,
+             dprev, dheld, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
              E, EM, HD, Fo, IS, status, fail_n, L):  # pragma: no cover - compiled
         """Integrate grid points ``n0 <= n < n1`` for every batch member."""
         nb = Y.shape[0]
@@ -335,7 +353,7 @@ def _build(fk: Any, jac: Any) -> Any:
                 continue
             y = Y[b]
             ctrl = (kp[b], ki[b], kd[b], iA[b], iB[b], iC[b], iD[b], dA[b], dB[b], dC[b], dD[b],
-                    lam2[b])
+                    lam2[b], K0[b], QT[b])
             for j in range(7):
                 winv[j] = Wi[b, j]  # diagonal of W^-1 of this member (shared by work)
             for n in range(n0, n1):
@@ -816,6 +834,8 @@ def _stack_specs(controllers: list) -> dict[str, Any]:
         "dD": np.array([s.d_filter.D for s in specs]),
         "lam2": np.array([s.lam2 for s in specs]),
         "winv": np.array([s.winv for s in specs]),
+        "null_gain": np.array([s.null_gain for s in specs]),
+        "null_target": [s.null_target for s in specs],
         "i_kind": first.i_kind,
         "d_kind": first.d_kind,
         "i_order": np.array([s.i_order for s in specs]),
@@ -1003,6 +1023,7 @@ def simulate_batch(
     Y[:, :7] = q_init
     _run = _kernel(model.convention)[0]
     lengths = model.params.as_array()
+    null_target = np.array([model.qh[4:] if qt is None else qt for qt in spec["null_target"]])
     if lag:
         # the lag starts in steady state with the command at t = 0 (terms of the
         # derivative/fractional channels taken as zero)
@@ -1012,7 +1033,9 @@ def simulate_batch(
             v = hds[0, 0] + spec["kp"][b] * e0
             Jw = J * spec["winv"][b]
             Pb = Jw.T @ np.linalg.inv(Jw @ J.T + spec["lam2"][b] * np.eye(3))
-            u = np.clip(Pb @ v, -sat, sat)
+            u0 = np.zeros(7)
+            u0[4:] = spec["null_gain"][b] * (null_target[b] - q_init[4:])
+            u = np.clip(u0 + Pb @ (v - J @ u0), -sat, sat)
             Y[b, ia:ia + 7] = np.where(tau > 0, u, 0.0)
     Npad = ((N + _BLOCK - 1) // _BLOCK) * _BLOCK if exact else 1
     Lw = 2 * Npad if exact else 1
@@ -1050,7 +1073,7 @@ def simulate_batch(
         _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, spec["kp"], spec["ki"],
              spec["kd"], spec["iA"], spec["iB"], spec["iC"], spec["iD"], spec["dA"],
              spec["dB"], spec["dC"], spec["dD"], spec["i_kind"], spec["d_kind"], spec["lam2"],
-             spec["winv"],
+             spec["winv"], spec["null_gain"], null_target,
              sat, tau, lag, jlo, jhi, spec["impulsive"], dprev, dheld, Fbar, wts["kI"],
              wts["jI"], wts["kD"], wts["jD"], sig, jmpI, jmpD, farI, farD, eprev, Q, Uo,
              H, E, EM, HD, Fo, IS, status, fail_n, lengths)
@@ -1173,6 +1196,12 @@ def simulate(
     configuration that an impulse ``a delta(t - t_k)`` in ``hd'`` produces; with
     ``J#`` the pseudoinverse ``h`` jumps by exactly ``a`` (up to the substep
     error). The recorded sample at ``t_k`` is the one after the jump.
+
+    A controller with ``null_gain > 0`` adds the null-space home task of
+    :func:`uam.ik.resolve` / :func:`uam.ik.home_task` to the command,
+    ``U = J# v + (I - J# J) U0`` (arm joints ``theta1..theta3`` pulled toward
+    the controller's ``null_target``, default ``model.qh[4:]``); with
+    ``ik="pinv"`` it leaves ``hdot`` and the error unchanged.
 
     References: the L1 scheme for the Caputo derivative, K. B. Oldham and
     J. Spanier, *The Fractional Calculus*, Academic Press, 1974, and Y. Lin and

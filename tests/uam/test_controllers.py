@@ -96,6 +96,9 @@ def test_bad_input(make, exc, match):
         FOPIDController(3, 0.1, 1, 0.1, 0.8, scheme="gl"),
         FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="simulink", band=(1e-3, 1e3), order=3,
                         weights=[2.0] * 7),
+        PIDController(3, 0.1, 1, null_gain=2.0),
+        FOPIDController(3, 0.1, 1, 0.1, 0.8, null_gain=0.5, null_target=[0.1, 0.2, 0.3]),
+        FOPIDController(3, 0.1, 1, 0.1, 0.8, null_target=[0.1, 0.2, 0.3]),
     ],
 )
 def test_repr_rebuilds_an_equal_controller(controller):
@@ -104,8 +107,13 @@ def test_repr_rebuilds_an_equal_controller(controller):
     a, b = controller._spec(), again._spec()
     for name in ("kp", "ki", "kd", "winv"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
-    for name in ("i_kind", "d_kind", "i_order", "d_order", "lam2", "impulsive", "scheme"):
+    for name in ("i_kind", "d_kind", "i_order", "d_order", "lam2", "impulsive", "scheme",
+                 "null_gain"):
         assert getattr(a, name) == getattr(b, name)
+    if a.null_target is None:
+        assert b.null_target is None
+    else:
+        np.testing.assert_array_equal(a.null_target, b.null_target)
     for fa, fb in ((a.i_filter, b.i_filter), (a.d_filter, b.d_filter)):
         np.testing.assert_array_equal(fa.A, fb.A)
         np.testing.assert_array_equal(fa.C, fb.C)

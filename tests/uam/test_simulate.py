@@ -579,3 +579,142 @@ def test_exact_fopid_with_lag_and_saturation_converges(model):
                    velocity_lag=0.05, saturation=0.5)
     assert np.all(np.abs(res.U) <= 0.5 + 1e-12)
     assert abs(res.e[-1, 0]) < 0.5
+
+
+# ------------------------------------------------------------------ null-space home task
+def _still(model, arm):
+    """A constant reference and a start on it with the arm at `arm`: e = 0 throughout."""
+    traj = Trajectory(lambda t: np.array([0.1, 0.0, 1.0]), lambda t: np.zeros(3))
+    q0 = model.qh.copy()
+    q0[4:] = arm
+    q0[:3] = 0.0
+    q0[:3] = traj.hd(0.0) - model.fkine(q0)
+    return traj, q0
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda **kw: PIDController(3, 0.1, 1, **kw),
+        lambda **kw: PIDController(3, 0.1, 1, derivative="filtered", **kw),
+        lambda **kw: PIDController(3, 0.1, 1, derivative="simulink", **kw),
+        lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, **kw),
+        lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="oustaloup", **kw),
+        lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="simulink", **kw),
+    ],
+)
+def test_null_task_leaves_the_task_error_unchanged(model, make):
+    # J (I - J# J) = 0: the home task moves the arm (a lot) but not the end effector
+    traj = helix(steps=[(0.5, [0.02, -0.01, 0.01])])
+    plain = simulate(model, make(), traj, 1.0, 1e-3)
+    homed = simulate(model, make(null_gain=3.0, null_target=[0.4, 0.3, 1.2]), traj, 1.0, 1e-3)
+    np.testing.assert_allclose(homed.e, plain.e, atol=1e-9)
+    assert np.max(np.abs(homed.q[:, 4:] - plain.q[:, 4:])) > 0.3
+
+
+def test_null_task_drives_the_arm_to_the_target_exponentially(model):
+    k0 = 2.0
+    target = np.array([0.3, 0.5, 1.0])
+    # quadrotor nearly free (W^-1 = 1e6 on Vx, Vy, Vz): J# J is ~0 on the arm joints, so
+    # theta' = k0 (target - theta) exactly up to ~1e-7: theta - target = (theta0 - target) e^-k0t
+    traj, q0 = _still(model, model.qh[4:])
+    res = simulate(model, PIDController(1, 0, 0, weights=[1e-6] * 3 + [1.0] * 4,
+                                        null_gain=k0, null_target=target), traj, 3.0, 1e-3,
+                   q0=q0)
+    expected = (q0[4:] - target) * np.exp(-k0 * res.t)[:, None]
+    np.testing.assert_allclose(res.q[:, 4:] - target, expected, atol=1e-6)
+    assert np.max(np.abs(res.e)) < 1e-9
+    # Moore-Penrose, near the default target qh: the linearisation
+    # d(theta)/dt = -k0 (I - M) (theta - target), M the arm block of J# J at the target
+    d0 = np.array([1e-3, -2e-3, 1.5e-3])
+    traj, q0 = _still(model, model.qh[4:] + d0)
+    res = simulate(model, PIDController(1, 0, 0, null_gain=k0), traj, 2.0, 1e-3, q0=q0)
+    J = model.jacobian(model.qh)
+    M = (np.linalg.pinv(J) @ J)[4:, 4:]
+    for n in (500, 1000, 2000):
+        lin = scipy.linalg.expm(-k0 * (np.eye(3) - M) * res.t[n]) @ d0
+        # linearisation error ~3e-8; the naive d0 e^(-k0 t) is off by ~5e-5
+        np.testing.assert_allclose(res.q[n, 4:] - model.qh[4:], lin, atol=2e-7)
+    # rate ~k0: the arm block of I - J# J has eigenvalues in (0.8, 1] here
+    assert np.all(np.linalg.eigvalsh(np.eye(3) - M) > 0.8)
+
+
+@pytest.mark.parametrize("solver", ["euler", "heun", "bogacki-shampine", "rk4"])
+def test_null_task_input_matches_ik_resolve(model, solver):
+    from uam.ik import home_task
+
+    w = np.array([10.0] * 3 + [1.0] * 4)
+    traj = Trajectory(lambda t: np.array([0.05 * np.cos(t / 2), 0.0, 0.02 * t]),
+                      lambda t: np.array([-0.025 * np.sin(t / 2), 0.0, 0.02]),
+                      steps=[(0.5, [0.02, -0.01, 0.01])])
+    kp, k0, target = 2.0, 1.5, np.array([0.3, 0.5, 1.0])
+    q_home = np.concatenate([np.zeros(4), target])
+    for weights in (None, w):
+        c = PIDController(kp, 0, 0, weights=weights, null_gain=k0, null_target=target)
+        res = simulate(model, c, traj, 1.0, 1e-3, solver=solver)
+        for n in (0, 499, 500, 999):
+            v = traj.hd_dot(res.t[n]) + kp * res.e[n]
+            u0 = home_task(model, res.q[n], gain=k0, q_home=q_home)
+            ref = resolve(model.jacobian(res.q[n]), v, weights=weights, null_task=u0).u
+            np.testing.assert_allclose(res.U[n], ref, rtol=1e-10, atol=1e-13)
+
+
+def test_null_task_with_fopid_dls_lag_and_batch(model):
+    from uam.ik import home_task
+
+    traj = helix(steps=[(0.5, [0.02, -0.01, 0.01])])
+    kp, ki, kd, k0 = 3.0, 0.1, 1.0, 2.0
+    q_home = model.qh
+    # exact FOPID: v = hd' + kp e + ki D^-lam e + kd D^mu e (the recorded fractional terms)
+    q0 = start_with_error(model, traj, 0.0) + [0, 0, 0, 0, 0.2, 0, 0]  # arm off home, e(0) != 0
+    res = simulate(model, FOPIDController(kp, ki, kd, 0.1, 0.8, null_gain=k0), traj, 1.0, 1e-3,
+                   q0=q0)
+    for n in (0, 499, 500, 999):
+        v = traj.hd_dot(res.t[n]) + kp * res.e[n] + ki * res.fractional[n, 0] \
+            + kd * res.fractional[n, 1]
+        u0 = home_task(model, res.q[n], gain=k0, q_home=q_home)
+        ref = resolve(model.jacobian(res.q[n]), v, null_task=u0).u
+        np.testing.assert_allclose(res.U[n], ref, rtol=1e-9, atol=1e-12)
+    # constant-damping DLS: U = U0 + J^T (J J^T + d^2 I)^-1 (v - J U0)
+    d = 0.5
+    res = simulate(model, PIDController(kp, 0, 0, ik="dls", damping=d, null_gain=k0), traj,
+                   1.0, 1e-3, q0=q0)
+    for n in (0, 500, 999):
+        J = model.jacobian(res.q[n])
+        v = traj.hd_dot(res.t[n]) + kp * res.e[n]
+        u0 = home_task(model, res.q[n], gain=k0, q_home=q_home)
+        ref = u0 + J.T @ np.linalg.solve(J @ J.T + d**2 * np.eye(3), v - J @ u0)
+        np.testing.assert_allclose(res.U[n], ref, rtol=1e-10, atol=1e-13)
+    # batch members with different null gains: each equals its single run
+    cs = [PIDController(kp, 0, 0), PIDController(kp, 0, 0, null_gain=k0,
+                                                 null_target=[0.1, 0.2, 0.3])]
+    runs = simulate_batch(model, cs, traj, 1.0, 1e-3)
+    for c, r in zip(cs, runs, strict=True):
+        np.testing.assert_array_equal(r.U, simulate(model, c, traj, 1.0, 1e-3).U)
+    # with a velocity lag the lag states start at the command including the null task
+    lagged = simulate(model, cs[1], traj, 0.1, 1e-3, velocity_lag=0.05)
+    v0 = traj.hd_dot(0.0) + kp * lagged.e[0]
+    u0 = home_task(model, lagged.q[0], gain=k0, q_home=np.r_[np.zeros(4), 0.1, 0.2, 0.3])
+    np.testing.assert_allclose(lagged.U[0], resolve(model.jacobian(lagged.q[0]), v0,
+                                                    null_task=u0).u, atol=1e-13)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "exc", "match"),
+    [
+        ({"null_gain": -1.0}, ValueError, r"null_gain must be in \[0.0, inf\), got -1.0"),
+        ({"null_gain": math.nan}, ValueError, "null_gain must be in"),
+        ({"null_gain": math.inf}, ValueError, "null_gain must be in"),
+        ({"null_gain": "2"}, TypeError, "null_gain must be a real number"),
+        ({"null_gain": True}, TypeError, "null_gain must be a real number"),
+        ({"null_target": [0.0, 1.0]}, ValueError, r"null_target must have 3 entries .* \(2,\)"),
+        ({"null_target": np.zeros(7)}, ValueError, r"null_target must have 3 entries .* \(7,\)"),
+        ({"null_target": [0.0, np.inf, 0.0]}, ValueError, "null_target must be finite"),
+        ({"null_target": "home"}, TypeError, "null_target must be 3 real numbers"),
+    ],
+)
+def test_bad_null_task(kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        PIDController(1, 0, 0, **kwargs)
+    with pytest.raises(exc, match=match):
+        FOPIDController(1, 0, 1, 0.5, 0.5, **kwargs)
