@@ -62,13 +62,9 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("report", help="write the HTML/Markdown report")
     rep.add_argument("--out", default="report", help="output folder (default: report)")
     rep.set_defaults(func=_run_report)
-    try:
-        uam_cli = importlib.import_module("uam.cli")
-    except ModuleNotFoundError as exc:  # the uam CLI is optional only while unbuilt
-        if exc.name != "uam.cli":
-            raise
-    else:
-        uam_cli.add_subcommands(sub)
+    from uam.cli import add_subcommands
+
+    add_subcommands(sub)
     return parser
 
 
