@@ -209,6 +209,10 @@ class _TaskSpaceController:
         self.null_gain = _real(null_gain, "null_gain", 0.0, math.inf, hi_open=True)
         self.null_target = _null_target(null_target)
 
+    def _repr_gains(self) -> str:
+        """``kp=[...], ki=[...], kd=[...]``, the start of both reprs."""
+        return f"kp={self.kp.tolist()}, ki={self.ki.tolist()}, kd={self.kd.tolist()}"
+
     def _repr_options(self) -> str:
         """``, name=value`` for the shared options that differ from the defaults."""
         out = ""
@@ -362,8 +366,7 @@ class PIDController(_TaskSpaceController):
 
     def __repr__(self) -> str:
         return (
-            f"PIDController(kp={self.kp.tolist()}, ki={self.ki.tolist()}, "
-            f"kd={self.kd.tolist()}, derivative={self.derivative!r}"
+            f"PIDController({self._repr_gains()}, derivative={self.derivative!r}"
             + (f", N={self.N!r}" if self.derivative == "filtered" else "")
             + f"{self._repr_options()})"
         )
@@ -520,8 +523,7 @@ class FOPIDController(_TaskSpaceController):
 
     def __repr__(self) -> str:
         return (
-            f"FOPIDController(kp={self.kp.tolist()}, ki={self.ki.tolist()}, "
-            f"kd={self.kd.tolist()}, lam={self.lam!r}, mu={self.mu!r}, "
+            f"FOPIDController({self._repr_gains()}, lam={self.lam!r}, mu={self.mu!r}, "
             f"realisation={self._realisation!r}"
             + (f", scheme={self.scheme!r}" if self._realisation == "exact"
                else f", band={self.band!r}, order={self.order!r}")
