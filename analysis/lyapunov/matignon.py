@@ -1,0 +1,444 @@
+r"""Matignon's theorem decided exactly: rational polynomial, rigorous root discs.
+
+For a commensurate-order system with ``w = s^q`` the characteristic
+pseudo-polynomial is an ordinary polynomial ``P(w)``; the system is stable iff
+every root satisfies ``|arg w| > phi``, ``phi = q pi / 2`` (D. Matignon,
+"Stability results for fractional differential equations with applications to
+control processing", IMACS-SMC 1996). :func:`fotf.stability` compares floating-
+point angles; here the verdict is a proof:
+
+1. ``P`` is built from the orders and coefficients read as the decimals they
+   print as (:func:`analysis.lyapunov.exact.decimal_rational`; ``0.1 -> 1/10``),
+   so it is the polynomial the user wrote, with rational coefficients. A root
+   ``w = 0`` is detected exactly (vanishing constant coefficient).
+2. Approximate roots ``z_i`` (mpmath, 50 to 400 digits) are turned into rational
+   points and the exact Weierstrass corrections
+   ``W_i = P(z_i) / (a_n prod_{j != i} (z_i - z_j))`` give discs
+   ``|w - z_i| <= n |W_i|``. By the inclusion theorem of Braess and Hadeler
+   ("Simultaneous inclusion of the zeros of a polynomial", Numer. Math. 21,
+   1973) the union of the discs contains all roots and, when the discs are
+   pairwise disjoint, each holds exactly one. Disjointness is checked exactly
+   with the sufficient test ``|z_i - z_j|^2 > 2 (r_i^2 + r_j^2)``.
+3. For a root ``w = |w| e^{j alpha}``, ``0 <= alpha <= pi``:
+   ``alpha > phi  <=>  g(w) = |Im w| cos(phi) - Re(w) sin(phi) > 0`` (this is
+   ``|w| sin(alpha - phi)``, and ``alpha - phi`` lies in ``(-pi, pi)``). ``g`` is
+   1-Lipschitz, so over a disc of radius ``r`` it keeps the sign of ``g(z_i)``
+   when ``|g(z_i)| > r``. ``cos(phi)`` and ``sin(phi)`` enter as rigorous rational
+   intervals (:func:`analysis.lyapunov.exact.cos_sin_interval`): this is the
+   rigorous bound for ``tan(q pi / 2) = sin/cos``, without dividing.
+
+A root exactly on the boundary ray cannot be separated from it at any
+precision: the verdict is then ``None`` ("undecided") with the root named,
+never a guess.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import mpmath
+import numpy as np
+import sympy as sp
+
+from fotf.config import get_default
+
+from .exact import cos_sin_interval, decimal_rational
+
+__all__ = ["MatignonProof", "RootDisc", "exact_matignon", "pseudo_polynomial_exact"]
+
+_PRECISIONS = (50, 150, 400)
+
+
+@dataclass(frozen=True)
+class RootDisc:
+    """One root of ``P(w)`` enclosed in a disc with rational centre.
+
+    Parameters
+    ----------
+    center : complex
+        Centre of the disc (the rational centre rounded to complex).
+    radius : float
+        Upper bound of the radius (the exact bound is rational).
+    arg : float
+        ``|arg w|`` at the centre, radians.
+    margin : float
+        ``|arg w| - q pi / 2`` at the centre, radians (accurate to about the
+        radius divided by ``|w|``).
+    stable : bool or None
+        ``True`` if the whole disc lies in ``|arg w| > q pi/2``, ``False`` if it
+        lies in ``|arg w| < q pi/2``, ``None`` if it meets the boundary.
+
+    Examples
+    --------
+    >>> from analysis.lyapunov import exact_matignon
+    >>> exact_matignon("1/(s^0.5 + 1)").roots[0].stable
+    True
+    """
+
+    center: complex
+    radius: float
+    arg: float
+    margin: float
+    stable: bool | None
+
+
+@dataclass(frozen=True)
+class MatignonProof:
+    """Outcome of :func:`exact_matignon`.
+
+    Parameters
+    ----------
+    stable : bool or None
+        ``True``: proved stable; ``False``: proved not asymptotically stable;
+        ``None``: a root could not be separated from the boundary.
+    q : fractions.Fraction
+        Commensurate order used (``w = s^q``).
+    coefficients : tuple of Fraction
+        ``P(w) = sum_k coefficients[k] w^k`` (ascending powers), exact.
+    roots : tuple of RootDisc
+        One disc per root (none for the roots at ``w = 0``).
+    zero_roots : int
+        Multiplicity of the root ``w = 0`` (a pole at ``s = 0``).
+    critical_angle : float
+        ``q pi / 2``.
+    cos_interval, sin_interval : tuple of Fraction
+        Rigorous enclosures of ``cos(q pi/2)`` and ``sin(q pi/2)``.
+    min_margin : float
+        Smallest ``|arg w| - q pi/2`` over the roots (``inf`` without roots).
+    digits : int
+        Working precision (decimal digits) at which the discs decided.
+    reason : str
+        Plain-language explanation.
+
+    Examples
+    --------
+    >>> from analysis.lyapunov import exact_matignon
+    >>> p = exact_matignon("1/(s^1.5 + 1)")
+    >>> p.stable, p.q, round(p.min_margin, 6)
+    (True, Fraction(3, 4), 0.392699)
+    """
+
+    stable: bool | None
+    q: Fraction
+    coefficients: tuple[Fraction, ...] = field(repr=False)
+    roots: tuple[RootDisc, ...] = field(repr=False)
+    zero_roots: int
+    critical_angle: float
+    cos_interval: tuple[Fraction, Fraction] = field(repr=False)
+    sin_interval: tuple[Fraction, Fraction] = field(repr=False)
+    min_margin: float
+    digits: int
+    reason: str
+
+    def polynomial(self, w: Any = None) -> sp.Expr:
+        """``P(w)`` as a sympy expression.
+
+        Parameters
+        ----------
+        w : sympy.Symbol, optional
+            Variable (default ``Symbol('w')``).
+
+        Returns
+        -------
+        sympy.Expr
+            The polynomial with exact rational coefficients.
+
+        Examples
+        --------
+        >>> from analysis.lyapunov import exact_matignon
+        >>> exact_matignon("1/(s^0.2 + 0.5)").polynomial()
+        w + 1/2
+        """
+        w = sp.Symbol("w") if w is None else w
+        return sum(
+            (sp.Rational(c.numerator, c.denominator) * w**k
+             for k, c in enumerate(self.coefficients) if c),
+            sp.Integer(0),
+        )
+
+    def __bool__(self) -> bool:
+        return self.stable is True
+
+    def __str__(self) -> str:
+        verdict = {True: "stable (proved)", False: "not stable (proved)", None: "undecided"}
+        return f"exact Matignon, q = {self.q}: {verdict[self.stable]} - {self.reason}"
+
+
+def _rational_orders(orders: Sequence[float]) -> tuple[Fraction, list[int]]:
+    """Exact commensurate order q <= 1 and the integer exponents of `orders`."""
+    fr = [decimal_rational(o) for o in orders]
+    nonzero = [f for f in fr if f != 0]
+    if not nonzero:
+        return Fraction(1), [0] * len(fr)
+    num = math.gcd(*(abs(f.numerator) for f in nonzero))
+    den = math.lcm(*(f.denominator for f in nonzero))
+    q = Fraction(num, den)
+    if q > 1:
+        q = q / math.ceil(q)
+    exps = [f / q for f in fr]
+    max_degree = int(get_default("stability.max_degree", None))
+    degree = max(abs(e) for e in exps)
+    if degree > max_degree:
+        raise ValueError(
+            f"orders {list(map(float, orders))} are not short rationals: as decimals their "
+            f"commensurate order is q = {q}, a polynomial of degree {degree} in w = s^q "
+            f"(stability.max_degree = {max_degree}). The exact route needs rational "
+            "orders; for irrational orders use fotf.stability (floating-point Matignon "
+            "with the orders approximated by a short rational multiple)"
+        )
+    return q, [int(e) for e in exps]
+
+
+def pseudo_polynomial_exact(G: Any) -> tuple[Fraction, tuple[Fraction, ...]]:
+    """The characteristic polynomial of `G` in ``w = s^q``, with exact coefficients.
+
+    The denominator (and, when the numerator has negative orders, the shift that
+    clears them, which puts the resulting pole at ``s = 0`` into the polynomial,
+    as :func:`fotf.stability` does) is read with orders and coefficients as the
+    decimals they print as.
+
+    Parameters
+    ----------
+    G : FOTF, str, control.TransferFunction or float
+        The system (a string is parsed by :func:`fotf.fotf`).
+
+    Returns
+    -------
+    q : fractions.Fraction
+        Commensurate order, ``0 < q <= 1``.
+    coefficients : tuple of Fraction
+        Ascending coefficients of ``P(w)``.
+
+    Raises
+    ------
+    ValueError
+        If the orders are not short rationals (the message names
+        :func:`fotf.stability` as the route that applies).
+
+    Examples
+    --------
+    >>> from analysis.lyapunov import pseudo_polynomial_exact
+    >>> q, c = pseudo_polynomial_exact("1/(s^1.1 + s^0.9 + 3*s^0.1 + 0.1)")
+    >>> q, [str(x) for x in c if x]
+    (Fraction(1, 10), ['1/10', '3', '1', '1'])
+    """
+    import fotf
+
+    G = fotf.fotf(G)
+    orders = list(G.den_orders) + list(G.num_orders)
+    shift = max(0.0, -min(orders)) if orders else 0.0
+    den_orders = [float(o) + shift for o in G.den_orders]
+    q, exps = _rational_orders(den_orders + [float(o) + shift for o in G.num_orders])
+    exps = exps[: len(den_orders)]
+    coef = [Fraction(0)] * (max(exps) + 1 if exps else 1)
+    for k, a in zip(exps, G.den, strict=True):
+        coef[k] += decimal_rational(a)
+    while len(coef) > 1 and coef[-1] == 0:
+        coef.pop()
+    return q, tuple(coef)
+
+
+def _mp_to_fraction(x: Any) -> Fraction:
+    sign, man, exp, _ = mpmath.mpf(x)._mpf_
+    value = Fraction(int(man)) * Fraction(2) ** int(exp)
+    return -value if sign else value
+
+
+def _horner(coef_desc: Sequence[Fraction], re: Fraction, im: Fraction) -> tuple[Fraction, ...]:
+    pr, pi = Fraction(0), Fraction(0)
+    for c in coef_desc:
+        pr, pi = pr * re - pi * im + c, pr * im + pi * re
+    return pr, pi
+
+
+def _approx_roots(coef_desc: Sequence[Fraction], digits: int) -> list[tuple[Fraction, Fraction]]:
+    with mpmath.workdps(digits):
+        mp_coef = [mpmath.mpf(c.numerator) / c.denominator for c in coef_desc]
+        try:
+            roots = mpmath.polyroots(mp_coef, maxsteps=50 + 4 * digits, extraprec=2 * digits)
+        except mpmath.libmp.NoConvergence:
+            roots = [complex(r) for r in np.roots([float(c) for c in coef_desc])]
+        roots = roots if isinstance(roots, list) else [roots]
+        return [(_mp_to_fraction(mpmath.re(r)), _mp_to_fraction(mpmath.im(r))) for r in roots]
+
+
+def _discs(coef_desc: Sequence[Fraction], z: list[tuple[Fraction, Fraction]]) -> list | None:
+    """Squared Braess-Hadeler radii, or None if the discs are not proved disjoint."""
+    n = len(z)
+    lead = coef_desc[0]
+    r2 = []
+    for i, (xr, xi) in enumerate(z):
+        pr, pi = _horner(coef_desc, xr, xi)
+        qr, qi = lead, Fraction(0)
+        for j, (yr, yi) in enumerate(z):
+            if j != i:
+                dr, di = xr - yr, xi - yi
+                qr, qi = qr * dr - qi * di, qr * di + qi * dr
+        den = qr * qr + qi * qi
+        if den == 0:
+            return None
+        r2.append(n * n * (pr * pr + pi * pi) / den)
+    for i in range(n):
+        for j in range(i + 1, n):
+            d2 = (z[i][0] - z[j][0]) ** 2 + (z[i][1] - z[j][1]) ** 2
+            if not d2 > 2 * (r2[i] + r2[j]):
+                return None
+    return r2
+
+
+def _side(re: Fraction, im: Fraction, r2: Fraction, cos_i, sin_i) -> bool | None:
+    """Sign of g = |Im| cos(phi) - Re sin(phi) over the disc: True > 0, False < 0."""
+    aim = abs(im)
+    s_for_lo, s_for_hi = (sin_i[1], sin_i[0]) if re >= 0 else (sin_i[0], sin_i[1])
+    g_lo = aim * cos_i[0] - re * s_for_lo
+    g_hi = aim * cos_i[1] - re * s_for_hi
+    if g_lo > 0 and g_lo * g_lo > r2:
+        return True
+    if g_hi < 0 and g_hi * g_hi > r2:
+        return False
+    return None
+
+
+def _squarefree(coef: list[Fraction]) -> list[Fraction]:
+    """Ascending coefficients of the square-free part (same roots, all simple)."""
+    w = sp.Symbol("w")
+    poly = sp.Poly([sp.Rational(c.numerator, c.denominator) for c in coef[::-1]], w, domain="QQ")
+    part = poly.sqf_part().monic()
+    return [Fraction(int(c.p), int(c.q)) for c in part.all_coeffs()[::-1]]
+
+
+def _imaginary_axis_root(coef: list[Fraction]) -> bool:
+    """Whether sum c_k w^k has a root w = j y, y real (exact: gcd of real and imaginary parts)."""
+    y = sp.Symbol("y", real=True)
+    value = sp.expand(sum(sp.Rational(c.numerator, c.denominator) * (sp.I * y) ** k
+                          for k, c in enumerate(coef)))
+    re, im = sp.Poly(sp.re(value), y), sp.Poly(sp.im(value), y)
+    g = sp.gcd(re, im)
+    return g.degree() > 0 and g.count_roots() > 0
+
+
+def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
+    """Exact Matignon test of ``sum c_k w^k`` for the order ``0 < q < 2``."""
+    coef = [Fraction(c) for c in coefficients]
+    while len(coef) > 1 and coef[-1] == 0:
+        coef.pop()
+    if all(c == 0 for c in coef):
+        raise ValueError("the characteristic polynomial is identically zero")
+    zero = 0
+    while coef[zero] == 0:
+        zero += 1
+    core = _squarefree(coef[zero:])
+    phi = float(q) * math.pi / 2
+    cos_i, sin_i = cos_sin_interval(q / 2)
+    desc = core[::-1]
+    discs: list[RootDisc] = []
+    digits = 0
+    sides: list[bool | None] = []
+    if len(core) > 1:
+        for digits in _PRECISIONS:
+            z = _approx_roots(desc, digits)
+            r2 = _discs(desc, z)
+            if r2 is None:
+                continue
+            sides = [_side(x, y, rr, cos_i, sin_i) for (x, y), rr in zip(z, r2, strict=True)]
+            if all(s is not None for s in sides) or digits == _PRECISIONS[-1]:
+                break
+        else:
+            return MatignonProof(
+                None, q, tuple(coef), (), zero, phi, cos_i, sin_i, float("nan"), digits,
+                "undecided: the root inclusion discs could not be separated at "
+                f"{_PRECISIONS[-1]} digits (multiple or clustered roots)",
+            )
+        for (x, y), rr, s in zip(z, r2, sides, strict=True):
+            c = complex(float(x), float(y))
+            a = abs(math.atan2(c.imag, c.real))
+            discs.append(RootDisc(c, math.sqrt(float(rr)), a, a - phi, s))
+        discs.sort(key=lambda d: (d.margin, d.center.imag))
+    margins = [d.margin for d in discs]
+    min_margin = min(margins) if margins else math.inf
+    n_roots = len(discs)
+    if zero:
+        return MatignonProof(
+            False, q, tuple(coef), tuple(discs), zero, phi, cos_i, sin_i, min_margin, digits,
+            f"not asymptotically stable: w = 0 is a root of multiplicity {zero} (pole at s = 0)",
+        )
+    bad = [d for d in discs if d.stable is False]
+    unsure = [d for d in discs if d.stable is None]
+    crit = f"q*pi/2 = {phi:.6g}"
+    if bad:
+        d = bad[0]
+        return MatignonProof(
+            False, q, tuple(coef), tuple(discs), 0, phi, cos_i, sin_i, min_margin, digits,
+            f"unstable (proved): the root w = {d.center:.6g} (disc radius {d.radius:.1e}) has "
+            f"|arg w| = {d.arg:.6g} < {crit}",
+        )
+    if unsure and q == 1 and _imaginary_axis_root(core):
+        d = unsure[0]
+        return MatignonProof(
+            False, q, tuple(coef), tuple(discs), 0, phi, cos_i, sin_i, min_margin, digits,
+            f"not asymptotically stable (proved): P(w) has a root on the imaginary axis "
+            f"(gcd of Re P(jy) and Im P(jy) has a real root), e.g. w = {d.center:.6g}",
+        )
+    if unsure:
+        d = unsure[0]
+        return MatignonProof(
+            None, q, tuple(coef), tuple(discs), 0, phi, cos_i, sin_i, min_margin, digits,
+            f"undecided: the root w = {d.center:.6g} cannot be separated from the boundary "
+            f"|arg w| = {crit} at {digits} digits (it is on or within {d.radius:.1e} of it); "
+            "a root on the boundary means not asymptotically stable",
+        )
+    return MatignonProof(
+        True, q, tuple(coef), tuple(discs), 0, phi, cos_i, sin_i, min_margin, digits,
+        f"stable (proved): all {n_roots} distinct roots of P(w), w = s^{q}, lie in disjoint "
+        f"rational discs inside |arg w| > {crit}; smallest angular margin {min_margin:.4g} rad",
+    )
+
+
+def exact_matignon(G: Any) -> MatignonProof:
+    """Prove or refute Matignon's stability condition with exact arithmetic.
+
+    See the module description for the method: exact rational polynomial in
+    ``w = s^q``, rigorous root discs (Braess and Hadeler, Numer. Math. 1973), the
+    sector test with rigorous enclosures of ``cos`` and ``sin`` of ``q pi/2``
+    (Matignon, IMACS-SMC 1996). An improper `G` is not BIBO stable.
+
+    Parameters
+    ----------
+    G : FOTF, str, control.TransferFunction or float
+        The system; its denominator (characteristic pseudo-polynomial) is tested.
+
+    Returns
+    -------
+    MatignonProof
+        ``.stable`` (True / False / None), ``.q``, the discs, ``.min_margin``,
+        ``.reason``.
+
+    Raises
+    ------
+    ValueError
+        If the orders are not short rationals (use :func:`fotf.stability`).
+
+    Examples
+    --------
+    >>> from analysis.lyapunov import exact_matignon
+    >>> exact_matignon("1/(s^1.5 + 1)").stable, exact_matignon("1/(s^2.5 + 1)").stable
+    (True, False)
+    >>> print(exact_matignon("1/(s^1.1 + s^0.9 + 3*s^0.1 + 0.1)"))   # the paper's FOPID
+    exact Matignon, q = 1/10: stable (proved) - ... smallest angular margin 0.1... rad
+    """
+    import fotf
+
+    G = fotf.fotf(G)
+    q, coef = pseudo_polynomial_exact(G)
+    proof = _prove(coef, q)
+    if G.relative_order() < 0 and proof.stable is not False:
+        return MatignonProof(
+            False, q, proof.coefficients, proof.roots, proof.zero_roots, proof.critical_angle,
+            proof.cos_interval, proof.sin_interval, proof.min_margin, proof.digits,
+            f"not BIBO stable: improper (relative order {G.relative_order():.6g} < 0)",
+        )
+    return proof
