@@ -1,0 +1,476 @@
+r"""Symbolic Lyapunov check of a candidate ``V`` for ``x' = f(x)`` (sympy).
+
+:func:`check` computes ``Vdot = grad(V) . f`` and decides three claims, each
+``True``, ``False`` or ``None`` (undecided, never a guess), in the style of
+``sympy.physics.control``'s stability answers:
+
+* ``V`` positive definite (``V(0) = 0``, ``V(x) > 0`` for ``x != 0``);
+* ``Vdot`` negative definite;
+* ``Vdot`` negative semidefinite.
+
+A *quadratic form* ``x^T M x`` (``M`` exact, possibly depending on parameters)
+is decided by Sylvester's criterion: positive definite iff every leading
+principal minor is ``> 0``; positive semidefinite iff every principal minor is
+``>= 0``. The minors, as sympy relations in the parameters, are the deciding
+``conditions``; each is evaluated under sign assumptions on the parameters
+(``kp > 0`` ...). Any other expression is only refuted, by an exact rational
+search; otherwise the verdict is ``None``.
+
+A ``False`` verdict always carries a :class:`Counterexample`: an exact rational
+state (and parameter values satisfying the assumptions) at which the claim fails,
+checked by substituting it into ``V`` or ``Vdot`` itself.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+__all__ = ["Counterexample", "LyapunovCheck", "check", "quadratic_form_verdict"]
+
+_CLAIMS = ("V positive definite", "Vdot negative definite", "Vdot negative semidefinite")
+
+
+@dataclass(frozen=True)
+class Counterexample:
+    """An exact point at which a claim fails.
+
+    Parameters
+    ----------
+    claim : str
+        The claim refuted, e.g. ``"Vdot negative definite"``.
+    state : dict
+        ``{state symbol: Rational}``.
+    params : dict
+        ``{parameter symbol: Rational}`` (values satisfying the assumptions).
+    value : sympy.Rational
+        The expression's exact value there (``V <= 0`` or ``Vdot >= 0``).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from analysis.lyapunov import check
+    >>> x, y = sp.symbols("x y")
+    >>> ce = check([y, -x], x**2 + y**2, [x, y]).counterexamples["Vdot negative definite"]
+    >>> ce.value
+    0
+    """
+
+    claim: str
+    state: dict
+    params: dict
+    value: Any
+
+    def __str__(self) -> str:
+        pts = ", ".join(f"{k} = {v}" for k, v in {**self.state, **self.params}.items())
+        return f"{self.claim} fails at {pts}: value {self.value}"
+
+
+@dataclass(frozen=True)
+class LyapunovCheck:
+    """Outcome of :func:`check`.
+
+    Parameters
+    ----------
+    f : sympy.Matrix
+        The vector field.
+    V : sympy.Expr
+        The candidate.
+    Vdot : sympy.Expr
+        ``grad(V) . f``, simplified.
+    states : tuple of sympy.Symbol
+        The state variables.
+    params : tuple of sympy.Symbol
+        The parameters.
+    positive_definite : bool or None
+        Verdict on ``V`` positive definite.
+    vdot_negative_definite : bool or None
+        Verdict on ``Vdot`` negative definite.
+    vdot_negative_semidefinite : bool or None
+        Verdict on ``Vdot`` negative semidefinite.
+    conditions : dict
+        Claim -> list of sympy relations in the parameters that decide it
+        (Sylvester minors for quadratic forms; empty if not a quadratic form).
+    counterexamples : dict
+        Claim -> :class:`Counterexample` for each claim found ``False``.
+    matrices : dict
+        ``"V"`` / ``"Vdot"`` -> the symmetric matrix of the quadratic form (or
+        ``None``).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from analysis.lyapunov import check
+    >>> x, y = sp.symbols("x y")
+    >>> res = check([-x + y, -y], x**2 + y**2, [x, y])
+    >>> res.positive_definite, res.vdot_negative_definite, res.Vdot
+    (True, True, -2*(x**2 - x*y + y**2))
+    """
+
+    f: sp.Matrix
+    V: sp.Expr
+    Vdot: sp.Expr
+    states: tuple
+    params: tuple
+    positive_definite: bool | None
+    vdot_negative_definite: bool | None
+    vdot_negative_semidefinite: bool | None
+    conditions: dict = field(repr=False)
+    counterexamples: dict = field(repr=False)
+    matrices: dict = field(repr=False)
+
+    def verdicts(self) -> dict[str, bool | None]:
+        """The three verdicts by claim.
+
+        Returns
+        -------
+        dict
+            Claim -> ``True`` / ``False`` / ``None``.
+
+        Examples
+        --------
+        >>> import sympy as sp
+        >>> from analysis.lyapunov import check
+        >>> x = sp.Symbol("x")
+        >>> check([-x], x**2, [x]).verdicts()["Vdot negative definite"]
+        True
+        """
+        return dict(zip(_CLAIMS, (self.positive_definite, self.vdot_negative_definite,
+                                  self.vdot_negative_semidefinite), strict=True))
+
+    def __str__(self) -> str:
+        lines = [f"V = {self.V}", f"Vdot = {self.Vdot}"]
+        for claim, verdict in self.verdicts().items():
+            conds = self.conditions.get(claim) or []
+            text = f"{claim}: {verdict}"
+            if conds:
+                text += " (conditions: " + ", ".join(map(str, conds)) + ")"
+            if claim in self.counterexamples:
+                text += f"; counterexample: {self.counterexamples[claim]}"
+            lines.append(text)
+        return "\n".join(lines)
+
+
+def _as_expr(x: Any, name: str) -> sp.Expr:
+    if isinstance(x, bool) or not isinstance(x, sp.Basic | int):
+        raise TypeError(f"{name} must be a sympy expression, got {type(x).__name__}")
+    expr = sp.sympify(x)
+    bad = (sp.core.relational.Relational, sp.logic.boolalg.BooleanFunction,
+           sp.logic.boolalg.BooleanAtom, sp.MatrixBase)
+    if isinstance(expr, bad):
+        raise TypeError(f"{name} must be a scalar sympy expression, got {type(expr).__name__}")
+    return expr
+
+
+def _symbols(xs: Any, name: str) -> tuple[sp.Symbol, ...]:
+    if isinstance(xs, sp.Symbol):
+        xs = [xs]
+    if isinstance(xs, str | sp.Basic) or not isinstance(xs, Sequence | sp.MatrixBase):
+        raise TypeError(f"{name} must be a sequence of sympy Symbols, got {type(xs).__name__}")
+    xs = list(xs)
+    bad = [x for x in xs if not isinstance(x, sp.Symbol)]
+    if bad:
+        raise TypeError(f"{name} must contain sympy Symbols only, got {bad[0]!r} "
+                        f"({type(bad[0]).__name__})")
+    if len(set(xs)) != len(xs):
+        raise ValueError(f"{name} must not repeat a symbol, got {xs}")
+    return tuple(xs)
+
+
+_SIGN = {sp.StrictGreaterThan: "positive", sp.GreaterThan: "nonnegative",
+         sp.StrictLessThan: "negative", sp.LessThan: "nonpositive"}
+
+
+def _assumption_symbols(assumptions: Any, params: tuple) -> dict:
+    """Map each parameter to a Dummy carrying its sign assumption."""
+    out: dict = {}
+    if assumptions is None:
+        return out
+    if isinstance(assumptions, sp.Basic):
+        assumptions = [assumptions]
+    for rel in assumptions:
+        ok = isinstance(rel, sp.core.relational.Relational) and type(rel) in _SIGN
+        if ok and rel.rhs == 0 and rel.lhs in params:
+            p, kind = rel.lhs, _SIGN[type(rel)]
+        elif ok and rel.lhs == 0 and rel.rhs in params:
+            p, kind = rel.rhs, _SIGN[type(rel.reversed)]
+        else:
+            raise ValueError(
+                "assumptions must be sign conditions on parameters (p > 0, p >= 0, p < 0, "
+                f"p <= 0 with p in params), got {rel!r}"
+            )
+        out[p] = sp.Dummy(p.name, real=True, **{kind: True})
+    return out
+
+
+def _sample_value(p: sp.Symbol, dummy: sp.Dummy | None) -> sp.Rational:
+    if dummy is not None and (dummy.is_negative or dummy.is_nonpositive):
+        return sp.Integer(-1)
+    return sp.Integer(1)
+
+
+def _quadratic_matrix(expr: sp.Expr, states: tuple) -> sp.Matrix | None:
+    """Symmetric M with expr == x^T M x, or None if expr is not a quadratic form."""
+    num = sp.expand(expr)
+    try:
+        poly = sp.Poly(num, *states)
+    except sp.PolynomialError:
+        return None
+    if not poly.is_homogeneous or poly.total_degree() != 2:
+        return None if not num == 0 else sp.zeros(len(states))
+    M = sp.Matrix(len(states), len(states), lambda i, j: sp.Rational(1, 2) * sp.diff(
+        num, states[i], states[j]))
+    if sp.simplify(sp.expand((sp.Matrix(states).T * M * sp.Matrix(states))[0] - num)) != 0:
+        return None
+    return M.applyfunc(sp.factor)
+
+
+def _decide(rels: list, subs: dict) -> bool | None:
+    vals = []
+    for r in rels:
+        v = r.subs(subs)
+        if isinstance(v, sp.core.relational.Relational) and not v.lhs.free_symbols:
+            v = v.func(v.lhs, v.rhs)  # evaluate a numeric comparison
+        if v is sp.true or v is True:
+            vals.append(True)
+        elif v is sp.false or v is False:
+            vals.append(False)
+        else:
+            sign = {">": v.lhs.is_positive, ">=": v.lhs.is_nonnegative}[v.rel_op] if (
+                v.rhs == 0) else None
+            vals.append(sign)
+    if any(v is False for v in vals):
+        return False
+    if all(v is True for v in vals):
+        return True
+    return None
+
+
+def quadratic_form_verdict(
+    M: sp.Matrix, strict: bool
+) -> tuple[list[sp.core.relational.Relational], list[sp.Expr]]:
+    """Sylvester's conditions for ``x^T M x`` positive (semi)definite.
+
+    Parameters
+    ----------
+    M : sympy.Matrix
+        Symmetric matrix (entries may contain parameters).
+    strict : bool
+        ``True``: definite (leading principal minors ``> 0``); ``False``:
+        semidefinite (all principal minors ``>= 0``).
+
+    Returns
+    -------
+    conditions : list of sympy relations
+        The minors compared with zero.
+    minors : list of sympy.Expr
+        The minors themselves.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from analysis.lyapunov import quadratic_form_verdict
+    >>> a = sp.Symbol("a")
+    >>> quadratic_form_verdict(sp.Matrix([[a, 1], [1, a]]), strict=True)[0]
+    [a > 0, (a - 1)*(a + 1) > 0]
+    """
+    n = M.shape[0]
+    if strict:
+        minors = [sp.factor(M[:k, :k].det()) for k in range(1, n + 1)]
+        return [sp.StrictGreaterThan(m, 0, evaluate=False) for m in minors], minors
+    minors = []
+    for k in range(1, n + 1):
+        for idx in itertools.combinations(range(n), k):
+            minors.append(sp.factor(M.extract(list(idx), list(idx)).det()))
+    return [sp.GreaterThan(m, 0, evaluate=False) for m in minors], minors
+
+
+def _rational_vector(v: np.ndarray, denom: int) -> list[sp.Rational]:
+    return [sp.Rational(round(float(x) * denom), denom) for x in v]
+
+
+def _witness(expr: sp.Expr, states: tuple, M: sp.Matrix | None, strict: bool) -> list | None:
+    """Exact rational state with expr <= 0 (strict claim) or < 0 (semidefinite claim)."""
+    def bad(val):
+        return val <= 0 if strict else val < 0
+
+    def value(pt):
+        return sp.nsimplify(expr.subs(dict(zip(states, pt, strict=True))))
+
+    if M is not None:
+        if strict and M.det() == 0:
+            ns = M.nullspace()
+            if ns:
+                v = ns[0]
+                den = sp.ilcm(*[sp.fraction(sp.nsimplify(x))[1] for x in v])
+                pt = [sp.nsimplify(x * den) for x in v]
+                if bad(value(pt)):
+                    return pt
+        w, vecs = np.linalg.eigh(np.array(M.evalf(30).tolist(), dtype=float))
+        v = vecs[:, int(np.argmin(w))]
+        v = v / np.abs(v).max()
+        for denom in (1, 2, 10, 100, 10**4, 10**8, 10**12):
+            pt = _rational_vector(v, denom)
+            if any(pt) and bad(value(pt)):
+                return pt
+    grid = [sp.Integer(0), sp.Integer(1), sp.Integer(-1), sp.Integer(2), sp.Integer(-2),
+            sp.Rational(1, 2), sp.Rational(-1, 2), sp.Rational(1, 10), sp.Rational(-1, 10)]
+    n = len(states)
+    if n > 4:
+        grid = grid[:3]
+    if n > 8:
+        return None
+    for pt in itertools.product(grid, repeat=n):
+        if any(pt):
+            try:
+                val = value(pt)
+            except (ZeroDivisionError, TypeError):
+                continue
+            if val.is_real and bad(val):
+                return list(pt)
+    return None
+
+
+def _claim(expr, states, subs, sample, strict, claim, at_zero):
+    """(verdict, conditions, counterexample, matrix) for 'expr positive (semi)definite'."""
+    e_sub = expr.subs(subs)
+    M = _quadratic_matrix(e_sub, states)
+    conds: list = []
+    verdict: bool | None = None
+    if M is not None:
+        rels, _ = quadratic_form_verdict(M, strict)
+        back = {v: k for k, v in subs.items()}
+        conds = [r.subs(back) for r in rels]
+        verdict = _decide(rels, {})
+    elif at_zero != 0:
+        verdict = False
+    numeric = expr.subs(sample)
+    ce = None
+    if verdict is not False:
+        # an exact point refutes the claim even where Sylvester's conditions could not decide
+        if not numeric.free_symbols - set(states):
+            Mn = _quadratic_matrix(numeric, states)
+            pt = _witness(numeric, states, Mn, strict) if M is None else None
+            if pt is not None:
+                verdict = False
+                ce = pt
+    else:
+        Mn = _quadratic_matrix(numeric, states)
+        ce = [sp.Integer(0)] * len(states) if (M is None and at_zero != 0) else _witness(
+            numeric, states, Mn, strict)
+        if ce is None:
+            verdict = None  # the conditions fail but no exact point was found: do not guess
+    counter = None
+    if ce is not None:
+        val = sp.nsimplify(numeric.subs(dict(zip(states, ce, strict=True))))
+        counter = Counterexample(claim, dict(zip(states, ce, strict=True)),
+                                 dict(sample), val)
+    return verdict, conds, counter, None if M is None else M.subs(
+        {v: k for k, v in subs.items()})
+
+
+def check(
+    f: Any,
+    V: Any,
+    states: Sequence[sp.Symbol],
+    params: Sequence[sp.Symbol] | None = None,
+    assumptions: Any = None,
+) -> LyapunovCheck:
+    """Check a Lyapunov candidate ``V`` for ``x' = f(x)`` symbolically.
+
+    Parameters
+    ----------
+    f : sequence of sympy expressions or sympy.Matrix
+        The vector field, one entry per state.
+    V : sympy expression
+        The candidate function of the states (and parameters).
+    states : sequence of sympy.Symbol
+        The state variables.
+    params : sequence of sympy.Symbol, optional
+        Parameters; default: every other free symbol of `f` and `V`.
+    assumptions : sympy relation or sequence of them, optional
+        Sign conditions on parameters (``kp > 0``, ``kd >= 0``, ...), used to
+        decide Sylvester's conditions and to pick counterexample parameters.
+
+    Returns
+    -------
+    LyapunovCheck
+        ``V``, ``Vdot``, the three verdicts, the deciding conditions and the
+        counterexamples.
+
+    Raises
+    ------
+    TypeError
+        If `f` or `V` is not made of sympy expressions, or `states` / `params`
+        are not sympy Symbols.
+    ValueError
+        If `f` and `states` differ in length, a symbol of `f`/`V` is neither a
+        state nor a parameter, `params` overlaps `states`, or an assumption is
+        not a sign condition on a parameter.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from analysis.lyapunov import check
+    >>> x, y, a = sp.symbols("x y a")
+    >>> res = check([y, -a * x - y], a * x**2 + y**2, [x, y], assumptions=[a > 0])
+    >>> res.Vdot, res.vdot_negative_semidefinite, res.vdot_negative_definite
+    (-2*y**2, True, False)
+    >>> print(res.counterexamples["Vdot negative definite"])
+    Vdot negative definite fails at x = 1, y = 0, a = 1: value 0
+    """
+    states = _symbols(states, "states")
+    if isinstance(f, sp.MatrixBase):
+        f = list(f)
+    elif isinstance(f, sp.Basic):
+        f = [f]
+    if not isinstance(f, Sequence) or isinstance(f, str):
+        raise TypeError(f"f must be a sequence of sympy expressions, got {type(f).__name__}")
+    fx = [_as_expr(fi, f"f[{i}]") for i, fi in enumerate(f)]
+    if len(fx) != len(states):
+        raise ValueError(f"f and states must have the same length, got {len(fx)} and "
+                         f"{len(states)}")
+    V = _as_expr(V, "V")
+    free = set().union(V.free_symbols, *(e.free_symbols for e in fx)) - set(states)
+    if params is None:
+        params = tuple(sorted(free, key=str))
+    else:
+        params = _symbols(params, "params")
+        if set(params) & set(states):
+            raise ValueError(f"params and states overlap: {set(params) & set(states)}")
+        extra = free - set(params)
+        if extra:
+            raise ValueError(f"f and V contain symbols {sorted(map(str, extra))} that are "
+                             "neither states nor params")
+    subs = _assumption_symbols(assumptions, tuple(params))
+    sample = {p: _sample_value(p, subs.get(p)) for p in params}
+    F = sp.Matrix(fx)
+    grad = sp.Matrix([sp.diff(V, x) for x in states]).T
+    Vdot = sp.factor(sp.cancel(sp.expand((grad * F)[0])))
+    at_zero = {x: 0 for x in states}
+    pd, c_pd, ce_pd, M_V = _claim(V, states, subs, sample, True, _CLAIMS[0],
+                                  sp.simplify(V.subs(at_zero)))
+    nd, c_nd, ce_nd, M_D = _claim(-Vdot, states, subs, sample, True, _CLAIMS[1],
+                                  sp.simplify(Vdot.subs(at_zero)))
+    nsd, c_nsd, ce_nsd, _ = _claim(-Vdot, states, subs, sample, False, _CLAIMS[2],
+                                   sp.simplify(Vdot.subs(at_zero)))
+    counters = {}
+    for claim, ce, expr in ((_CLAIMS[0], ce_pd, V), (_CLAIMS[1], ce_nd, Vdot),
+                            (_CLAIMS[2], ce_nsd, Vdot)):
+        if ce is not None:
+            # checked by substitution into V / Vdot themselves
+            value = sp.nsimplify(expr.subs({**ce.state, **ce.params}))
+            counters[claim] = Counterexample(claim, ce.state, ce.params, value)
+    if M_D is not None:
+        M_D = -M_D
+    return LyapunovCheck(
+        f=F, V=V, Vdot=Vdot, states=states, params=tuple(params),
+        positive_definite=pd, vdot_negative_definite=nd, vdot_negative_semidefinite=nsd,
+        conditions={_CLAIMS[0]: c_pd, _CLAIMS[1]: c_nd, _CLAIMS[2]: c_nsd},
+        counterexamples=counters, matrices={"V": M_V, "Vdot": M_D},
+    )
