@@ -179,7 +179,7 @@ def _positive(expr: sp.Expr) -> bool | None:
     negatives = 0
     for part in (num, den):
         coeff, factors = sp.factor_list(part)
-        negatives += int(coeff < 0)
+        negatives += int(bool(coeff < 0))
         for fac, mult in factors:
             pos = fac.is_positive
             if pos is None:
