@@ -1,11 +1,22 @@
 """analysis.lyapunov: symbolic Lyapunov checks and verified stability certificates."""
 
+from .audit import AuditStep, FOPIDAudit, paper_fopid_audit
+from .certify import Certificate, certify, pseudo_state
+from .impossibility import QuadraticObstruction, quadratic_obstruction
 from .lmi import LMICertificate, lmi_certificate
 from .matignon import MatignonProof, RootDisc, exact_matignon, pseudo_polynomial_exact
 from .pid import PIDArgument, paper_pid, routh_conditions
 from .symbolic import Counterexample, LyapunovCheck, check, quadratic_form_verdict
 
 __all__ = [
+    "AuditStep",
+    "FOPIDAudit",
+    "paper_fopid_audit",
+    "Certificate",
+    "certify",
+    "pseudo_state",
+    "QuadraticObstruction",
+    "quadratic_obstruction",
     "PIDArgument",
     "paper_pid",
     "routh_conditions",
