@@ -6,9 +6,13 @@ from .impossibility import QuadraticObstruction, quadratic_obstruction
 from .lmi import LMICertificate, lmi_certificate
 from .matignon import MatignonProof, RootDisc, exact_matignon, pseudo_polynomial_exact
 from .pid import PIDArgument, paper_pid, routh_conditions
+from .response import PseudoStateResponse, pid_lyapunov_values, pseudo_state_response
 from .symbolic import Counterexample, LyapunovCheck, check, quadratic_form_verdict
 
 __all__ = [
+    "PseudoStateResponse",
+    "pid_lyapunov_values",
+    "pseudo_state_response",
     "AuditStep",
     "FOPIDAudit",
     "paper_fopid_audit",
