@@ -23,6 +23,7 @@ REPORT_SECTIONS: tuple[str, ...] = (
     "analysis.sections.loop_section:build",
     "analysis.sections.approx_section:build",
     "analysis.sections.uam_section:build",
+    "analysis.sections.lyapunov_section:build",
 )
 
 
@@ -65,6 +66,9 @@ def build_parser() -> argparse.ArgumentParser:
     from uam.cli import add_subcommands
 
     add_subcommands(sub)
+    from analysis.lyapunov.cli import add_subcommands as add_lyapunov_subcommands
+
+    add_lyapunov_subcommands(sub)
     return parser
 
 

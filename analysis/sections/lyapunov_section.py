@@ -1,0 +1,212 @@
+"""Report section "Lyapunov analysis".
+
+The paper's PID argument checked symbolically (:func:`analysis.lyapunov.paper_pid`),
+its FOPID proof audited step by step (:func:`analysis.lyapunov.paper_fopid_audit`),
+the verified certificates of both closed loops (:func:`analysis.lyapunov.certify`)
+and a figure: the PID's ``V(t)`` along the paper's run, and ``x^T P x`` along a
+solution of the FOPID's pseudo-state equation, which rises at first for every
+``P > 0`` (the eigenvector obstruction).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import scipy.linalg
+
+from analysis.loop import axis_loop, fmt_value
+from analysis.lyapunov import (
+    certify,
+    paper_fopid_audit,
+    paper_pid,
+    pid_lyapunov_values,
+    pseudo_state_response,
+)
+from analysis.report import Section
+from uam.paper import GAINS, T_FINAL
+
+__all__ = ["build", "TITLE"]
+
+#: section heading
+TITLE = "Lyapunov analysis"
+
+
+def _matrix(M) -> str:
+    return "[" + "; ".join(", ".join(str(v) for v in M.row(i)) for i in range(M.rows)) + "]"
+
+
+def _pid_markdown(pid) -> str:
+    chk = pid.check
+    lines = [
+        "### The PID argument (eqs. 8-15)",
+        "",
+        "Per axis, `e' = -(kp e + ki z)/(1 + kd)`, `z' = e` (eq. 9).",
+        "",
+        f"- `V = {pid.V}`; `Vdot = {pid.Vdot}` "
+        f"({'equals' if pid.vdot_matches_paper else 'differs from'} eq. 13).",
+    ]
+    for claim, verdict in chk.verdicts().items():
+        text = f"- {claim}: **{verdict}**"
+        conds = chk.conditions.get(claim)
+        if conds:
+            text += " (Sylvester: " + ", ".join(f"`{c}`" for c in conds) + ")"
+        if claim in chk.counterexamples:
+            text += f"; counterexample `{chk.counterexamples[claim]}`"
+        lines.append(text + ".")
+    lines += [
+        f"- LaSalle: the constraints `{', '.join(map(str, pid.lasalle_constraints))} = 0` "
+        f"leave the largest invariant set in {{Vdot = 0}} equal to `{pid.invariant_set}`: "
+        "the origin, not the set `z = const` of the paper's eq. (15).",
+        f"- Strict certificate: `A^T P + P A = -I` with `A = {_matrix(pid.A)}` gives "
+        f"`P = {_matrix(pid.P)}`.",
+        "- `P > 0` (Sylvester) <=> " + ", ".join(f"`{c}`" for c in pid.p_conditions_reduced)
+        + "; Routh on `(1 + kd) s^2 + kp s + ki`: "
+        + ", ".join(f"`{c}`" for c in pid.routh)
+        + f"; the two coincide in all four sign cases of (kp, ki): **{pid.conditions_coincide}**.",
+        f"- At the paper's gains (kp = {pid.gains['k_p']}, ki = {pid.gains['k_i']}, "
+        f"kd = {pid.gains['k_d']}): `P = {_matrix(pid.P_paper)}`.",
+    ]
+    return "\n".join(lines)
+
+
+def _certificate_rows(certs) -> str:
+    rows = [
+        "| loop | route | q | states | exact Matignon | min margin (rad) | certified | "
+        "min eig X | max eig L |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, c in certs:
+        if c.lmi is not None:
+            mx, ml = fmt_value(c.lmi.min_eig_X), fmt_value(c.lmi.max_eig_L)
+        else:
+            ev = np.linalg.eigvalsh(np.array(c.P.evalf(), dtype=float))
+            mx, ml = fmt_value(float(ev.min())), "-1 (Q = I)"
+        rows.append(
+            f"| {name} | {c.route} | {c.q:g} | {c.A.shape[0]} | {c.matignon.stable} | "
+            f"{c.matignon.min_margin:.4f} | **{c.certified}** | {mx} | {ml} |"
+        )
+    return "\n".join(rows)
+
+
+def _growth_start(A: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """x0 maximising x^T (A^T P + P A) x / x^T P x (the fastest initial rise)."""
+    w, V = scipy.linalg.eigh(A.T @ P + P @ A, P)
+    x0 = V[:, int(np.argmax(w))]
+    return x0 / np.sqrt(x0 @ P @ x0)
+
+
+def _figure(outdir: Path, t_pid, v_pid, fopid_cert) -> tuple[Path, list[float]]:
+    A, q = fopid_cert.A, fopid_cert.q
+    Ps = [("P = I", np.eye(A.shape[0]))]
+    if fopid_cert.lmi is not None and fopid_cert.lmi.X is not None:
+        Xr = fopid_cert.lmi.X.real
+        Ps.append(("P = Re X (LMI certificate)", Xr / np.abs(Xr).max()))
+    t = np.concatenate([[0.0], np.geomspace(1e-12, 1e2, 280)])
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax1.plot(t_pid, v_pid, lw=1.2)
+    ax1.set_xlabel("t [s]")
+    ax1.set_ylabel("V(t)")
+    ax1.set_title("PID: V along the paper's run (steps at 20 s, 40 s)")
+    ax1.grid(True, alpha=0.3)
+    peaks = []
+    for label, P in Ps:
+        x0 = _growth_start(A, P)
+        r = pseudo_state_response(A, q, x0, t)
+        v = r.quadratic(P)
+        peaks.append(float(v.max()))
+        ax2.semilogx(t[1:], v[1:], label=label)
+    ax2.axhline(1.0, color="k", lw=0.6, ls=":")
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel("x(t)^T P x(t)  (x(0)^T P x(0) = 1)")
+    ax2.set_title(f"FOPID pseudo-state D^{q:g} x = A x ({A.shape[0]} states)")
+    ax2.legend()
+    ax2.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    path = outdir / "lyapunov.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path, peaks
+
+
+def _largest_rise(t: np.ndarray, v: np.ndarray) -> float:
+    """Largest increase of V between samples more than 0.5 s away from the steps."""
+    from uam.paper import STEP_TIMES
+
+    mid = 0.5 * (t[1:] + t[:-1])
+    away = np.all([np.abs(mid - ts) > 0.5 for ts in STEP_TIMES], axis=0)
+    rises = np.diff(v)[away]
+    return float(rises.max()) if rises.size else 0.0
+
+
+def build(outdir: Path, *, t_final: float = T_FINAL) -> Section:
+    """Build the "Lyapunov analysis" section and save ``lyapunov.png``.
+
+    Parameters
+    ----------
+    outdir : pathlib.Path
+        Folder for the figure.
+    t_final : float, optional
+        Length of the paper's PID run (default the paper's 60 s).
+
+    Returns
+    -------
+    analysis.report.Section
+        The section.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from analysis.sections.lyapunov_section import build
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     sec = build(pathlib.Path(d), t_final=0.5)
+    >>> sec.title, "| (23)->(26) |" in sec.markdown
+    ('Lyapunov analysis', True)
+    """
+    from uam import paper
+
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    pid = paper_pid()
+    audit = paper_fopid_audit()
+    g = dict(GAINS)
+    certs = [("PID", certify(loop=axis_loop("pid", g["kp"], g["ki"], g["kd"]))),
+             ("FOPID", certify(loop=axis_loop("fopid", **g)))]
+    fopid = certs[1][1]
+    run = paper.run("exact", t_final=t_final)
+    v_pid = pid_lyapunov_values(run.pid.t, run.pid.e)
+    path, peaks = _figure(outdir, run.pid.t, v_pid, fopid)
+    ob = fopid.obstruction
+    md = [
+        _pid_markdown(pid),
+        "",
+        "### The FOPID proof (eqs. 16-27), step by step",
+        "",
+        "Each row is computed by `analysis.lyapunov.paper_fopid_audit()` (power rule for "
+        "the fractional operators on 1, t, t^2; sympy for the algebra; exact rationals "
+        "for the counterexamples); see also docs/paper_departures.rst.",
+        "",
+        audit.to_markdown(),
+        "",
+        "### Verified certificates of the closed loops",
+        "",
+        _certificate_rows(certs),
+        "",
+        f"- PID: {certs[0][1].reason}. FOPID: {fopid.reason}.",
+        f"- Why no quadratic function of the FOPID pseudo-state works: {ob.reason}; "
+        f"eigenvector residual {ob.residual:.1e}.",
+        "",
+        "### Along solutions",
+        "",
+        f"Left: `V(t)` of eq. (10) along the paper's PID run ({t_final:g} s, exact "
+        "variant); it jumps at the reference steps and decreases in between (largest "
+        f"increase between samples away from the steps: {_largest_rise(run.pid.t, v_pid):.2g}, "
+        "i.e. rounding). Right: "
+        "`x^T P x` along `D^q x = A x` from the unit `x(0)` that makes it rise fastest; "
+        "peaks " + ", ".join(f"{p:.3g}" for p in peaks) + " times the start before the "
+        "slow decay of the Mittag-Leffler modes.",
+        "",
+        f"![Lyapunov functions along solutions]({path.name})",
+    ]
+    return Section(TITLE, "\n".join(md), [path])
