@@ -1,0 +1,68 @@
+"""analysis.lyapunov.certify, pseudo_state and quadratic_obstruction."""
+
+import numpy as np
+import pytest
+import scipy.linalg
+import sympy as sp
+
+from analysis.loop import axis_loop
+from analysis.lyapunov import certify, pseudo_state, quadratic_obstruction
+
+
+def test_fractional_examples():
+    ok = certify("1/(s^1.5 + 1)")
+    assert ok.certified and ok.route == "lmi" and ok.q == 1.5 and ok.A.shape == (1, 1)
+    bad = certify("1/(s^2.5 + 1)")
+    assert not bad.certified and bad.lmi is None and "unstable" in bad.reason
+
+
+def test_integer_loop_P_against_scipy():
+    cert = certify(loop=axis_loop("pid"))
+    assert cert.certified and cert.route == "lyapunov"
+    A = cert.A
+    ref = scipy.linalg.solve_continuous_lyapunov(A.T, -np.eye(A.shape[0]))
+    np.testing.assert_allclose(np.array(cert.P.evalf(30), dtype=float), ref, rtol=1e-12)
+    As = sp.Matrix(A.shape[0], A.shape[1], lambda i, j: sp.nsimplify(A[i, j], rational=True))
+    assert As.T * cert.P + cert.P * As == -cert.Q
+
+
+def test_unstable_loop_refused_a_certificate():
+    cert = certify(loop="10/(s^3 + 2*s^2 + s)")  # T den s^3 + 2 s^2 + s + 10: Routh fails
+    assert not cert.certified and cert.P is None
+    assert cert.matignon.stable is False
+    assert np.max(np.linalg.eigvals(cert.A).real) > 0
+
+
+def test_paper_fopid_loop_certified_but_not_by_a_quadratic_function():
+    cert = certify(loop=axis_loop("fopid"))
+    assert cert.certified and cert.q == pytest.approx(0.1) and cert.A.shape == (11, 11)
+    ob = cert.obstruction
+    assert ob.obstructed and ob.re_lower > 0
+    v, lam = ob.eigenvector, ob.eigenvalue
+    np.testing.assert_allclose(cert.A @ v, lam * v, atol=1e-12)
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        B = rng.normal(size=(11, 11))
+        P = B @ B.T + 0.1 * np.eye(11)
+        lhs, rhs = ob.quadratic_values(P)
+        assert lhs.real > 0 and lhs == pytest.approx(rhs, rel=1e-9)
+
+
+def test_obstruction_absent_for_hurwitz_matrix():
+    ob = quadratic_obstruction(np.array([[-1.0, 5.0], [0.0, -2.0]]))
+    assert not ob.obstructed and ob.eigenvalue.real < 0
+
+
+def test_pseudo_state_companion():
+    A, q = pseudo_state("1/(2*s^1.2 + 4*s^0.6 + 6)")
+    assert q == pytest.approx(0.6)
+    np.testing.assert_array_equal(A, [[-2.0, -3.0], [1.0, 0.0]])
+
+
+def test_bad_arguments():
+    with pytest.raises(TypeError, match="exactly one"):
+        certify()
+    with pytest.raises(TypeError, match="exactly one"):
+        certify("1/(s+1)", loop="1/s")
+    with pytest.raises(ValueError, match="constant denominator"):
+        certify("s + 1")

@@ -1,0 +1,95 @@
+"""analysis.lyapunov.lmi_certificate: solved by cvxpy, re-verified here without the solver."""
+
+from fractions import Fraction
+
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+
+from analysis.lyapunov import lmi_certificate
+
+
+def _companion(coef_desc):
+    c = np.asarray(coef_desc, dtype=float) / coef_desc[0]
+    n = c.size - 1
+    A = np.zeros((n, n))
+    A[0] = -c[1:]
+    A[1:, :-1] = np.eye(n - 1)
+    return A
+
+
+def _sympy_check(cert):
+    """Independent exact check: sympy rationals, sympy's exact cos/sin, Cholesky at 60 digits."""
+    q = sp.Rational(repr(cert.q))
+    n = cert.A.shape[0]
+    # the float A itself (not the certificate's rounding of it); margins are ~1
+    A = sp.Matrix(n, n, lambda i, j: sp.Rational(Fraction(cert.A[i, j])))
+    Xr = sp.Matrix(n, n, lambda i, j: sp.Rational(Fraction(cert.X[i, j].real)))
+    Xi = sp.Matrix(n, n, lambda i, j: sp.Rational(Fraction(cert.X[i, j].imag)))
+    if cert.q < 1:
+        th = sp.pi * (1 - q) / 2
+        big = sp.BlockMatrix([[Xr, -Xi], [Xi, Xr]]).as_explicit()
+        M = sp.cos(th) * Xr - sp.sin(th) * Xi
+        L = 2 * (A * M + M.T * A.T)
+    else:
+        th = sp.pi - q * sp.pi / 2
+        big = Xr
+        S, D = A * Xr + Xr * A.T, A * Xr - Xr * A.T
+        L = sp.BlockMatrix([[sp.sin(th) * S, sp.cos(th) * D],
+                            [-sp.cos(th) * D, sp.sin(th) * S]]).as_explicit()
+    x_ok = big.is_positive_definite
+    with mpmath.workdps(60):
+        neg = mpmath.matrix((-L).evalf(60).tolist())
+        lmin = min(mpmath.eigsy(neg)[0])
+    return x_ok, lmin
+
+
+@pytest.mark.parametrize(
+    ("A", "q"),
+    [(np.array([[0.0, 1.0], [-1.0, -0.5]]), 0.5), (np.array([[-1.0]]), 1.5),
+     (_companion([1, 1.9, 1.0]), 1.3), (_companion([1, 2, 3, 1]), 0.7)],
+)
+def test_certificate_verified_independently(A, q):
+    cert = lmi_certificate(A, q)
+    assert cert.verified
+    x_ok, lmin = _sympy_check(cert)
+    assert x_ok is True and lmin > 0
+    assert cert.min_eig_X > 0 and cert.max_eig_L < 0
+
+
+def test_feasible_exactly_when_matignon_stable():
+    rng = np.random.default_rng(5)
+    seen = {True: 0, False: 0}
+    for _ in range(30):
+        A = rng.normal(size=(2, 2))
+        q = float(rng.choice([0.3, 0.6, 0.9, 1.2, 1.6]))
+        lam = np.linalg.eigvals(A)
+        margin = np.min(np.abs(np.angle(lam))) - q * np.pi / 2
+        if abs(margin) < 0.05:
+            continue
+        cert = lmi_certificate(A, q)
+        assert cert.verified is bool(margin > 0), (A, q, cert.reason)
+        seen[bool(margin > 0)] += 1
+    assert seen[True] >= 5 and seen[False] >= 5
+
+
+def test_unstable_and_boundary_refused_with_reason():
+    unstable = lmi_certificate(np.array([[0.5, 0.0], [0.0, -1.0]]), 0.5)
+    assert not unstable.verified and unstable.X is None and "unstable" in unstable.reason
+    boundary = lmi_certificate(np.array([[0.0, 1.0], [-1.0, 0.0]]), 1.0)
+    assert not boundary.verified and "imaginary axis" in boundary.reason
+
+
+@pytest.mark.parametrize(
+    ("A", "q", "exc", "match"),
+    [(np.eye(2), 0.0, ValueError, "q must be in \\(0, 2\\)"),
+     (np.eye(2), 2.0, ValueError, "q must be in \\(0, 2\\)"),
+     (np.eye(2), True, TypeError, "q must be a real number"),
+     (np.ones((2, 3)), 0.5, ValueError, "square"),
+     (np.eye(2) * 1j, 0.5, TypeError, "real"),
+     ([["a", "b"], ["c", "d"]], 0.5, TypeError, "numeric")],
+)
+def test_bad_input(A, q, exc, match):
+    with pytest.raises(exc, match=match):
+        lmi_certificate(A, q)

@@ -1,0 +1,64 @@
+"""analysis.lyapunov.exact_matignon against fotf.stability and closed forms."""
+
+import numpy as np
+import pytest
+
+import fotf
+from analysis.loop import axis_loop
+from analysis.lyapunov import exact_matignon, pseudo_polynomial_exact
+
+
+@pytest.mark.parametrize(
+    ("system", "stable"),
+    [("1/(s^1.5 + 1)", True), ("1/(s^2.5 + 1)", False), ("1/(s^2 + 2*s + 1)", True),
+     ("1/(s^2 + 1)", False), ("1/s^0.5", False), ("1/(s^0.3 - 1)", False)],
+)
+def test_verdicts(system, stable):
+    assert exact_matignon(system).stable is stable
+
+
+def test_paper_fopid_margin_matches_floating_point_test():
+    T = axis_loop("fopid").feedback(1)
+    proof = exact_matignon(T)
+    ref = fotf.stability(T)
+    assert proof.stable is True and ref.stable
+    assert proof.min_margin == pytest.approx(ref.min_margin, abs=1e-9)
+
+
+def test_discs_contain_numpy_roots():
+    q, c = pseudo_polynomial_exact("1/(s^1.1 + s^0.9 + 3*s^0.1 + 0.1)")
+    roots = np.roots([float(v) for v in c[::-1]])
+    discs = exact_matignon("1/(s^1.1 + s^0.9 + 3*s^0.1 + 0.1)").roots
+    for r in roots:
+        d = min(discs, key=lambda d: abs(d.center - r))
+        assert abs(d.center - r) < 1e-10 and d.radius < 1e-30
+
+
+def test_boundary_root_of_fractional_system_is_undecided_not_stable():
+    # s - 2 s^0.5 + 2: w = 1 +- j, |arg w| = pi/4 = q pi/2 exactly
+    proof = exact_matignon("1/(s - 2*s^0.5 + 2)")
+    assert proof.stable is None and "boundary" in proof.reason
+
+
+def test_random_polynomials_agree_with_fotf():
+    rng = np.random.default_rng(7)
+    checked = 0
+    for _ in range(25):
+        c = rng.integers(1, 6, size=4)
+        text = f"1/(s^1.5 + {c[0]}*s + {c[1]}*s^0.5 + {c[2]})"
+        ref = fotf.stability(fotf.fotf(text))
+        if abs(ref.min_margin) < 1e-3:
+            continue
+        assert exact_matignon(text).stable is bool(ref.stable)
+        checked += 1
+    assert checked >= 20
+
+
+def test_irrational_orders_name_the_floating_route():
+    with pytest.raises(ValueError, match="fotf.stability"):
+        exact_matignon(fotf.FOTF([1.0], [0.0], [1.0, 1.0, 1.0], [2**0.5, 1.0, 0.0]))
+
+
+def test_improper_is_not_stable():
+    proof = exact_matignon(fotf.FOTF([1.0, 1.0], [2.0, 0.0], [1.0, 1.0], [1.0, 0.0]))
+    assert proof.stable is False and "improper" in proof.reason

@@ -1,0 +1,96 @@
+"""analysis.lyapunov.check: verdicts, Sylvester conditions, counterexamples, bad input."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from analysis.lyapunov import check, quadratic_form_verdict
+
+x, y, a = sp.symbols("x y a")
+
+
+def _value(expr, ce):
+    return sp.nsimplify(expr.subs({**ce.state, **ce.params}))
+
+
+def test_stable_linear_system_all_true():
+    res = check([-x + y, -x - y], x**2 + y**2, [x, y])
+    assert sp.expand(res.Vdot - (-2 * x**2 - 2 * y**2)) == 0
+    assert res.verdicts() == {"V positive definite": True, "Vdot negative definite": True,
+                              "Vdot negative semidefinite": True}
+    assert res.counterexamples == {}
+
+
+def test_oscillator_semidefinite_only_with_exact_counterexample():
+    res = check([y, -x], x**2 + y**2, [x, y])
+    assert res.Vdot == 0
+    assert res.vdot_negative_semidefinite is True
+    assert res.vdot_negative_definite is False
+    ce = res.counterexamples["Vdot negative definite"]
+    assert any(v != 0 for v in ce.state.values())
+    assert _value(res.Vdot, ce) >= 0
+
+
+def test_unstable_system_false_with_counterexample_checked_by_substitution():
+    res = check([x + y, y], x**2 + y**2, [x, y])
+    assert res.vdot_negative_semidefinite is False
+    ce = res.counterexamples["Vdot negative semidefinite"]
+    assert all(isinstance(v, sp.Rational) for v in ce.state.values())
+    assert _value(res.Vdot, ce) > 0 and ce.value == _value(res.Vdot, ce)
+
+
+def test_indefinite_candidate_is_not_positive_definite():
+    res = check([-x, -y], x**2 - 3 * x * y + y**2, [x, y])
+    assert res.positive_definite is False
+    ce = res.counterexamples["V positive definite"]
+    assert _value(res.V, ce) <= 0
+
+
+def test_parameter_verdict_depends_on_assumptions():
+    undecided = check([-a * x], x**2, [x], [a])
+    assert undecided.vdot_negative_definite is None
+    assert "V positive definite" not in undecided.counterexamples
+    assert [str(c) for c in undecided.conditions["Vdot negative definite"]] == ["2*a > 0"]
+    assert check([-a * x], x**2, [x], [a], [a > 0]).vdot_negative_definite is True
+    neg = check([-a * x], x**2, [x], [a], [a < 0])
+    assert neg.vdot_negative_definite is False
+    ce = neg.counterexamples["Vdot negative definite"]
+    assert ce.params[a] < 0 and _value(neg.Vdot, ce) > 0
+
+
+def test_sylvester_conditions_agree_with_eigenvalues():
+    b = sp.Symbol("b")
+    M = sp.Matrix([[a, b], [b, 2]])
+    conds, _ = quadratic_form_verdict(M, strict=True)
+    rng = np.random.default_rng(0)
+    for av, bv in rng.uniform(-3, 3, size=(40, 2)):
+        syl = all(bool(c.subs({a: av, b: bv})) for c in conds)
+        eig = np.linalg.eigvalsh(np.array([[av, bv], [bv, 2.0]])).min() > 0
+        assert syl == eig
+
+
+def test_non_quadratic_is_refuted_or_undecided_never_guessed():
+    # x^4 + y^2 is positive definite but not a quadratic form: undecided, not True
+    ok = check([-x**3, -y], x**4 + y**2, [x, y])
+    assert ok.positive_definite is None and ok.vdot_negative_definite is None
+    bad = check([-x, -y], x**4 - y**2, [x, y])
+    assert bad.positive_definite is False
+    assert _value(bad.V, bad.counterexamples["V positive definite"]) <= 0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "exc", "match"),
+    [
+        (dict(f=[1.0, 2.0], V=x**2, states=[x, y]), TypeError, "f\\[0\\] must be a sympy"),
+        (dict(f=[-x], V="x**2", states=[x]), TypeError, "V must be a sympy"),
+        (dict(f=[-x], V=x**2, states=["x"]), TypeError, "states must contain sympy Symbols"),
+        (dict(f=[-x, -y], V=x**2, states=[x]), ValueError, "same length"),
+        (dict(f=[-a * x], V=x**2, states=[x], params=[]), ValueError, "neither states"),
+        (dict(f=[-a * x], V=x**2, states=[x], params=[a], assumptions=[a + x > 0]),
+         ValueError, "sign conditions"),
+        (dict(f=[-x], V=x > 0, states=[x]), TypeError, "scalar sympy expression"),
+    ],
+)
+def test_bad_input(kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        check(**kwargs)
