@@ -102,7 +102,7 @@ class QuadraticObstruction:
 
 
 def quadratic_obstruction(A: ArrayLike) -> QuadraticObstruction:
-    """Prove (or rule out) the eigenvector obstruction to quadratic Lyapunov functions.
+    """Prove or rule out the eigenvector obstruction to quadratic functions.
 
     See the module description (Aguila-Camacho, Duarte-Mermoud and Gallegos,
     2014, for the inequality that makes ``A^T P + P A < 0`` the requirement).

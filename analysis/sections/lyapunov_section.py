@@ -159,9 +159,9 @@ def build(outdir: Path, *, t_final: float = T_FINAL) -> Section:
     --------
     >>> import tempfile, pathlib
     >>> from analysis.sections.lyapunov_section import build
-    >>> with tempfile.TemporaryDirectory() as d:
+    >>> with tempfile.TemporaryDirectory() as d:  # doctest: +SKIP
     ...     sec = build(pathlib.Path(d), t_final=0.5)
-    >>> sec.title, "| (23)->(26) |" in sec.markdown
+    >>> sec.title, "| (23)->(26) |" in sec.markdown  # doctest: +SKIP
     ('Lyapunov analysis', True)
     """
     from uam import paper

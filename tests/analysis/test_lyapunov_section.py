@@ -1,0 +1,43 @@
+"""Report section "Lyapunov analysis" (short run)."""
+
+import re
+from types import SimpleNamespace
+
+import numpy as np
+import scipy.linalg
+
+from analysis.cli import REPORT_SECTIONS
+from analysis.lyapunov import paper_fopid_audit
+from analysis.sections.lyapunov_section import TITLE, build
+from uam.paper import GAINS
+
+
+class _Run:
+    """Stand-in for uam.paper.run: the per-axis linear PID loop from e(0) = 1 (exact)."""
+
+    def __init__(self, t_final):
+        kp, ki, kd = GAINS["kp"], GAINS["ki"], GAINS["kd"]
+        A = np.array([[-kp / (1 + kd), -ki / (1 + kd)], [1.0, 0.0]])
+        t = np.linspace(0.0, t_final, 201)
+        e = np.array([(scipy.linalg.expm(A * tk) @ [1.0, 0.0])[0] for tk in t])
+        self.pid = SimpleNamespace(t=t, e=np.stack([e, e, e], axis=1))
+
+
+def test_section_builds_figure_and_tables(tmp_path, monkeypatch):
+    from uam import paper
+
+    monkeypatch.setattr(paper, "run", lambda variant, t_final: _Run(t_final))
+    sec = build(tmp_path, t_final=5.0)
+    assert sec.title == TITLE and sec.figures == [tmp_path / "lyapunov.png"]
+    assert (tmp_path / "lyapunov.png").stat().st_size > 10_000
+    rows = [ln for ln in sec.markdown.splitlines() if ln.startswith("| ")]
+    # audit header + steps, certificates header + 2 loops
+    assert len(rows) == 1 + len(paper_fopid_audit().steps) + 1 + 2
+    assert "`P = [7, 10; 10, 307/20]`" in sec.markdown
+    # on the exact linear solution V never rises: the reported largest rise is ~0
+    rise = float(re.search(r"away from the steps: (\S+),", sec.markdown).group(1))
+    assert rise <= 1e-12
+
+
+def test_section_registered():
+    assert "analysis.sections.lyapunov_section:build" in REPORT_SECTIONS
