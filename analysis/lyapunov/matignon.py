@@ -44,8 +44,6 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from fotf.config import get_default
-
 from .exact import cos_sin_interval, decimal_rational
 
 __all__ = ["MatignonProof", "RootDisc", "exact_matignon", "pseudo_polynomial_exact"]
@@ -168,27 +166,19 @@ class MatignonProof:
         return f"exact Matignon, q = {self.q}: {verdict[self.stable]} - {self.reason}"
 
 
-def _rational_orders(orders: Sequence[float]) -> tuple[Fraction, list[int]]:
-    """Exact commensurate order q <= 1 and the integer exponents of `orders`."""
-    fr = [decimal_rational(o) for o in orders]
-    nonzero = [f for f in fr if f != 0]
-    if not nonzero:
-        return Fraction(1), [0] * len(fr)
-    num = math.gcd(*(abs(f.numerator) for f in nonzero))
-    den = math.lcm(*(f.denominator for f in nonzero))
-    q = Fraction(num, den)
-    if q > 1:
-        q = q / math.ceil(q)
-    exps = [f / q for f in fr]
-    max_degree = int(get_default("stability.max_degree", None))
-    degree = max(abs(e) for e in exps)
-    if degree > max_degree:
+def _rational_orders(orders: Sequence[float], q_float: float) -> tuple[Fraction, list[int]]:
+    """Exact exponents of `orders` (read as decimals) for fotf's commensurate order."""
+    from fotf.stability import _rational
+
+    q = _rational(q_float, 1e-12)  # 0.8333333333333334 -> 5/6
+    exps = [decimal_rational(o) / q for o in orders]
+    bad = [float(o) for o, e in zip(orders, exps, strict=True) if e.denominator != 1]
+    if bad:
         raise ValueError(
-            f"orders {list(map(float, orders))} are not short rationals: as decimals their "
-            f"commensurate order is q = {q}, a polynomial of degree {degree} in w = s^q "
-            f"(stability.max_degree = {max_degree}). The exact route needs rational "
-            "orders; for irrational orders use fotf.stability (floating-point Matignon "
-            "with the orders approximated by a short rational multiple)"
+            f"orders {bad} are not exact multiples of the commensurate order q = {q_float:g} "
+            "(fotf.commensurate_order approximated them): the exact route needs rational "
+            "orders; for such orders use fotf.stability (floating-point Matignon with the "
+            "orders approximated by a short rational multiple)"
         )
     return q, [int(e) for e in exps]
 
@@ -216,8 +206,10 @@ def pseudo_polynomial_exact(G: Any) -> tuple[Fraction, tuple[Fraction, ...]]:
     Raises
     ------
     ValueError
-        If the orders are not short rationals (the message names
-        :func:`fotf.stability` as the route that applies).
+        If the orders are not exact multiples of
+        :func:`fotf.commensurate_order` (the message names :func:`fotf.stability`
+        as the route that applies), or give a degree above
+        ``stability.max_degree``.
 
     Examples
     --------
@@ -232,7 +224,8 @@ def pseudo_polynomial_exact(G: Any) -> tuple[Fraction, tuple[Fraction, ...]]:
     orders = list(G.den_orders) + list(G.num_orders)
     shift = max(0.0, -min(orders)) if orders else 0.0
     den_orders = [float(o) + shift for o in G.den_orders]
-    q, exps = _rational_orders(den_orders + [float(o) + shift for o in G.num_orders])
+    q_float = fotf.commensurate_order(G)  # fotf's rule; the exponents must be exact
+    q, exps = _rational_orders(den_orders + [float(o) + shift for o in G.num_orders], q_float)
     exps = exps[: len(den_orders)]
     coef = [Fraction(0)] * (max(exps) + 1 if exps else 1)
     for k, a in zip(exps, G.den, strict=True):

@@ -66,3 +66,12 @@ def test_bad_arguments():
         certify("1/(s+1)", loop="1/s")
     with pytest.raises(ValueError, match="constant denominator"):
         certify("s + 1")
+
+
+def test_irrational_orders_refused_with_the_route_that_applies():
+    import fotf
+
+    G = fotf.FOTF([1.0], [0.0], [1.0, 1.0, 1.0], [2**0.5, 1.0, 0.0])
+    with pytest.raises(ValueError, match="use fotf.stability"):
+        certify(G)
+    assert fotf.stability(G).stable  # the floating-point route does apply
