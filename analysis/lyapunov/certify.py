@@ -32,7 +32,7 @@ import sympy as sp
 from numpy.typing import NDArray
 
 from .exact import is_positive_definite
-from .matignon import MatignonProof, _prove, pseudo_polynomial_exact
+from .matignon import MatignonProof, _bibo, _prove, pseudo_polynomial_exact
 
 __all__ = ["Certificate", "certify", "pseudo_state"]
 
@@ -226,12 +226,7 @@ def certify(T: Any = None, *, loop: Any = None) -> Certificate:
     T = fotf.fotf(T)
     A, q, c = _companion(T)
     Af = np.array([[float(v) for v in r] for r in A])
-    proof = _prove(c, q)
-    if T.relative_order() < 0 and proof.stable is not False:
-        proof = MatignonProof(
-            False, proof.q, proof.coefficients, proof.roots, proof.zero_roots,
-            proof.critical_angle, proof.cos_interval, proof.sin_interval, proof.min_margin,
-            proof.digits, f"not BIBO stable: improper (relative order {T.relative_order():.6g})")
+    proof = _bibo(_prove(c, q), T)
     if q == 1:
         if proof.stable is not True:
             return Certificate(T, "lyapunov", 1.0, Af, False, proof,

@@ -21,10 +21,8 @@ proves the sign of that real part with the exact root discs of
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from fractions import Fraction
 
 import numpy as np
-import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["QuadraticObstruction", "quadratic_obstruction"]
@@ -132,13 +130,11 @@ def quadratic_obstruction(A: ArrayLike) -> QuadraticObstruction:
     (False, (-1+0j))
     """
     from .lmi import _check_matrix, _rational_matrix
-    from .matignon import _approx_roots, _discs, _squarefree
+    from .matignon import _approx_roots, _charpoly, _discs, _squarefree
 
     A = _check_matrix(A)
     Ar = _rational_matrix(A)
-    exact_A = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in r] for r in Ar])
-    coef = [Fraction(int(c.p), int(c.q)) for c in exact_A.charpoly().all_coeffs()[::-1]]
-    core = _squarefree(coef)
+    core = _squarefree(_charpoly(Ar))
     desc = core[::-1]
     best = None
     for digits in (50, 150):

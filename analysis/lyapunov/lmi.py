@@ -257,7 +257,7 @@ def lmi_certificate(A: ArrayLike, q: float) -> LMICertificate:
     >>> print(lmi_certificate(np.array([[0.0, 1.0], [-1.0, 0.0]]), 1.2).reason)
     no certificate: unstable (proved): ...
     """
-    from .matignon import _prove
+    from .matignon import _charpoly, _prove
 
     A = _check_matrix(A)
     q = _check_order(q)
@@ -270,10 +270,7 @@ def lmi_certificate(A: ArrayLike, q: float) -> LMICertificate:
                 f"[cos(t)(PA^T-AP), sin(t)(AP+PA^T)]] < 0, t = pi - q pi/2, q = {q:g} "
                 "(Moze, Sabatier & Oustaloup 2007)")
     Ar = _rational_matrix(A)
-    import sympy as sp
-
-    exact_A = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in r] for r in Ar])
-    coef = [Fraction(int(c.p), int(c.q)) for c in exact_A.charpoly().all_coeffs()[::-1]]
+    coef = _charpoly(Ar)
     proof = _prove(coef, Fraction(repr(q)))
     nan = float("nan")
     if proof.stable is not True:

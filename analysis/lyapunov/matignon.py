@@ -427,11 +427,20 @@ def exact_matignon(G: Any) -> MatignonProof:
 
     G = fotf.fotf(G)
     q, coef = pseudo_polynomial_exact(G)
-    proof = _prove(coef, q)
+    return _bibo(_prove(coef, q), G)
+
+
+def _bibo(proof: MatignonProof, G: Any) -> MatignonProof:
+    """An improper `G` is not BIBO stable, whatever its roots."""
+    from dataclasses import replace
+
     if G.relative_order() < 0 and proof.stable is not False:
-        return MatignonProof(
-            False, q, proof.coefficients, proof.roots, proof.zero_roots, proof.critical_angle,
-            proof.cos_interval, proof.sin_interval, proof.min_margin, proof.digits,
-            f"not BIBO stable: improper (relative order {G.relative_order():.6g} < 0)",
-        )
+        return replace(proof, stable=False, reason="not BIBO stable: improper (relative "
+                       f"order {G.relative_order():.6g} < 0)")
     return proof
+
+
+def _charpoly(rows: Sequence[Sequence[Fraction]]) -> list[Fraction]:
+    """Ascending coefficients of det(w I - M) for a rational matrix, exactly."""
+    M = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in r] for r in rows])
+    return [Fraction(int(c.p), int(c.q)) for c in M.charpoly().all_coeffs()[::-1]]
