@@ -18,7 +18,11 @@ search; otherwise the verdict is ``None``.
 
 A ``False`` verdict always carries a :class:`Counterexample`: an exact rational
 state (and parameter values satisfying the assumptions) at which the claim fails,
-checked by substituting it into ``V`` or ``Vdot`` itself.
+checked by substituting it into ``V`` or ``Vdot`` itself. ``True`` means the claim
+holds for every parameter value allowed by the assumptions; ``False`` means it
+fails for all of them (quadratic forms: a Sylvester condition is false under the
+assumptions) or, for other expressions, at the admissible parameter values of the
+counterexample.
 """
 
 from __future__ import annotations

@@ -1,0 +1,19 @@
+"""Numbers quoted in docs/lyapunov.rst come from the computation (they cannot go stale)."""
+
+from pathlib import Path
+
+from analysis.loop import axis_loop
+from analysis.lyapunov import certify, paper_pid
+
+DOC = (Path(__file__).resolve().parents[2] / "docs" / "lyapunov.rst").read_text()
+
+
+def test_quoted_P_at_the_paper_gains():
+    P = paper_pid().P_paper
+    quoted = f"P = [[{P[0, 0]}, {P[0, 1]}], [{P[1, 0]}, {P[1, 1]}]]"
+    assert quoted in DOC
+
+
+def test_quoted_unstable_pseudo_state_eigenvalue():
+    lam = certify(loop=axis_loop("fopid")).obstruction.eigenvalue
+    assert f"``{lam.real:.3f} + {lam.imag:.3f}j``" in DOC
