@@ -95,7 +95,7 @@ class Certificate:
 
     def __str__(self) -> str:
         head = "CERTIFIED" if self.certified else "NOT certified"
-        lines = [f"{head}: D^{self.q:g} x = A x, {self.A.shape[0]} states ({self.route} route)",
+        lines = [f"{head}: D^{self.q:g} x = A x, n = {self.A.shape[0]} ({self.route} route)",
                  f"  {self.matignon}", f"  {self.reason}"]
         if self.P is not None:
             lines.append(f"  P = {self.P.tolist()}")

@@ -101,7 +101,7 @@ class LMICertificate:
 
     def __str__(self) -> str:
         head = "verified" if self.verified else "no certificate"
-        text = f"LMI certificate for D^{self.q:g} x = A x ({self.A.shape[0]} states): {head}"
+        text = f"LMI certificate for D^{self.q:g} x = A x (n = {self.A.shape[0]}): {head}"
         if self.X is not None:
             text += f"; min eig X = {self.min_eig_X:.4g}, max eig L = {self.max_eig_L:.4g}"
         return f"{text}\n  {self.condition}\n  {self.reason}"
