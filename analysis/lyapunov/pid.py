@@ -38,10 +38,13 @@ class PIDArgument:
     ----------
     check : LyapunovCheck
         :func:`check` of the paper's ``V`` on the per-axis loop.
+    vector_check : LyapunovCheck
+        The same for the three axes at once (``e, z`` in R^3, six states).
     V, Vdot : sympy.Expr
         The paper's candidate and its derivative.
     vdot_matches_paper : bool
-        Whether ``Vdot`` equals the paper's eq. (13) ``-k_p e^2/(1 + k_d)``.
+        Whether ``Vdot`` equals the paper's eq. (13) ``-k_p |e|^2/(1 + k_d)``, per
+        axis and for the three axes at once.
     invariant_set : list of dict
         Solutions of the LaSalle constraints: the largest invariant set in
         ``{Vdot = 0}`` (``[{e: 0, z: 0}]``: the origin).
@@ -79,6 +82,7 @@ class PIDArgument:
     """
 
     check: LyapunovCheck = field(repr=False)
+    vector_check: LyapunovCheck = field(repr=False)
     V: sp.Expr
     Vdot: sp.Expr
     vdot_matches_paper: bool
@@ -245,6 +249,12 @@ def paper_pid(gains: dict | None = None) -> PIDArgument:
     V = e**2 / 2 + ki * z**2 / (2 * (1 + kd))
     res = check(f, V, [e, z], [kp, ki, kd], [kp > 0, ki > 0, kd > 0])
     matches = sp.simplify(res.Vdot - (-kp / (1 + kd) * e**2)) == 0
+    # the three axes at once: Vdot = -kp/(1 + kd) |e|^2 with e, z in R^3
+    ev, zv = sp.symbols("e1:4"), sp.symbols("z1:4")
+    vec = check([-(kp * a + ki * b) / (1 + kd) for a, b in zip(ev, zv, strict=True)] + list(ev),
+                sum(a**2 for a in ev) / 2 + ki / (2 * (1 + kd)) * sum(b**2 for b in zv),
+                list(ev) + list(zv), [kp, ki, kd], [kp > 0, ki > 0, kd > 0])
+    matches = matches and sp.simplify(vec.Vdot + kp / (1 + kd) * sum(a**2 for a in ev)) == 0
     # LaSalle: differentiate the constraint along the flow until nothing new appears
     constraints = [e]
     sol = sp.solve(constraints, [e, z], dict=True)
@@ -280,7 +290,8 @@ def paper_pid(gains: dict | None = None) -> PIDArgument:
     num = {k: sp.Rational(v.numerator, v.denominator) for k, v in num.items()}
     P_paper = P.subs(num).applyfunc(sp.nsimplify)
     return PIDArgument(
-        check=res, V=V, Vdot=res.Vdot, vdot_matches_paper=bool(matches), invariant_set=sol,
+        check=res, vector_check=vec, V=V, Vdot=res.Vdot, vdot_matches_paper=bool(matches),
+        invariant_set=sol,
         lasalle_constraints=constraints, A=A, Q=Q, P=P, p_conditions=conds,
         p_conditions_reduced=sorted(reduced, key=str), routh=sorted(routh, key=str),
         conditions_coincide=coincide, sign_cases=cases, P_paper=P_paper,

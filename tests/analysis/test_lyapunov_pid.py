@@ -23,6 +23,9 @@ def test_vdot_is_eq13(pid):
     assert sp.simplify(pid.Vdot - direct) == 0 and pid.vdot_matches_paper
     assert pid.check.vdot_negative_semidefinite is True
     assert pid.check.vdot_negative_definite is False
+    e1, e2, e3 = sp.symbols("e1:4")
+    assert sp.simplify(pid.vector_check.Vdot + kp * (e1**2 + e2**2 + e3**2) / (1 + kd)) == 0
+    assert pid.vector_check.positive_definite is True
 
 
 def test_lasalle_set_is_the_origin(pid):
