@@ -30,8 +30,9 @@ def _run_lyapunov(args: argparse.Namespace) -> int:
     from . import certify, paper_fopid_audit, paper_pid
 
     print("== The paper's PID argument (eqs. 8-15) ==")
-    print(paper_pid())
-    print(paper_pid().check)
+    pid = paper_pid()
+    print(pid)
+    print(pid.check)
     print("\n== Audit of the FOPID proof (eqs. 16-27) ==")
     print(paper_fopid_audit())
     g = dict(GAINS)

@@ -56,6 +56,7 @@ def _pid_markdown(pid) -> str:
             text += f"; counterexample `{chk.counterexamples[claim]}`"
         lines.append(text + ".")
     lines += [
+        f"- Three axes at once (`e, z` in R^3, six states): `Vdot = {pid.vector_check.Vdot}`.",
         f"- LaSalle: the constraints `{', '.join(map(str, pid.lasalle_constraints))} = 0` "
         f"leave the largest invariant set in {{Vdot = 0}} equal to `{pid.invariant_set}`: "
         "the origin, not the set `z = const` of the paper's eq. (15).",
