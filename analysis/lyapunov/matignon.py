@@ -28,8 +28,12 @@ point angles; here the verdict is a proof:
    rigorous bound for ``tan(q pi / 2) = sin/cos``, without dividing.
 
 A root exactly on the boundary ray cannot be separated from it at any
-precision: the verdict is then ``None`` ("undecided") with the root named,
-never a guess.
+precision. It is then proved to lie on the ray: with ``q pi/2 = m pi/N``,
+``w^N`` is a real root of sign ``(-1)^m`` of the exact polynomial
+``det(u I - C^N)`` (``C`` the companion matrix), shown by an inclusion disc
+centred on the real axis (see :func:`_on_boundary`), or, for ``q = 1``, by the
+gcd of the real and imaginary parts of ``P(jy)``. If neither proof succeeds the
+verdict is ``None`` ("undecided") with the root named, never a guess.
 """
 
 from __future__ import annotations
@@ -314,6 +318,76 @@ def _imaginary_axis_root(coef: list[Fraction]) -> bool:
     return g.degree() > 0 and g.count_roots() > 0
 
 
+def _sqrt_upper(x: Fraction) -> Fraction:
+    """A rational upper bound of sqrt(x), x >= 0."""
+    r = Fraction(math.sqrt(float(x)) * (1 + 1e-12) + 1e-300)
+    while r * r < x:
+        r *= 2
+    return r
+
+
+def _power(z: tuple[Fraction, Fraction], k: int) -> tuple[Fraction, Fraction]:
+    re, im = Fraction(1), Fraction(0)
+    for _ in range(k):
+        re, im = re * z[0] - im * z[1], re * z[1] + im * z[0]
+    return re, im
+
+
+def _on_boundary(core: list[Fraction], q: Fraction, unsure: list) -> bool:
+    """Prove that an undecided root lies exactly on the ray arg w = +-q pi/2.
+
+    With ``q pi/2 = m pi / N`` (``N = 2 denominator(q)``), a root on the boundary has
+    ``w^N`` real of sign ``(-1)^m``. ``Q(u) = det(u I - C^N)`` (``C`` the companion
+    matrix) has the roots ``w_k^N``. The image of the root's disc under ``w -> w^N``
+    must meet exactly one inclusion disc of ``Q``, centred on the real axis on the
+    side ``(-1)^m``: a disc symmetric under conjugation that holds exactly one root
+    of a real polynomial holds a real root. The root's disc is narrower than the
+    angle ``pi/N`` between the boundary ray and the next ray with real ``w^N`` of
+    that sign, so the root is on the boundary ray.
+    """
+    if not unsure or len(core) < 2:
+        return False
+    m, n = q.numerator, q.denominator
+    N = 2 * n
+    deg = len(core) - 1
+    C = [[Fraction(0)] * deg for _ in range(deg)]
+    for j in range(deg):
+        C[0][j] = -core[deg - 1 - j] / core[deg]
+    for i in range(1, deg):
+        C[i][i - 1] = Fraction(1)
+    M = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in r] for r in C]) ** N
+    Q = _squarefree([Fraction(int(c.p), int(c.q)) for c in M.charpoly().all_coeffs()[::-1]])
+    desc = Q[::-1]
+    if len(desc) < 2:
+        return False
+    zq = _approx_roots(desc, 80)
+    tiny = Fraction(1, 10**40)
+    zq = [(x, Fraction(0) if abs(y) < tiny * (1 + abs(x)) else y) for x, y in zq]
+    rq = _discs(desc, zq)
+    if rq is None:
+        return False
+    sign = -1 if m % 2 else 1
+    for (zk, r2k) in unsure:
+        a2 = zk[0] ** 2 + zk[1] ** 2
+        if not r2k * N * N < 4 * a2:  # angular radius of the disc below pi/N
+            continue
+        a, r = _sqrt_upper(a2), _sqrt_upper(r2k)
+        cr, ci = _power(zk, N)
+        R = (a + r) ** N - a**N  # |w^N - z^N| <= (|z| + |w - z|)^N - |z|^N
+        hits = []
+        for j, ((x, y), rr) in enumerate(zip(zq, rq, strict=True)):
+            d2 = (cr - x) ** 2 + (ci - y) ** 2
+            reach = R + _sqrt_upper(rr)
+            if d2 <= reach * reach:
+                hits.append(j)
+        if len(hits) != 1:
+            continue
+        (x, y), rr = zq[hits[0]], rq[hits[0]]
+        if y == 0 and sign * x > 0 and x * x > rr:
+            return True
+    return False
+
+
 def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
     """Exact Matignon test of ``sum c_k w^k`` for the order ``0 < q < 2``."""
     coef = [Fraction(c) for c in coefficients]
@@ -346,6 +420,7 @@ def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
                 "undecided: the root inclusion discs could not be separated at "
                 f"{_PRECISIONS[-1]} digits (multiple or clustered roots)",
             )
+        exact_unsure = [(zk, rk) for zk, rk, sk in zip(z, r2, sides, strict=True) if sk is None]
         for (x, y), rr, s in zip(z, r2, sides, strict=True):
             c = complex(float(x), float(y))
             a = abs(math.atan2(c.imag, c.real))
@@ -369,12 +444,12 @@ def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
             f"unstable (proved): the root w = {d.center:.6g} (disc radius {d.radius:.1e}) has "
             f"|arg w| = {d.arg:.6g} < {crit}",
         )
-    if unsure and q == 1 and _imaginary_axis_root(core):
+    if unsure and (q == 1 and _imaginary_axis_root(core) or _on_boundary(core, q, exact_unsure)):
         d = unsure[0]
         return MatignonProof(
             False, q, tuple(coef), tuple(discs), 0, phi, cos_i, sin_i, min_margin, digits,
-            f"not asymptotically stable (proved): P(w) has a root on the imaginary axis "
-            f"(gcd of Re P(jy) and Im P(jy) has a real root), e.g. w = {d.center:.6g}",
+            f"not asymptotically stable (proved): the root w = {d.center:.6g} lies exactly on "
+            f"the boundary |arg w| = {crit}",
         )
     if unsure:
         d = unsure[0]

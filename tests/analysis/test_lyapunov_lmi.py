@@ -78,7 +78,7 @@ def test_unstable_and_boundary_refused_with_reason():
     unstable = lmi_certificate(np.array([[0.5, 0.0], [0.0, -1.0]]), 0.5)
     assert not unstable.verified and unstable.X is None and "unstable" in unstable.reason
     boundary = lmi_certificate(np.array([[0.0, 1.0], [-1.0, 0.0]]), 1.0)
-    assert not boundary.verified and "imaginary axis" in boundary.reason
+    assert not boundary.verified and "exactly on the boundary" in boundary.reason
 
 
 @pytest.mark.parametrize(

@@ -1,5 +1,6 @@
 """analysis.lyapunov.exact_matignon against fotf.stability and closed forms."""
 
+import mpmath
 import numpy as np
 import pytest
 
@@ -34,10 +35,19 @@ def test_discs_contain_numpy_roots():
         assert abs(d.center - r) < 1e-10 and d.radius < 1e-30
 
 
-def test_boundary_root_of_fractional_system_is_undecided_not_stable():
+def test_boundary_root_of_fractional_system_is_proved_not_stable():
     # s - 2 s^0.5 + 2: w = 1 +- j, |arg w| = pi/4 = q pi/2 exactly
     proof = exact_matignon("1/(s - 2*s^0.5 + 2)")
-    assert proof.stable is None and "boundary" in proof.reason
+    assert proof.stable is False and "exactly on the boundary" in proof.reason
+
+
+@pytest.mark.parametrize("c0", ["2.000001", "1.999999"])
+def test_near_boundary_roots_decided_like_high_precision_angles(c0):
+    with mpmath.workdps(40):
+        roots = mpmath.polyroots([1, -2, mpmath.mpf(c0)])
+        margin = min(abs(mpmath.arg(r)) for r in roots) - mpmath.pi / 4
+    proof = exact_matignon(f"1/(s - 2*s^0.5 + {c0})")
+    assert abs(margin) < 1e-6 and proof.stable is bool(margin > 0)
 
 
 def test_random_polynomials_agree_with_fotf():
