@@ -244,7 +244,7 @@ def certify(T: Any = None, *, loop: Any = None) -> Certificate:
     if proof.stable is not True:
         return Certificate(T, "lmi", float(q), Af, False, proof,
                            reason=f"refused: {proof.reason}")
-    cert = lmi_certificate(Af, float(q))
+    cert = lmi_certificate(Af, float(q), A_exact=A)
     obstruction = quadratic_obstruction(Af)
     return Certificate(T, "lmi", float(q), Af, cert.verified, proof, lmi=cert,
                        obstruction=obstruction, reason=cert.reason)

@@ -38,6 +38,7 @@ way; the certificate is for that rational matrix, which the result reports.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -219,7 +220,9 @@ def _solve(A: NDArray, q: float) -> tuple[NDArray, NDArray] | None:
     return None
 
 
-def lmi_certificate(A: ArrayLike, q: float) -> LMICertificate:
+def lmi_certificate(
+    A: ArrayLike, q: float, A_exact: Sequence[Sequence[Fraction]] | None = None
+) -> LMICertificate:
     """Find and exactly verify an LMI stability certificate for ``D^q x = A x``.
 
     ``0 < q < 1``: the complex LMI of Farges, Moze and Sabatier (Automatica,
@@ -234,6 +237,11 @@ def lmi_certificate(A: ArrayLike, q: float) -> LMICertificate:
         Real square state matrix.
     q : float
         Order of the pseudo-state equation, ``0 < q < 2``.
+    A_exact : sequence of sequences of Fraction, optional
+        The exact rational matrix the certificate is verified for (e.g. the
+        companion matrix :func:`certify` builds from exact coefficients); default
+        the entries of `A` rounded to dyadic rationals ``2^-48`` relative to the
+        largest.
 
     Returns
     -------
@@ -269,7 +277,15 @@ def lmi_certificate(A: ArrayLike, q: float) -> LMICertificate:
         cond = (f"P = P^T > 0 ({n}x{n}), [[sin(t)(AP+PA^T), cos(t)(AP-PA^T)], "
                 f"[cos(t)(PA^T-AP), sin(t)(AP+PA^T)]] < 0, t = pi - q pi/2, q = {q:g} "
                 "(Moze, Sabatier & Oustaloup 2007)")
-    Ar = _rational_matrix(A)
+    if A_exact is None:
+        Ar = _rational_matrix(A)
+    else:
+        Ar = [[Fraction(v) for v in row] for row in A_exact]
+        if len(Ar) != n or any(len(row) != n for row in Ar):
+            raise ValueError(f"A_exact must be {n}x{n} like A")
+        if max(abs(float(Ar[i][j]) - A[i, j]) for i in range(n) for j in range(n)) > 1e-12 * (
+                1 + float(np.abs(A).max())):
+            raise ValueError("A_exact must agree with A (it is the exact form of A)")
     coef = _charpoly(Ar)
     proof = _prove(coef, Fraction(repr(q)))
     nan = float("nan")
@@ -301,9 +317,10 @@ def lmi_certificate(A: ArrayLike, q: float) -> LMICertificate:
     max_l = float(np.linalg.eigvalsh(np.array([[float(v) for v in r] for r in L_mid])).max())
     verified = x_ok and l_ok
     if verified:
-        reason = ("verified exactly: the rationalised X (and A) pass exact LDL^T checks of "
-                  "X > 0 and -L > 0 at the 4 corners of rigorous enclosures of cos/sin of "
-                  f"the angle; Matignon margin {proof.min_margin:.4g} rad")
+        which_a = "the exact A" if A_exact is not None else "the rationalised A"
+        reason = (f"verified exactly for {which_a}: the rationalised X passes exact LDL^T "
+                  "checks of X > 0 and -L > 0 at the 4 corners of rigorous enclosures of "
+                  f"cos/sin of the angle; Matignon margin {proof.min_margin:.4g} rad")
     else:
         which = "X > 0" if not x_ok else "L < 0"
         reason = (f"not verified: the solver's X fails the exact check of {which} after "

@@ -36,6 +36,7 @@ def test_unstable_loop_refused_a_certificate():
 def test_paper_fopid_loop_certified_but_not_by_a_quadratic_function():
     cert = certify(loop=axis_loop("fopid"))
     assert cert.certified and cert.q == pytest.approx(0.1) and cert.A.shape == (11, 11)
+    assert "for the exact A" in cert.reason  # verified for 1/10, not its float
     ob = cert.obstruction
     assert ob.obstructed and ob.re_lower > 0
     v, lam = ob.eigenvector, ob.eigenvalue

@@ -74,6 +74,15 @@ def test_feasible_exactly_when_matignon_stable():
     assert seen[True] >= 5 and seen[False] >= 5
 
 
+def test_exact_matrix_must_match():
+    from fractions import Fraction
+
+    with pytest.raises(ValueError, match="agree with A"):
+        lmi_certificate(np.array([[-1.0]]), 0.5, A_exact=[[Fraction(-2)]])
+    cert = lmi_certificate(np.array([[-0.1]]), 0.5, A_exact=[[Fraction(-1, 10)]])
+    assert cert.verified and "the exact A" in cert.reason
+
+
 def test_unstable_and_boundary_refused_with_reason():
     unstable = lmi_certificate(np.array([[0.5, 0.0], [0.0, -1.0]]), 0.5)
     assert not unstable.verified and unstable.X is None and "unstable" in unstable.reason
