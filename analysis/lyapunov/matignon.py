@@ -11,7 +11,8 @@ point angles; here the verdict is a proof:
    print as (:func:`analysis.lyapunov.exact.decimal_rational`; ``0.1 -> 1/10``),
    so it is the polynomial the user wrote, with rational coefficients. A root
    ``w = 0`` is detected exactly (vanishing constant coefficient).
-2. Approximate roots ``z_i`` (mpmath, 50 to 400 digits) are turned into rational
+2. Approximate roots ``z_i`` (mpmath, 50 digits, then up to the default
+   ``lyapunov.max_digits`` = 400 while a root stays undecided) become rational
    points and the exact Weierstrass corrections
    ``W_i = P(z_i) / (a_n prod_{j != i} (z_i - z_j))`` give discs
    ``|w - z_i| <= n |W_i|``. By the inclusion theorem of Braess and Hadeler
@@ -48,11 +49,21 @@ import mpmath
 import numpy as np
 import sympy as sp
 
+from fotf.config import get_default, register_default
+
 from .exact import cos_sin_interval, decimal_rational
 
 __all__ = ["MatignonProof", "RootDisc", "exact_matignon", "pseudo_polynomial_exact"]
 
-_PRECISIONS = (50, 150, 400)
+#: largest working precision (decimal digits) of the root discs; 50 and 150 come first
+register_default("lyapunov.max_digits", 400)
+
+
+def _precisions() -> tuple[int, ...]:
+    top = int(get_default("lyapunov.max_digits", None))
+    if top < 20:
+        raise ValueError(f"lyapunov.max_digits must be >= 20, got {top}")
+    return tuple(d for d in (50, 150) if d < top) + (top,)
 
 
 @dataclass(frozen=True)
@@ -406,19 +417,20 @@ def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
     digits = 0
     sides: list[bool | None] = []
     if len(core) > 1:
-        for digits in _PRECISIONS:
+        ladder = _precisions()
+        for digits in ladder:
             z = _approx_roots(desc, digits)
             r2 = _discs(desc, z)
             if r2 is None:
                 continue
             sides = [_side(x, y, rr, cos_i, sin_i) for (x, y), rr in zip(z, r2, strict=True)]
-            if all(s is not None for s in sides) or digits == _PRECISIONS[-1]:
+            if all(s is not None for s in sides) or digits == ladder[-1]:
                 break
         else:
             return MatignonProof(
                 None, q, tuple(coef), (), zero, phi, cos_i, sin_i, float("nan"), digits,
                 "undecided: the root inclusion discs could not be separated at "
-                f"{_PRECISIONS[-1]} digits (multiple or clustered roots)",
+                f"{ladder[-1]} digits (multiple or clustered roots)",
             )
         exact_unsure = [(zk, rk) for zk, rk, sk in zip(z, r2, sides, strict=True) if sk is None]
         for (x, y), rr, s in zip(z, r2, sides, strict=True):
