@@ -102,3 +102,20 @@ def test_unstable_and_boundary_refused_with_reason():
 def test_bad_input(A, q, exc, match):
     with pytest.raises(exc, match=match):
         lmi_certificate(A, q)
+
+
+def test_lmi_itself_is_infeasible_for_unstable_systems():
+    """Necessity of both LMIs: without the Matignon pre-check the solver finds no X."""
+    from analysis.lyapunov.lmi import _solve
+
+    rng = np.random.default_rng(11)
+    counts = {True: 0, False: 0}
+    for _ in range(30):
+        A = rng.normal(size=(2, 2))
+        q = float(rng.choice([0.3, 0.6, 0.9, 1.2, 1.6]))
+        margin = np.min(np.abs(np.angle(np.linalg.eigvals(A)))) - q * np.pi / 2
+        if abs(margin) < 0.05:
+            continue
+        assert (_solve(A, q) is not None) is bool(margin > 0), (A, q)
+        counts[bool(margin > 0)] += 1
+    assert min(counts.values()) >= 5
