@@ -110,7 +110,7 @@ def test_lmi_itself_is_infeasible_for_unstable_systems():
 
     rng = np.random.default_rng(11)
     counts = {True: 0, False: 0}
-    for _ in range(30):
+    for _ in range(60):
         A = rng.normal(size=(2, 2))
         q = float(rng.choice([0.3, 0.6, 0.9, 1.2, 1.6]))
         margin = np.min(np.abs(np.angle(np.linalg.eigvals(A)))) - q * np.pi / 2
