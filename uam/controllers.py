@@ -18,9 +18,11 @@ The controller objects only hold and validate the law and how its operators
 are realised; :func:`uam.simulate` integrates them with the kinematics. Each
 realisation is a pair of *channels* (integral and derivative) of one of three
 kinds: a linear filter with continuous states (integrated by the ODE solver),
-a linear filter followed by a Simulink ``Derivative`` block (difference quotient
-over the last major step), or the exact fractional operator on the step grid
-(see :doc:`/uam_simulation`).
+a linear filter followed by a Simulink ``Derivative`` block (at every solver
+stage the quotient ``(u(t) - u(T_prev)) / (t - T_prev)`` with ``T_prev`` the last
+major step, as documented by MathWorks), the same filter followed by a difference
+quotient held through the stages, or the exact fractional operator on the step
+grid (see :doc:`/uam_simulation`).
 """
 
 from __future__ import annotations
@@ -40,13 +42,15 @@ __all__ = ["FOPIDController", "PIDController"]
 register_default("uam.control.dls_damping", 0.05)
 register_default("uam.control.filter_N", 100.0)
 
-PID_DERIVATIVES = ("ideal", "filtered", "simulink")
-FOPID_REALISATIONS = ("exact", "oustaloup", "simulink")
+PID_DERIVATIVES = ("ideal", "filtered", "simulink", "held-quotient")
+FOPID_REALISATIONS = ("exact", "oustaloup", "simulink", "held-quotient")
 IK_METHODS = ("pinv", "dls")
 FEEDFORWARDS = ("smooth", "impulsive")
 
-#: channel kinds understood by the simulation kernel
-LTI, LTI_SIMDERIV, EXACT = 0, 1, 2
+#: channel kinds understood by the simulation kernel: a linear filter, the filter
+#: followed by a Simulink Derivative block (stage-exact), the exact operator, the
+#: filter followed by a difference quotient held through the stages
+LTI, LTI_SIMDERIV, EXACT, LTI_HELD = 0, 1, 2, 3
 
 
 @dataclass(frozen=True)
@@ -87,7 +91,7 @@ class ControllerSpec:
     kp, ki, kd : numpy.ndarray
         Effective per-axis gains, shape ``(3,)``.
     i_kind, d_kind : int
-        Channel kinds (``LTI``, ``LTI_SIMDERIV``, ``EXACT``).
+        Channel kinds (``LTI``, ``LTI_SIMDERIV``, ``EXACT``, ``LTI_HELD``).
     i_filter, d_filter : _Filter
         Linear filters of the channels (unused for ``EXACT``).
     i_order, d_order : float
@@ -252,7 +256,7 @@ class PIDController(_TaskSpaceController):
     ----------
     kp, ki, kd : float or array_like
         Non-negative gains, a scalar or one per axis (length 3).
-    derivative : {"ideal", "filtered", "simulink"}, default "ideal"
+    derivative : {"ideal", "filtered", "simulink", "held-quotient"}, default "ideal"
         How ``e'`` is obtained:
 
         ``"ideal"``
@@ -264,9 +268,21 @@ class PIDController(_TaskSpaceController):
         ``"filtered"``
             ``kd N s / (s + N)`` acting on ``e``, one state per axis.
         ``"simulink"``
-            a Simulink ``Derivative`` block: the difference quotient of ``e``
-            over the last major time step, held during the solver stages (a
-            reference step becomes a pulse of height ``jump / dt`` for one step).
+            a Simulink ``Derivative`` block (Simulink / Continuous) as its
+            reference page defines it: at every evaluation time ``t``, major or
+            minor, ``y(t) = (e(t) - e(T_prev)) / (t - T_prev)`` with ``T_prev``
+            the last major time step, and ``y = 0`` at the start. At a major step
+            ``t_n`` that is ``(e_n - e_n-1) / dt``; at a solver stage
+            ``t_n + c h`` it is ``(e_stage - e_n) / (c h)`` with ``e_stage`` the
+            error of that stage's state (MathWorks, "Derivative",
+            https://www.mathworks.com/help/simulink/slref/derivative.html).
+            A reference step held through the stages (a ``Step`` block) enters
+            only the first stage of one step, as a pulse ``jump / dt``.
+        ``"held-quotient"``
+            the quotient ``(e_n - e_n-1) / dt`` of the major step held through
+            all solver stages. Not what Simulink does; kept to show how much
+            the Derivative block's stage rule matters (the loop is then barely
+            damped at the Nyquist frequency for ``kd >= 1``).
     N : float, optional
         Filter bandwidth of ``"filtered"`` in rad/s; default
         ``"uam.control.filter_N"`` (100).
@@ -341,7 +357,7 @@ class PIDController(_TaskSpaceController):
         kp: ArrayLike,
         ki: ArrayLike,
         kd: ArrayLike,
-        derivative: Literal["ideal", "filtered", "simulink"] = "ideal",
+        derivative: Literal["ideal", "filtered", "simulink", "held-quotient"] = "ideal",
         N: float | None = None,
         ik: Literal["pinv", "dls"] = "pinv",
         damping: float | None = None,
@@ -384,7 +400,7 @@ class PIDController(_TaskSpaceController):
             dfilt = _Filter(np.array([[-n]]), np.array([n]), np.array([-n]), n)
             kind = LTI
         else:
-            dfilt, kind = _IDENTITY, LTI_SIMDERIV
+            dfilt, kind = _IDENTITY, LTI_SIMDERIV if self.derivative == "simulink" else LTI_HELD
         return ControllerSpec(
             self.kp, self.ki, self.kd, LTI, kind, _INTEGRATOR, dfilt, -1.0, 1.0,
             self._lam2, self.feedforward == "impulsive", winv=1.0 / self.weights,
@@ -405,7 +421,7 @@ class FOPIDController(_TaskSpaceController):
     mu : float
         Order of the derivative, ``0 < mu < 1`` (``mu = 1`` is the PID; the
         derivative of a reference step, an impulse, has no finite grid value).
-    realisation : {"exact", "oustaloup", "simulink"}, default "exact"
+    realisation : {"exact", "oustaloup", "simulink", "held-quotient"}, default "exact"
         ``"exact"``
             the Caputo operators evaluated on the step grid with full memory
             (product integration of the piecewise-linear error with the
@@ -419,7 +435,11 @@ class FOPIDController(_TaskSpaceController):
         ``"simulink"``
             the usual Simulink/FOMCON block diagram:
             ``ki Oust(s^-lam) + kd d/dt[Oust(s^(mu - 1))]``, ``d/dt`` a Simulink
-            ``Derivative`` block (difference quotient over the last major step).
+            ``Derivative`` block evaluated at every solver stage as documented
+            (see ``derivative="simulink"`` of :class:`PIDController`).
+        ``"held-quotient"``
+            as ``"simulink"`` but with the quotient of the major step held
+            through the solver stages (not Simulink's rule; for comparison).
     band : (float, float), default (1e-2, 1e2)
         Oustaloup band in rad/s.
     order : int, default 5
@@ -472,10 +492,10 @@ class FOPIDController(_TaskSpaceController):
     >>> c = FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8)
     >>> c.realisation, c.mu
     ('exact', 0.8)
-    >>> FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8, realisation="gl")
+    >>> FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8, realisation="gl")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: realisation must be one of ('exact', 'oustaloup', 'simulink'), got 'gl'
+    ValueError: realisation must be one of ('exact', 'oustaloup', 'simulink', 'held-quotient'), ...
     """
 
     name = "FOPID"
@@ -487,7 +507,7 @@ class FOPIDController(_TaskSpaceController):
         kd: ArrayLike,
         lam: float,
         mu: float,
-        realisation: Literal["exact", "oustaloup", "simulink"] = "exact",
+        realisation: Literal["exact", "oustaloup", "simulink", "held-quotient"] = "exact",
         band: tuple[float, float] = (1e-2, 1e2),
         order: int = 5,
         scheme: Literal["product", "gl", "flmm"] = "product",
@@ -552,7 +572,8 @@ class FOPIDController(_TaskSpaceController):
                 -self.lam, self.mu, self._lam2, imp, winv=1.0 / self.weights,
             )
         return ControllerSpec(
-            self.kp, self.ki, self.kd, LTI, LTI_SIMDERIV, ifilt,
+            self.kp, self.ki, self.kd, LTI,
+            LTI_SIMDERIV if self._realisation == "simulink" else LTI_HELD, ifilt,
             self._oustaloup(self.mu - 1.0), -self.lam, self.mu, self._lam2, imp,
             winv=1.0 / self.weights,
         )

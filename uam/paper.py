@@ -19,16 +19,23 @@ model. A *variant* fixes those choices (:data:`VARIANTS`):
     continuous-time semantics: the ideal PID of eq. (9), exact fractional
     operators, a fine fixed step (``dt = 1e-3``, RK4).
 ``"simulink"``
-    what a Simulink model of the paper most likely did: Bogacki–Shampine
-    (``ode3``) at ``dt = 0.01``, the PID block's filtered derivative
-    (``N = 100``), a FOMCON-style Oustaloup FOPID (``s^(mu-1)`` filter followed
-    by a ``Derivative`` block), the Step block's value held during the solver's
-    intermediate stages. (The ISE is the jump-aware trapezoid of
-    :func:`uam.compute_metrics`, what an integrator state of ``e^2`` driven by
-    the held step accumulates, to the solver's order.)
-``"simulink-derivative"``
-    as ``"simulink"`` with the PID's derivative taken by a ``Derivative`` block
-    (difference quotient over the last major step).
+    the model a Simulink user of the paper most plausibly built: Bogacki–Shampine
+    (``ode3``) at ``dt = 0.01``, the Step block's value held during the solver's
+    intermediate stages, the PID's derivative by a ``Derivative`` block, the
+    FOPID in the FOMCON form ``ki Oust(s^-lam) + kd d/dt[Oust(s^(mu-1))]``
+    (band ``[1e-2, 1e2]`` rad/s, order 5) with the ``d/dt`` a ``Derivative``
+    block. Both Derivative blocks follow their reference page: at every solver
+    stage ``(u(t) - u(T_prev)) / (t - T_prev)``, ``T_prev`` the last major step.
+    (The ISE is the jump-aware trapezoid of :func:`uam.compute_metrics`, what an
+    integrator state of ``e^2`` driven by the held step accumulates, to the
+    solver's order.)
+``"simulink-filtered"``
+    as ``"simulink"`` with the PID block's filtered derivative
+    ``kd N s / (s + N)``, ``N = 100``, instead of a Derivative block.
+``"simulink-held"``
+    as ``"simulink"`` with both Derivative blocks replaced by the quotient of the
+    major step held through the stages (``"held-quotient"``): not Simulink's
+    rule, kept to show how much the stage rule matters.
 ``"oustaloup"``
     the "exact" set-up with the fractional operators replaced by Oustaloup
     filters (band ``[1e-2, 1e2]`` rad/s, order 5).
@@ -39,7 +46,7 @@ Examples
 >>> paper.TABLE1.pid
 array([1.5526, 1.9318, 2.5807])
 >>> list(paper.VARIANTS)
-['exact', 'simulink', 'simulink-derivative', 'oustaloup']
+['exact', 'simulink', 'simulink-filtered', 'simulink-held', 'oustaloup']
 """
 
 from __future__ import annotations
@@ -75,6 +82,7 @@ __all__ = [
     "start_configuration",
     "run",
     "table1",
+    "table1_sensitivity",
     "fit_initial_errors",
 ]
 
@@ -142,9 +150,11 @@ class Variant:
     solver : str
         Fixed-step solver of :func:`uam.simulate`.
     derivative : str
-        PID derivative realisation (``"ideal"``, ``"filtered"``, ``"simulink"``).
+        PID derivative realisation (``"ideal"``, ``"filtered"``, ``"simulink"``,
+        ``"held-quotient"``).
     realisation : str
-        FOPID realisation (``"exact"``, ``"oustaloup"``, ``"simulink"``).
+        FOPID realisation (``"exact"``, ``"oustaloup"``, ``"simulink"``,
+        ``"held-quotient"``).
     hold_steps_in_stages : bool
         Whether a reference step is seen only at major steps (Simulink's Step
         block) rather than at the solver's intermediate stages too.
@@ -191,10 +201,23 @@ VARIANTS = MappingProxyType(
         "simulink": Variant(
             name="simulink",
             summary=(
-                "Simulink-like: ode3 (Bogacki-Shampine) at dt = 0.01, the PID block's "
-                "filtered derivative (N = 100), a FOMCON-style Oustaloup FOPID "
-                "(band 1e-2..1e2 rad/s, d/dt by a Derivative block), Step block held "
-                "during the solver stages"
+                "Simulink-like: ode3 (Bogacki-Shampine) at dt = 0.01, Step block held "
+                "during the solver stages, the PID derivative by a Derivative block, a "
+                "FOMCON-style Oustaloup FOPID (band 1e-2..1e2 rad/s, order 5, d/dt by a "
+                "Derivative block); both Derivative blocks evaluated at every solver stage "
+                "as documented"
+            ),
+            dt=1e-2,
+            solver="bogacki-shampine",
+            derivative="simulink",
+            realisation="simulink",
+            hold_steps_in_stages=True,
+        ),
+        "simulink-filtered": Variant(
+            name="simulink-filtered",
+            summary=(
+                "as 'simulink', but the PID block's filtered derivative kd N s / (s + N), "
+                "N = 100, instead of a Derivative block"
             ),
             dt=1e-2,
             solver="bogacki-shampine",
@@ -202,16 +225,17 @@ VARIANTS = MappingProxyType(
             realisation="simulink",
             hold_steps_in_stages=True,
         ),
-        "simulink-derivative": Variant(
-            name="simulink-derivative",
+        "simulink-held": Variant(
+            name="simulink-held",
             summary=(
-                "as 'simulink', but the PID derivative by a Derivative block (difference "
-                "quotient over the last major step) instead of the PID block's filter"
+                "as 'simulink', but both Derivative blocks replaced by the quotient of the "
+                "last major step held through the solver stages (not Simulink's rule; "
+                "for comparison)"
             ),
             dt=1e-2,
             solver="bogacki-shampine",
-            derivative="simulink",
-            realisation="simulink",
+            derivative="held-quotient",
+            realisation="held-quotient",
             hold_steps_in_stages=True,
         ),
         "oustaloup": Variant(
@@ -332,8 +356,8 @@ def pid_controller(variant: str = "exact", gains: dict[str, float] | None = None
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
-        Reproduction variant (see :data:`VARIANTS`).
+    variant : str, default "exact"
+        Reproduction variant, a key of :data:`VARIANTS`.
     gains : dict, optional
         Overrides of :data:`GAINS` (keys ``kp``, ``ki``, ``kd``).
 
@@ -351,9 +375,11 @@ def pid_controller(variant: str = "exact", gains: dict[str, float] | None = None
     Examples
     --------
     >>> from uam import paper
-    >>> c = paper.pid_controller("simulink")
+    >>> c = paper.pid_controller("simulink-filtered")
     >>> c.kp, c.derivative, c.N
     (array([3., 3., 3.]), 'filtered', 100.0)
+    >>> paper.pid_controller("simulink").derivative
+    'simulink'
     """
     from .controllers import PIDController
 
@@ -367,8 +393,8 @@ def fopid_controller(variant: str = "exact", gains: dict[str, float] | None = No
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
-        Reproduction variant (see :data:`VARIANTS`).
+    variant : str, default "exact"
+        Reproduction variant, a key of :data:`VARIANTS`.
     gains : dict, optional
         Overrides of :data:`GAINS` (keys ``kp``, ``ki``, ``kd``, ``lam``, ``mu``).
 
@@ -506,8 +532,8 @@ def run(
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
-        Reproduction variant (see :data:`VARIANTS`).
+    variant : str, default "exact"
+        Reproduction variant, a key of :data:`VARIANTS`.
     model : UAM, optional
         The manipulator (default ``UAM()``).
     q0 : array_like, optional
@@ -684,8 +710,8 @@ def table1(variant: str = "exact", **run_options: Any) -> Table1Result:
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, default "exact"
-        Reproduction variant (see :data:`VARIANTS`).
+    variant : str, default "exact"
+        Reproduction variant, a key of :data:`VARIANTS`.
     **run_options
         Passed to :func:`run` (``initial_error``, ``q0``, ``dt``, ...).
 
@@ -713,6 +739,55 @@ def table1(variant: str = "exact", **run_options: Any) -> Table1Result:
     v = _variant(variant)
     r = run(v, **run_options)
     return Table1Result(variant=v.name, pid=_ise(r.pid), fopid=_ise(r.fopid), run=r)
+
+
+def table1_sensitivity(
+    variant: str = "simulink",
+    dts: Sequence[float] = (1e-2, 1e-3),
+    solvers: Sequence[str] = ("bogacki-shampine", "rk4"),
+    **run_options: Any,
+) -> dict[tuple[float, str], Table1Result]:
+    """Table 1 of one variant under other steps and solvers.
+
+    A discretised controller (a ``Derivative`` block, a held step) is part of
+    the model, so its ISE depends on the solver settings; this shows how much.
+
+    Parameters
+    ----------
+    variant : str, default "simulink"
+        Reproduction variant, a key of :data:`VARIANTS`.
+    dts : sequence of float, default (0.01, 0.001)
+        Fixed steps, seconds.
+    solvers : sequence of str, default ("bogacki-shampine", "rk4")
+        Solvers of :func:`uam.simulate` (ode3 and ode4).
+    **run_options
+        Passed to :func:`run` (not ``dt`` or ``solver``).
+
+    Returns
+    -------
+    dict
+        ``(dt, solver) -> Table1Result``, in the order of `dts` then `solvers`.
+
+    Raises
+    ------
+    ValueError
+        For an unknown variant or solver, or if `run_options` sets ``dt`` or
+        ``solver``.
+
+    Examples
+    --------
+    >>> from uam import paper
+    >>> res = paper.table1_sensitivity(dts=[0.01], t_final=1.0)
+    >>> list(res)
+    [(0.01, 'bogacki-shampine'), (0.01, 'rk4')]
+    """
+    if "dt" in run_options or "solver" in run_options:
+        raise ValueError("table1_sensitivity sets dt and solver itself; pass dts and solvers")
+    return {
+        (float(dt), solver): table1(variant, dt=dt, solver=solver, **run_options)
+        for dt in dts
+        for solver in solvers
+    }
 
 
 @dataclass
@@ -790,8 +865,8 @@ def fit_initial_errors(
 
     Parameters
     ----------
-    variant : {"exact", "simulink", "simulink-derivative", "oustaloup"}, optional
-        Reproduction variant (default ``"exact"``).
+    variant : str, optional
+        Reproduction variant, a key of :data:`VARIANTS` (default ``"exact"``).
     rtol : float, default 1e-4
         Relative tolerance on the PID ISE.
     max_iter : int, default 8

@@ -136,8 +136,13 @@ def _build(fk: Any, jac: Any) -> Any:
     """
 
     @numba.njit
-    def _rhs(y, hd, hdd, Fi, Fd, dheld, ctrl, kinds, opts, work, dy):  # pragma: no cover
-        """Right-hand side; writes ``dy``, the applied input ``U`` and ``e``."""
+    def _rhs(y, hd, hdd, Fi, Fd, dblk, dstage, ctrl, kinds, opts, work, dy):  # pragma: no cover
+        """Right-hand side; writes ``dy``, the applied input ``U`` and ``e``.
+
+        ``dblk`` holds the Derivative-block memory of each axis: row 0 the
+        output of the last major step, row 1 the block input ``u(T_prev)`` there;
+        ``dstage = 1 / (t - T_prev)`` at this stage (0 at the major step itself).
+        """
         kp, ki, kd, iA, iB, iC, iD, dA, dB, dC, dD, lam2, k0, qt = ctrl
         i_kind, d_kind, lag = kinds
         sat, tau, jlo, jhi = opts
@@ -180,8 +185,12 @@ def _build(fk: Any, jac: Any) -> Any:
                     for c in range(nD):
                         acc += dA[r, c] * y[base + c]
                     dy[base + r] = acc
-                if d_kind == 1:
-                    vi += kd[i] * dheld[i]
+                if d_kind == 1 and dstage > 0.0:
+                    # Derivative block at a minor step: (u(t) - u(T_prev)) / (t - T_prev)
+                    vi += kd[i] * (yd - dblk[1, i]) * dstage
+                elif d_kind == 1 or d_kind == 3:
+                    # major step (or the held quotient): the last major step's output
+                    vi += kd[i] * dblk[0, i]
                 else:
                     vi += kd[i] * yd
             if i == 0:
@@ -237,7 +246,7 @@ def _build(fk: Any, jac: Any) -> Any:
 
 
     @numba.njit
-    def _rk_step(y, n, dt, tab, traj, Fi, Fd, dheld, ctrl, kinds, opts, work, U0, e0, K, ytmp,
+    def _rk_step(y, n, dt, tab, traj, Fi, Fd, dblk, ctrl, kinds, opts, work, U0, e0, K, ytmp,
                  ynew, hd):  # pragma: no cover - compiled
         """One explicit RK step from ``t_n``; ``U0``/``e0`` get the first-stage values."""
         cs, A, bw = tab
@@ -256,7 +265,9 @@ def _build(fk: Any, jac: Any) -> Any:
                 ytmp[k] = acc
             for i in range(3):
                 hd[i] = hs[s, n, i] + stepv[n, i]
-            ok = _rhs(ytmp, hd, hds[s, n], Fi, Fd, dheld, ctrl, kinds, opts, work, K[s])
+            dstage = 1.0 / (cs[s] * dt) if cs[s] > 0.0 else 0.0
+            ok = _rhs(ytmp, hd, hds[s, n], Fi, Fd, dblk, dstage, ctrl, kinds, opts, work,
+                      K[s])
             if not ok:
                 return False
             if s == 0:
@@ -314,7 +325,7 @@ def _build(fk: Any, jac: Any) -> Any:
     @numba.njit
     def _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, kp, ki, kd, iA, iB, iC, iD,
              dA, dB, dC, dD, i_kind, d_kind, lam2, Wi, K0, QT, sat, tau, lag, jlo, jhi, impulsive,
-             dprev, dheld, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
+             dblock, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
              E, EM, HD, Fo, IS, status, fail_n, L):  # pragma: no cover - compiled
         """Integrate grid points ``n0 <= n < n1`` for every batch member."""
         nb = Y.shape[0]
@@ -385,18 +396,19 @@ def _build(fk: Any, jac: Any) -> Any:
                     Q[b, n, j] = y[j]
                 for i in range(3):
                     IS[b, n, i] = y[ny - 3 + i]
-                # --- Simulink Derivative block: quotient over the last major step
-                if d_kind == 1:
+                # --- Derivative block at the major step t_n: output (u_n - u_n-1) / dt,
+                # then T_prev = t_n and u(T_prev) = u_n for the stages of this step
+                if d_kind == 1 or d_kind == 3:
                     for i in range(3):
                         base = 7 + 3 * nI + i * nD
                         yd = dD[b] * E[b, n, i]
                         for r in range(nD):
                             yd += dC[b, r] * y[base + r]
                         if n == 0:
-                            dheld[b, i] = 0.0
+                            dblock[b, 0, i] = 0.0
                         else:
-                            dheld[b, i] = (yd - dprev[b, i]) / (t[n] - t[n - 1])
-                        dprev[b, i] = yd
+                            dblock[b, 0, i] = (yd - dblock[b, 1, i]) / (t[n] - t[n - 1])
+                        dblock[b, 1, i] = yd
                 if n == N:
                     # final point: input with the last interval's fractional terms
                     hd = np.empty(3)
@@ -406,14 +418,14 @@ def _build(fk: Any, jac: Any) -> Any:
                         Fd[i] = Fbar[b, 1, i]
                         Fo[b, n, 0, i] = Fi[i]
                         Fo[b, n, 1, i] = Fd[i]
-                    ok = _rhs(y, hd, hds[ns, n - 1], Fi, Fd, dheld[b], ctrl, kinds, opts, work,
-                              K[0])
+                    ok = _rhs(y, hd, hds[ns, n - 1], Fi, Fd, dblock[b], 0.0, ctrl, kinds, opts,
+                              work, K[0])
                     for j in range(7):
                         Uo[b, n, j] = U[j]
                     break
                 dt = t[n + 1] - t[n]
                 if not exact:
-                    ok = _rk_step(y, n, dt, tab, traj, Fi, Fd, dheld[b], ctrl, kinds, opts,
+                    ok = _rk_step(y, n, dt, tab, traj, Fi, Fd, dblock[b], ctrl, kinds, opts,
                                   work, U0, e0, K, ytmp, ynew, hdv)
                     if not ok:
                         status[b] = 3
@@ -453,7 +465,7 @@ def _build(fk: Any, jac: Any) -> Any:
                         for i in range(3):
                             Fi[i] = histI[i] + wkI[b, 0] * slope[i]
                             Fd[i] = histD[i] + wkD[b, 0] * slope[i]
-                        ok = _rk_step(y, n, dt, tab, traj, Fi, Fd, dheld[b], ctrl, kinds,
+                        ok = _rk_step(y, n, dt, tab, traj, Fi, Fd, dblock[b], ctrl, kinds,
                                       opts, work, U0, e0, K, ytmp, ynew, hdv)
                         if not ok:
                             break
@@ -1064,8 +1076,7 @@ def simulate_batch(
     HD = np.zeros((B, N + 1, 3))
     status = np.zeros(B, dtype=np.int64)
     fail_n = np.full(B, -1, dtype=np.int64)
-    dprev = np.zeros((B, 3))
-    dheld = np.zeros((B, 3))
+    dblock = np.zeros((B, 2, 3))
     Fbar = np.zeros((B, 2, 3))
     eprev = np.zeros((B, 3))
 
@@ -1074,7 +1085,7 @@ def simulate_batch(
              spec["kd"], spec["iA"], spec["iB"], spec["iC"], spec["iD"], spec["dA"],
              spec["dB"], spec["dC"], spec["dD"], spec["i_kind"], spec["d_kind"], spec["lam2"],
              spec["winv"], spec["null_gain"], null_target,
-             sat, tau, lag, jlo, jhi, spec["impulsive"], dprev, dheld, Fbar, wts["kI"],
+             sat, tau, lag, jlo, jhi, spec["impulsive"], dblock, Fbar, wts["kI"],
              wts["jI"], wts["kD"], wts["jD"], sig, jmpI, jmpD, farI, farD, eprev, Q, Uo,
              H, E, EM, HD, Fo, IS, status, fail_n, lengths)
 

@@ -26,7 +26,7 @@ def test_table1_prints_paper_beside_ours(capsys):
 
 
 def test_table1_markdown(capsys):
-    args = _parser().parse_args(["table1", "--variant", "simulink-derivative", "--markdown"])
+    args = _parser().parse_args(["table1", "--variant", "simulink-held", "--markdown"])
     assert args.func(args) == 0
     out = capsys.readouterr().out
     assert out.count("| x~ |") == 1 and "|---|" in out

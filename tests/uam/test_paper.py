@@ -123,6 +123,11 @@ def simulink():
     return paper.table1("simulink")
 
 
+@pytest.fixture(scope="module")
+def simulink_filtered():
+    return paper.table1("simulink-filtered")
+
+
 # --------------------------------------------------------------- validation
 def test_exact_pid_matches_lyapunov_closed_form(exact):
     ref = _pid_ideal_ise()
@@ -156,13 +161,13 @@ def test_oustaloup_variant_matches_state_space():
     np.testing.assert_allclose(res.pid, _pid_ideal_ise(), rtol=1e-4)
 
 
-def test_simulink_pid_near_continuous_filtered_pid(simulink):
+def test_simulink_pid_near_continuous_filtered_pid(simulink_filtered):
     # PID block derivative kd N s / (s + N), N = 100: the derivative sees the step,
     # so e jumps by 2 / (1 + kd) only. ode3 at dt = 0.01 (|N dt| = 1) stays within 1%.
     N = 100.0
     C = control.tf([KP], [1]) + control.tf([KI], [1, 0]) + control.tf([KD * N, 0], [1, N])
     ref = _pulse_ise_ss(_loop(control.ss(C)))
-    np.testing.assert_allclose(simulink.pid, ref, rtol=1e-2)
+    np.testing.assert_allclose(simulink_filtered.pid, ref, rtol=1e-2)
     assert ref < 0.3 * _pid_ideal_ise()
 
 
@@ -184,8 +189,27 @@ def test_fitted_initial_errors_reproduce_paper_pid():
     res = paper.table1("simulink", initial_error=fit.initial_error)
     np.testing.assert_allclose(res.pid, paper.TABLE1.pid, rtol=2e-3)
     np.testing.assert_allclose(res.fopid, fit.fopid, rtol=2e-3)
-    # ... and then the FOPID is worse than the PID, unlike the paper
-    assert np.all(res.fopid > res.pid)
+    # ... and the FOPID predicted from those starts is close to the paper's on x and
+    # y but not on z (the conclusion of docs/reproducibility.rst and the report)
+    rel = np.abs(res.fopid / paper.TABLE1.fopid - 1)
+    assert np.all(rel[:2] < 0.05) and rel[2] > 0.1
+
+
+def test_simulink_reproduces_the_x_column_only(simulink):
+    # the conclusions of the report and docs/reproducibility.rst, column by column
+    T = paper.TABLE1
+    for ours, theirs in ((simulink.pid, T.pid), (simulink.fopid, T.fopid)):
+        rel = np.abs(ours / theirs - 1)
+        assert rel[0] < 0.05 and np.all(rel[1:] > 0.15)
+    assert abs(simulink.average - T.average) < 1.0
+
+
+def test_simulink_pid_level_follows_the_derivative_block_stage_rule(simulink):
+    # ode3 with a Derivative block at kd = 1 leaves a / (1 + g), g = 2/9 - 1/3 + 4/9 =
+    # 1/3, of each step in the error; after the few-step transient the loop is the
+    # ideal PID's (e' = -(kp e + ki z) / (1 + kd)), so ISE ~ ideal * (1 + g)^-2
+    g = 2 / 9 - 1 / 3 + 4 / 9
+    np.testing.assert_allclose(simulink.pid, _pid_ideal_ise() / (1 + g) ** 2, rtol=1.5e-2)
 
 
 def _van_loan(A, Q, T):

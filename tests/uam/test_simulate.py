@@ -96,12 +96,12 @@ def test_pid_filtered_matches_matrix_exponential(model):
     np.testing.assert_allclose(res.e[k::100, 0], ref, atol=1e-8)
 
 
-def test_pid_simulink_derivative_matches_scalar_recursion(model):
-    # independent scalar model of the Simulink diagram: RK4 with the derivative
-    # block output held at (e_k - e_k-1)/dt over each major step
+def test_pid_held_quotient_matches_scalar_recursion(model):
+    # independent scalar model of the held quotient: RK4 with the derivative
+    # output held at (e_k - e_k-1)/dt over each major step
     kp, ki, kd, dt = 3.0, 0.1, 0.5, 1e-2
     traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
-    res = simulate(model, PIDController(kp, ki, kd, derivative="simulink"), traj, 1.0, dt)
+    res = simulate(model, PIDController(kp, ki, kd, derivative="held-quotient"), traj, 1.0, dt)
     e0 = res.e[0, 0]
     h, z, e_prev = traj.hd(0.0)[0] - e0, 0.0, e0
     out = [e0]
@@ -495,9 +495,9 @@ def test_bad_combinations(model):
         simulate("uam", PIDController(1, 0, 0), traj, 1.0, 0.01)
 
 
-def test_fopid_simulink_matches_scalar_block_diagram(model):
+def test_fopid_held_quotient_matches_scalar_block_diagram(model):
     # independent scalar model of ki Oust(s^-lam) + kd d/dt[Oust(s^(mu-1))], the
-    # Derivative block held over each major step, RK4 on [h, x_I, x_D]
+    # difference quotient held over each major step, RK4 on [h, x_I, x_D]
     import fotf
     from fotf.approx import to_ss
 
@@ -511,7 +511,8 @@ def test_fopid_simulink_matches_scalar_block_diagram(model):
     AD, BD, CD, DD = (np.asarray(m, float) for m in (SD.A, SD.B, SD.C, SD.D))
     nI, nD = AI.shape[0], AD.shape[0]
     traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
-    c = FOPIDController(kp, ki, kd, lam, mu, realisation="simulink", band=band, order=order)
+    c = FOPIDController(kp, ki, kd, lam, mu, realisation="held-quotient", band=band,
+                        order=order)
     res = simulate(model, c, traj, 1.0, dt)
     y = np.zeros(1 + nI + nD)
     y[0] = traj.hd(0.0)[0] - res.e[0, 0]
@@ -597,10 +598,10 @@ def _still(model, arm):
     [
         lambda **kw: PIDController(3, 0.1, 1, **kw),
         lambda **kw: PIDController(3, 0.1, 1, derivative="filtered", **kw),
-        lambda **kw: PIDController(3, 0.1, 1, derivative="simulink", **kw),
+        lambda **kw: PIDController(3, 0.1, 1, derivative="held-quotient", **kw),
         lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, **kw),
         lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="oustaloup", **kw),
-        lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="simulink", **kw),
+        lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="held-quotient", **kw),
     ],
 )
 def test_null_task_leaves_the_task_error_unchanged(model, make):
@@ -609,6 +610,29 @@ def test_null_task_leaves_the_task_error_unchanged(model, make):
     plain = simulate(model, make(), traj, 1.0, 1e-3)
     homed = simulate(model, make(null_gain=3.0, null_target=[0.4, 0.3, 1.2]), traj, 1.0, 1e-3)
     np.testing.assert_allclose(homed.e, plain.e, atol=1e-9)
+    assert np.max(np.abs(homed.q[:, 4:] - plain.q[:, 4:])) > 0.3
+
+
+@pytest.mark.parametrize(
+    ("make", "tol"),
+    [
+        (lambda **kw: PIDController(3, 0.1, 1, derivative="simulink", **kw), 1e-6),
+        (lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="simulink", **kw),
+         3e-7),
+    ],
+)
+def test_null_task_with_a_derivative_block(model, make, tol):
+    # With a Derivative block at every stage the step's pulse a/dt moves the stage
+    # states by O(a) within one step (for the PID at kd = 1 under RK4 the stages
+    # alternate by +-a); along those excursions J (I - J# J) = 0 holds only to first
+    # order, and the curvature of the kinematics, different with the arm elsewhere,
+    # leaves a difference of O(a^2) that does not shrink with dt (PID, 7.7e-7 at
+    # dt = 1e-3 and 7.4e-7 at 2.5e-4), O(a^2 dt) for the FOPID (2.1e-7 at 1e-3)
+    traj = helix(steps=[(0.5, [0.02, -0.01, 0.01])])
+    plain = simulate(model, make(), traj, 1.0, 1e-3)
+    homed = simulate(model, make(null_gain=3.0, null_target=[0.4, 0.3, 1.2]), traj, 1.0, 1e-3)
+    np.testing.assert_allclose(homed.e, plain.e, atol=tol)
+    assert np.max(np.abs(homed.e - plain.e)) > 1e-2 * tol  # the effect is real, not zero
     assert np.max(np.abs(homed.q[:, 4:] - plain.q[:, 4:])) > 0.3
 
 
