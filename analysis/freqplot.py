@@ -1,9 +1,13 @@
-"""Bode and Nyquist plots of the exact fractional frequency response.
+"""Deprecated names for the exact Bode and Nyquist plots, now in :mod:`fotf`.
 
-Thin wrappers: each system is evaluated exactly on ``s = j omega`` (principal branch,
-exact delay) into a named :class:`control.FrequencyResponseData`, and the drawing is
-left to :func:`control.bode_plot` / :func:`control.nyquist_plot`. They take ``ax=``,
-return python-control's :class:`control.ControlPlot` and never call ``plt.show()``.
+:func:`fotf.bode_plot`, :func:`fotf.nyquist_plot`, :func:`fotf.nichols_plot` and
+:func:`fotf.frequency_response` take FOTFs, python-control systems and lists
+mixing them with python-control's signatures; name a system with
+``fotf.fotf(G, name="PID")`` instead of passing ``labels``. The three functions
+below are kept for existing callers: each converts its arguments and calls the
+:mod:`fotf` function (no second implementation), with a ``DeprecationWarning``
+that names the replacement. Without `omega` they keep their old grid,
+``freq.omega_num`` points in ``freq.omega_limits``.
 """
 
 from __future__ import annotations
@@ -13,7 +17,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import control
-import numpy as np
 from numpy.typing import ArrayLike
 
 import fotf
@@ -22,10 +25,37 @@ from fotf.config import get_default
 __all__ = ["exact_frequency_responses", "exact_bode_plot", "exact_nyquist_plot"]
 
 
+def _named(systems: Any, labels: Sequence[str] | None, replacement: str) -> list[fotf.FOTF]:
+    warnings.warn(
+        f"analysis.freqplot is deprecated; call {replacement} with systems named by "
+        "fotf.fotf(G, name=...) instead",
+        DeprecationWarning,
+        stacklevel=3,
+    )
+    items = list(systems) if isinstance(systems, (list, tuple)) else [systems]
+    if labels is None:
+        labels = [f"G{i + 1}" for i in range(len(items))]
+    labels = list(labels)
+    if len(labels) != len(items):
+        raise ValueError(
+            f"labels must have one entry per system ({len(items)}), got {len(labels)}"
+        )
+    return [fotf.fotf(G, name=str(label)) for G, label in zip(items, labels, strict=True)]
+
+
+def _old_grid(omega: ArrayLike | None) -> dict[str, Any]:
+    if omega is not None:
+        return {"omega": omega}
+    return {
+        "omega_limits": get_default("freq.omega_limits"),
+        "omega_num": get_default("freq.omega_num"),
+    }
+
+
 def exact_frequency_responses(
     systems: Any, omega: ArrayLike | None = None, labels: Sequence[str] | None = None
 ) -> list[control.FrequencyResponseData]:
-    """Exact responses of one or several systems as named FRDs.
+    """Deprecated: use :func:`fotf.frequency_response` on named systems.
 
     Parameters
     ----------
@@ -35,8 +65,7 @@ def exact_frequency_responses(
         Frequencies in rad/s (> 0). Default: ``freq.omega_num`` log-spaced points in
         ``freq.omega_limits``.
     labels : sequence of str, optional
-        One name per system (default ``"G1"``, ``"G2"``, ...); python-control uses
-        them for legends.
+        One name per system (default ``"G1"``, ``"G2"``, ...).
 
     Returns
     -------
@@ -50,32 +79,16 @@ def exact_frequency_responses(
 
     Examples
     --------
+    >>> import warnings
     >>> from analysis.freqplot import exact_frequency_responses
-    >>> frd, = exact_frequency_responses("1/(s^0.5 + 1)", omega=[1.0], labels=["G"])
-    >>> frd.name, round(complex(frd.frdata[0, 0, 0]).real, 6)
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore", DeprecationWarning)
+    ...     frd, = exact_frequency_responses("1/(s^0.5 + 1)", omega=[1.0], labels=["G"])
+    >>> frd.sysname, round(complex(frd.frdata[0, 0, 0]).real, 6)
     ('G', 0.5)
     """
-    if isinstance(systems, (list, tuple)):
-        items = list(systems)
-    else:
-        items = [systems]
-    if labels is None:
-        labels = [f"G{i + 1}" for i in range(len(items))]
-    labels = list(labels)
-    if len(labels) != len(items):
-        raise ValueError(
-            f"labels must have one entry per system ({len(items)}), got {len(labels)}"
-        )
-    if omega is None:
-        lo, hi = get_default("freq.omega_limits")
-        omega = np.geomspace(lo, hi, get_default("freq.omega_num"))
-    omega = np.asarray(omega, dtype=float)
-    if omega.ndim != 1 or omega.size == 0 or not np.all((omega > 0) & np.isfinite(omega)):
-        raise ValueError(f"omega must be a 1-D array of finite frequencies > 0, got {omega!r}")
-    return [
-        fotf.fotf(G).frequency_response(omega, name=str(label))
-        for G, label in zip(items, labels, strict=True)
-    ]
+    named = _named(systems, labels, "fotf.frequency_response")
+    return list(fotf.frequency_response(named, **_old_grid(omega)))
 
 
 def exact_bode_plot(
@@ -85,7 +98,7 @@ def exact_bode_plot(
     labels: Sequence[str] | None = None,
     **kwargs: Any,
 ) -> control.ControlPlot:
-    """Bode plot of the exact response of one or several systems.
+    """Deprecated: use :func:`fotf.bode_plot` on named systems.
 
     Parameters
     ----------
@@ -94,28 +107,29 @@ def exact_bode_plot(
     omega : array_like, optional
         Frequencies in rad/s (see :func:`exact_frequency_responses`).
     ax : array of matplotlib.axes.Axes, optional
-        Axes to draw on (magnitude and phase), as for :func:`control.bode_plot`.
+        Axes to draw on (magnitude and phase).
     labels : sequence of str, optional
         Legend names, one per system.
     **kwargs
-        Passed to :func:`control.bode_plot` (e.g. ``dB=True``, ``deg=True``,
-        ``title=``).
+        Passed to :func:`fotf.bode_plot`.
 
     Returns
     -------
     control.ControlPlot
-        python-control's plot object (lines, axes, figure, legend).
+        python-control's plot object.
 
     Examples
     --------
-    >>> import numpy as np
+    >>> import warnings, numpy as np
     >>> from analysis.freqplot import exact_bode_plot
-    >>> cplt = exact_bode_plot(["1/s^0.5", "1/(s^1.5 + 1)"], omega=np.logspace(-2, 2, 50))
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore", DeprecationWarning)
+    ...     cplt = exact_bode_plot(["1/s^0.5", "1/(s^1.5 + 1)"], omega=np.logspace(-2, 2, 50))
     >>> cplt.axes.shape
     (2, 1)
     """
-    frds = exact_frequency_responses(systems, omega, labels)
-    return control.bode_plot(frds, ax=ax, **kwargs)
+    named = _named(systems, labels, "fotf.bode_plot")
+    return fotf.bode_plot(named, ax=ax, **_old_grid(omega), **kwargs)
 
 
 def exact_nyquist_plot(
@@ -125,13 +139,7 @@ def exact_nyquist_plot(
     labels: Sequence[str] | None = None,
     **kwargs: Any,
 ) -> control.ControlPlot:
-    """Nyquist plot of the exact response of one or several systems.
-
-    The curve is drawn from the frequency samples only (no indentation around
-    poles on the imaginary axis), so python-control's encirclement count is not a
-    stability test here and its warning about a non-closed contour is silenced; use
-    :func:`fotf.stability` (Matignon) for the closed loop. Large magnitudes are
-    compressed as python-control does (``max_curve_magnitude``).
+    """Deprecated: use :func:`fotf.nyquist_plot` on named systems.
 
     Parameters
     ----------
@@ -144,8 +152,7 @@ def exact_nyquist_plot(
     labels : sequence of str, optional
         Legend names, one per system.
     **kwargs
-        Passed to :func:`control.nyquist_plot` (e.g. ``unit_circle=True``,
-        ``max_curve_magnitude=``).
+        Passed to :func:`fotf.nyquist_plot`.
 
     Returns
     -------
@@ -154,15 +161,13 @@ def exact_nyquist_plot(
 
     Examples
     --------
-    >>> import numpy as np
+    >>> import warnings, numpy as np
     >>> from analysis.freqplot import exact_nyquist_plot
-    >>> cplt = exact_nyquist_plot("2/(s^0.5*(s + 1))", omega=np.logspace(-2, 2, 50))
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore", DeprecationWarning)
+    ...     cplt = exact_nyquist_plot("2/(s^0.5*(s + 1))", omega=np.logspace(-2, 2, 50))
     >>> len(cplt.lines)
     1
     """
-    frds = exact_frequency_responses(systems, omega, labels)
-    kwargs.setdefault("warn_encirclements", False)
-    with warnings.catch_warnings():
-        # FRD data never form a closed contour: the count warning carries no information
-        warnings.filterwarnings("ignore", message="number of encirclements")
-        return control.nyquist_plot(frds, ax=ax, **kwargs)
+    named = _named(systems, labels, "fotf.nyquist_plot")
+    return fotf.nyquist_plot(named, ax=ax, **_old_grid(omega), **kwargs)

@@ -25,6 +25,13 @@ from .core import FOTF
 from .discretize import discretize, discretize_ss
 from .fde import FDEResult, solve_fde
 from .fopid import FOPID
+from .freqplot import (
+    bode_plot,
+    default_frequency_range,
+    frequency_response,
+    nichols_plot,
+    nyquist_plot,
+)
 from .interconnect import feedback, parallel, series
 from .laplace import inverse_laplace_response
 from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
@@ -62,6 +69,12 @@ __all__ = [
     "hinf_norm",
     "margin",
     "stability_margins",
+    # frequency responses and plots (python-control's, on exact responses)
+    "bode_plot",
+    "default_frequency_range",
+    "frequency_response",
+    "nichols_plot",
+    "nyquist_plot",
     # approximations, FOPID, discretisation
     "ApproximationErrorData",
     "ApproximationInfo",

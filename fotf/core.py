@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import display as _display
-from .config import get_default
+from .lti import FractionalLTI
 
 if TYPE_CHECKING:  # pragma: no cover
     from .stability import StabilityResult
@@ -221,7 +221,7 @@ def _delays_equal(t1: float, t2: float) -> bool:
     return abs(t1 - t2) <= 1e-12 * max(1.0, abs(t1), abs(t2))
 
 
-class FOTF:
+class FOTF(FractionalLTI):
     r"""SISO fractional-order transfer function.
 
     .. math::
@@ -240,6 +240,11 @@ class FOTF:
         Denominator orders ``alpha_k`` (same length as `den`).
     delay : float, optional
         Input/output delay ``tau >= 0`` in seconds (default 0).
+    name : str, optional
+        System name, as for python-control systems (default ``"sys[k]"`` with a
+        counter); used for legends by :func:`fotf.bode_plot` and friends.
+    inputs, outputs : str or list of one str, optional
+        Names of the input and output signal (default ``"u[0]"``, ``"y[0]"``).
 
     Attributes
     ----------
@@ -251,6 +256,9 @@ class FOTF:
         as the monomial ``c s^m / 1``.
     delay : float
         The delay ``tau``.
+    name, input_labels, output_labels, ninputs, noutputs, dt
+        As for every :class:`control.LTI`: the system is SISO and continuous-time
+        (``dt = 0``).
 
     See Also
     --------
@@ -292,7 +300,12 @@ class FOTF:
         den: ArrayLike,
         den_orders: ArrayLike,
         delay: float = 0.0,
+        *,
+        name: str | None = None,
+        inputs: str | list[str] | None = None,
+        outputs: str | list[str] | None = None,
     ) -> None:
+        FractionalLTI.__init__(self, name=name, inputs=inputs, outputs=outputs)
         b = _as_real_vector(num, "num")
         nb = _as_real_vector(num_orders, "num_orders")
         a = _as_real_vector(den, "den")
@@ -335,16 +348,6 @@ class FOTF:
         self.delay = delay
 
     # ------------------------------------------------------------------ basic
-    @property
-    def ninputs(self) -> int:
-        """Number of inputs (always 1)."""
-        return 1
-
-    @property
-    def noutputs(self) -> int:
-        """Number of outputs (always 1)."""
-        return 1
-
     def is_zero(self) -> bool:
         """Whether this is the zero transfer function.
 
@@ -403,13 +406,21 @@ class FOTF:
         return np.unique(np.concatenate([self.num_orders, self.den_orders]))
 
     # ------------------------------------------------------------- evaluation
-    def __call__(self, s: ArrayLike) -> Any:
+    def __call__(
+        self, s: ArrayLike, squeeze: bool | None = None, warn_infinite: bool = True
+    ) -> Any:
         """Evaluate ``G(s)`` on the principal branch of ``s^alpha``.
 
         Parameters
         ----------
         s : complex or array_like of complex
             Points of the complex plane.
+        squeeze : bool, optional
+            python-control's convention: ``None``/``True`` give the shape of `s`,
+            ``False`` a ``(1, 1, ...)`` array (output, input, points).
+        warn_infinite : bool, optional
+            Accepted for python-control's ``LTI.__call__``; no warning is issued
+            (a pole gives ``inf`` silently).
 
         Returns
         -------
@@ -435,7 +446,7 @@ class FOTF:
         origin = s_arr == 0
         if np.any(origin):
             value[origin] = self._value_at_origin()
-        return complex(value[0]) if scalar else value
+        return self._squeezed(value, scalar, squeeze)
 
     def _value_at_origin(self) -> complex:
         if self.is_zero():
@@ -448,50 +459,6 @@ class FOTF:
         if low > 0:
             return 0.0
         return complex(self.num[-1] / self.den[-1])
-
-    def frequency_response(
-        self, omega: ArrayLike | None = None, *, name: str | None = None
-    ) -> control.FrequencyResponseData:
-        """Exact frequency response ``G(j omega)`` as python-control FRD.
-
-        Parameters
-        ----------
-        omega : array_like, optional
-            Angular frequencies in rad/s (finite, >= 0). Default: ``freq.omega_num``
-            log-spaced points in ``freq.omega_limits`` (see :mod:`fotf.config`).
-        name : str, optional
-            Name of the returned system (default ``"G"``); python-control's
-            ``bode_plot`` needs a named FRD.
-
-        Returns
-        -------
-        control.FrequencyResponseData
-            The values ``G(j omega)`` including the delay factor ``exp(-j omega tau)``;
-            it can be passed to ``control.bode_plot``, ``control.nyquist_plot`` and
-            ``control.nichols_plot``.
-
-        Examples
-        --------
-        >>> import numpy as np
-        >>> from fotf import FOTF
-        >>> G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])
-        >>> frd = G.frequency_response([0.1, 1.0, 10.0])
-        >>> bool(np.allclose(frd.frdata[0, 0], G(1j * np.array([0.1, 1.0, 10.0]))))
-        True
-        """
-        if omega is None:
-            lo, hi = get_default("freq.omega_limits")
-            omega_arr = np.logspace(np.log10(lo), np.log10(hi), get_default("freq.omega_num"))
-        else:
-            omega_arr = _as_real_vector(omega, "omega")
-            if np.any(omega_arr < 0):
-                raise ValueError(f"omega must be >= 0, got {omega_arr.min()}")
-        if name is None:
-            name = "G"
-        if not isinstance(name, str):
-            raise TypeError(f"name must be a string, got {name!r}")
-        resp = self(1j * omega_arr)
-        return control.FrequencyResponseData(resp, omega_arr, name=name)
 
     def dcgain(self) -> float:
         """Steady-state gain, the limit of ``G(s)`` as ``s -> 0``.

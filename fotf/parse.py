@@ -301,7 +301,7 @@ def parse(text: str) -> FOTF:
     return _Parser(joined).parse()
 
 
-def fotf(x: Any) -> FOTF:
+def fotf(x: Any, *, name: str | None = None) -> FOTF:
     """Create an FOTF from a string, a system or a number.
 
     Parameters
@@ -314,7 +314,10 @@ def fotf(x: Any) -> FOTF:
         * a SISO continuous-time python-control ``TransferFunction`` or
           ``StateSpace`` (integer orders);
         * a real number (a static gain);
-        * an :class:`FOTF` (returned unchanged).
+        * an :class:`FOTF` (returned unchanged unless `name` is given).
+    name : str, optional
+        System name, as python-control's ``tf(..., name=...)``; a named copy is
+        returned (default: python-control's ``"sys[k]"`` for a new system).
 
     Returns
     -------
@@ -348,7 +351,10 @@ def fotf(x: Any) -> FOTF:
     -----
     s + 2
     """
-    return _to_fotf(x, "x")
+    G = _to_fotf(x, "x")
+    if name is None:
+        return G
+    return FOTF(G.num, G.num_orders, G.den, G.den_orders, G.delay, name=name)
 
 
 def _to_fotf(x: Any, name: str) -> FOTF:

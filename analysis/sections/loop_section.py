@@ -12,7 +12,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis.freqplot import exact_bode_plot, exact_nyquist_plot
+import fotf
 from analysis.loop import (
     LoopReport,
     axis_loop,
@@ -112,23 +112,20 @@ def build(outdir: Path) -> Section:
     outdir.mkdir(parents=True, exist_ok=True)
     g = PAPER_GAINS
     loops = {
-        "PID": axis_loop("pid", kp=g["kp"], ki=g["ki"], kd=g["kd"]),
-        "FOPID": axis_loop("fopid", **g),
+        "PID": fotf.fotf(axis_loop("pid", kp=g["kp"], ki=g["ki"], kd=g["kd"]), name="PID"),
+        "FOPID": fotf.fotf(axis_loop("fopid", **g), name="FOPID"),
     }
     reports = [loop_report(L, name) for name, L in loops.items()]
     omega = np.logspace(-3, 3, 1200)
 
-    bode = exact_bode_plot(
-        list(loops.values()), omega=omega, labels=list(loops), title="Exact Bode: L = C/s"
-    )
+    bode = fotf.bode_plot(list(loops.values()), omega, title="Exact Bode: L = C/s")
     bode_path = outdir / "bode.png"
     bode.figure.savefig(bode_path, dpi=110)
     plt.close(bode.figure)
 
-    nyq = exact_nyquist_plot(
+    nyq = fotf.nyquist_plot(
         list(loops.values()),
-        omega=omega,
-        labels=list(loops),
+        omega,
         unit_circle=True,
         title="Exact Nyquist: L = C/s (ω from 1e-3 to 1e3 rad/s)",
     )

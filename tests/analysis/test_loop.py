@@ -11,6 +11,7 @@ import control as ct
 import numpy as np
 import pytest
 
+import fotf
 from analysis.freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from analysis.loop import (
     axis_loop,
@@ -158,11 +159,30 @@ def test_loop_report_rejects_delay():
 
 def test_frequency_responses_are_exact():
     w = np.logspace(-2, 2, 11)
-    (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=w, labels=["FO"])
+    frd = fotf.fotf(axis_loop("fopid"), name="FO").frequency_response(w)
     assert frd.name == "FO"
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
-    with pytest.raises(ValueError, match="labels"):
+
+
+def test_deprecated_freqplot_names_delegate_to_fotf():
+    w = np.logspace(-2, 2, 11)
+    with pytest.warns(DeprecationWarning, match="fotf.frequency_response"):
+        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=w, labels=["FO"])
+    assert frd.name == "FO"
+    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
+    with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="labels"):
         exact_frequency_responses([axis_loop("pid")], labels=["a", "b"])
+    # without omega the old grid: freq.omega_num points in freq.omega_limits
+    with pytest.warns(DeprecationWarning):
+        (frd,) = exact_frequency_responses(axis_loop("pid"))
+    lo, hi = fotf.get_default("freq.omega_limits")
+    assert frd.omega.size == fotf.get_default("freq.omega_num")
+    assert frd.omega[0] == pytest.approx(lo, rel=1e-12)
+    assert frd.omega[-1] == pytest.approx(hi, rel=1e-12)
+    with pytest.warns(DeprecationWarning, match="fotf.nyquist_plot"):
+        nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w)
+    xy = nyq.lines[0][0].get_xydata()
+    assert np.allclose(xy[:, 0] + 1j * xy[:, 1], _fopid_loop_direct(w), rtol=1e-12)
 
 
 def test_plots_draw_on_given_axes():
@@ -170,13 +190,15 @@ def test_plots_draw_on_given_axes():
 
     w = np.logspace(-2, 2, 50)
     fig, axs = plt.subplots(2, 1)
-    cplt = exact_bode_plot([axis_loop("pid"), axis_loop("fopid")], omega=w, ax=axs)
+    with pytest.warns(DeprecationWarning, match="fotf.bode_plot"):
+        cplt = exact_bode_plot([axis_loop("pid"), axis_loop("fopid")], omega=w, ax=axs)
     assert cplt.figure is fig
     # magnitude lines carry the exact values
     ydata = cplt.lines[0, 0][1].get_ydata()
     assert np.allclose(ydata, np.abs(_fopid_loop_direct(w)), rtol=1e-12)
+    assert [line.get_label() for line in cplt.lines[0, 0]] == ["G1", "G2"]
     fig2, ax2 = plt.subplots()
-    nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w, ax=ax2)
+    nyq = fotf.nyquist_plot(axis_loop("fopid"), omega=w, ax=ax2)
     assert nyq.figure is fig2
 
 
