@@ -882,7 +882,9 @@ class FOTF(FractionalLTI):
     def __repr__(self) -> str:
         return (
             f"FOTF({self.num.tolist()!r}, {self.num_orders.tolist()!r}, "
-            f"{self.den.tolist()!r}, {self.den_orders.tolist()!r}, delay={self.delay!r})"
+            f"{self.den.tolist()!r}, {self.den_orders.tolist()!r}, delay={self.delay!r}"
+            + ("" if self._generic_name_check() else f", name={self.name!r}")
+            + ")"
         )
 
     def _repr_html_(self) -> str:

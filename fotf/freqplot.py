@@ -7,7 +7,7 @@ data, and ``nyquist_plot`` does the same; so ``control.bode_plot(G)`` fails for 
 lists mixing them, with python-control's signatures and keywords. They put every
 system on one frequency grid, evaluate it there exactly (``G(j omega)`` for an
 FOTF, python-control's own evaluation for its systems; an FRD keeps its
-frequencies unless a grid is asked for), and hand the responses to python-control's
+frequencies), and hand the responses to python-control's
 ``bode_plot``, ``nyquist_plot`` and ``nichols_plot``, returning its
 :class:`control.ControlPlot`. They never call ``plt.show()``.
 
@@ -98,12 +98,15 @@ def _as_list(data: Any) -> tuple[list[Any], bool]:
     if not items:
         raise ValueError("data must hold at least one system, got an empty list")
     for i, item in enumerate(items):
+        if not isinstance(item, control.LTI) and hasattr(item, "to_fotf"):
+            items[i] = item = item.to_fotf()  # a fotf.FOPID
         if not isinstance(item, control.LTI):
             where = f"data[{i}]" if was_list else "data"
             hint = f"; build it with fotf.fotf({item!r})" if isinstance(item, str) else ""
             raise TypeError(
-                f"{where} must be an FOTF, a python-control system (TransferFunction, "
-                f"StateSpace) or a FrequencyResponseData, got {type(item).__name__}{hint}"
+                f"{where} must be an FOTF (or FOPID), a python-control system "
+                "(TransferFunction, StateSpace) or a FrequencyResponseData, got "
+                f"{type(item).__name__}{hint}"
             )
     return items, was_list
 
@@ -201,8 +204,10 @@ def default_frequency_range(
             f"feature_periphery_decades must be a number in (0, 10], got {fpd!r}"
         )
     eps = 10.0 ** (-float(fpd))
-    log_lo: list[float] = []
+    log_lo: list[float] = []  # from models: rounded out to decades, clipped
     log_hi: list[float] = []
+    data_lo: list[float] = []  # python-control's ranges and FRDs: as they are
+    data_hi: list[float] = []
     cap_lo, cap_hi = get_default("freq.omega_limits")
     for item in items:
         G = _as_model(item)
@@ -219,19 +224,23 @@ def default_frequency_range(
             for f in bare:
                 log_lo.append(math.log10(f) - fpd)
                 log_hi.append(math.log10(f) + fpd)
-        elif isinstance(item, control.FrequencyResponseData):
-            log_lo.append(math.log10(max(float(np.min(item.omega)), 1e-300)))
-            log_hi.append(math.log10(float(np.max(item.omega))))
         else:
-            w = control.frequency_response(item, omega_num=2, Hz=Hz).omega
-            log_lo.append(math.log10(float(w[0])))
-            log_hi.append(math.log10(float(w[-1])))
-    shift = math.log10(2 * math.pi) if Hz else 0.0
-    lo = math.floor(min(log_lo) - shift + 1e-9) + shift
-    hi = math.ceil(max(log_hi) - shift - 1e-9) + shift
-    lo = max(lo, math.log10(cap_lo))
-    hi = min(hi, math.log10(cap_hi))
-    if hi <= lo:
+            if isinstance(item, control.FrequencyResponseData):
+                w = item.omega
+            else:  # python-control's own default (discrete time: up to pi/dt)
+                w = control.frequency_response(item, Hz=Hz).omega
+            w = w[w > 0]
+            if w.size:
+                data_lo.append(math.log10(float(np.min(w))))
+                data_hi.append(math.log10(float(np.max(w))))
+    lo, hi = math.inf, -math.inf
+    if log_lo:
+        shift = math.log10(2 * math.pi) if Hz else 0.0
+        lo = max(math.floor(min(log_lo) - shift + 1e-9) + shift, math.log10(cap_lo))
+        hi = min(math.ceil(max(log_hi) - shift - 1e-9) + shift, math.log10(cap_hi))
+    lo = min([lo, *data_lo])
+    hi = max([hi, *data_hi])
+    if not hi > lo:
         lo, hi = math.log10(cap_lo), math.log10(cap_hi)
     return np.logspace(lo, hi, num)
 
@@ -259,11 +268,13 @@ def _grid(
 
 
 def _response(item: Any, grid: np.ndarray | None, given: bool, squeeze: Any = None) -> Any:
-    """One system's response on `grid` (an FRD keeps its own unless `given`)."""
+    """One system's response on `grid`; an FRD keeps its own frequencies."""
     if isinstance(item, FOTF):
         return item.frequency_response(grid, squeeze=squeeze, name=item.name)
-    if isinstance(item, control.FrequencyResponseData) and not given:
+    if isinstance(item, control.FrequencyResponseData):
         return item
+    if control.isdtime(item, strict=True) and not given:
+        grid = grid[grid < math.pi / item.dt]  # python-control stops at pi/dt
     return control.frequency_response(item, grid, squeeze=squeeze)
 
 

@@ -33,7 +33,7 @@ import control
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["FractionalLTI", "RATIONAL_ONLY"]
+__all__ = ["FractionalLTI", "PLOTS_NEED_RESPONSES", "RATIONAL_ONLY"]
 
 #: what to call instead of the python-control functions that need a rational model
 RATIONAL_ONLY = (
@@ -45,6 +45,20 @@ RATIONAL_ONLY = (
     "fotf.series, fotf.parallel or G * H, G + H (instead of control.* with a "
     "TransferFunction/StateSpace on the left: convert it with fotf.fotf(H)); for a "
     "rational model, G.approx(...) (TransferFunction) or G.to_ss(...) (StateSpace)"
+)
+
+
+#: attributes of response data that python-control's plot functions read from
+#: anything that is not a StateSpace or TransferFunction (bode_plot: plot_phase,
+#: frdata; nichols_plot: magnitude; nyquist_plot: response)
+_RESPONSE_ATTRIBUTES = frozenset({"plot_phase", "frdata", "magnitude", "phase", "response"})
+
+#: what to call instead of python-control's frequency plots
+PLOTS_NEED_RESPONSES = (
+    "python-control's bode_plot, nyquist_plot and nichols_plot compute a response only "
+    "for StateSpace/TransferFunction and read any other system as response data; call "
+    "fotf.bode_plot(G), fotf.nyquist_plot(G) or fotf.nichols_plot(G) (python-control's "
+    "signatures, exact responses), or pass G.frequency_response(omega) to control.bode_plot"
 )
 
 
@@ -216,6 +230,15 @@ class FractionalLTI(control.LTI):
         from .margins import bandwidth
 
         return bandwidth(self, dbdrop=dbdrop)
+
+    def __getattr__(self, name: str) -> Any:
+        # only reached for attributes that do not exist
+        if name in _RESPONSE_ATTRIBUTES:
+            raise AttributeError(
+                f"{type(self).__name__!r} object has no attribute {name!r}: "
+                + PLOTS_NEED_RESPONSES
+            )
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     # ------------------------------------------- refused: needs a rational model
     def __float__(self) -> float:

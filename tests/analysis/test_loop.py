@@ -180,8 +180,8 @@ def test_deprecated_freqplot_names_delegate_to_fotf():
     assert frd.omega[0] == pytest.approx(lo, rel=1e-12)
     assert frd.omega[-1] == pytest.approx(hi, rel=1e-12)
     with pytest.warns(DeprecationWarning, match="fotf.nyquist_plot"):
-        nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w)
-    xy = nyq.lines[0][0].get_xydata()
+        nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w, max_curve_magnitude=1e6)
+    xy = nyq.lines[0][0][0].get_xydata()
     assert np.allclose(xy[:, 0] + 1j * xy[:, 1], _fopid_loop_direct(w), rtol=1e-12)
 
 
