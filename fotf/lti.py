@@ -27,6 +27,7 @@ is tabulated in the getting-started guide.
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 import control
@@ -74,6 +75,33 @@ def _signal_names(value: Any, name: str) -> Any:
         f"{name} must be one signal name (a str or a list of one str; an FOTF is SISO), "
         f"got {value!r}"
     )
+
+
+def _routed(module: str, func: str, returns: str, summary: str, example: str) -> Any:
+    """An ``LTI`` method that calls ``fotf.<func>(self, ...)`` (python-control's would fail)."""
+
+    def method(self: Any, *args: Any, **kwargs: Any) -> Any:
+        return getattr(importlib.import_module(f"fotf.{module}"), func)(self, *args, **kwargs)
+
+    method.__name__ = method.__qualname__ = func
+    method.__doc__ = f"""{summary}: :func:`fotf.{func}` (``G.{func}(...)``).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            Passed to :func:`fotf.{func}`.
+
+        Returns
+        -------
+        {returns}
+            As :func:`fotf.{func}`.
+
+        Examples
+        --------
+        >>> import fotf
+        {example.replace(chr(10), chr(10) + " " * 8)}
+        """
+    return method
 
 
 class FractionalLTI(control.LTI):
@@ -303,148 +331,31 @@ class FractionalLTI(control.LTI):
             "or G.to_ss(...) for a rational state-space approximation"
         )
 
-    def step_response(self, *args: Any, **kwargs: Any) -> Any:
-        """Exact step response: :func:`fotf.step_response` (``G.step_response()``).
-
-        Parameters
-        ----------
-        *args, **kwargs
-            Passed to :func:`fotf.step_response`.
-
-        Returns
-        -------
-        control.TimeResponseData
-            As :func:`fotf.step_response`.
-
-        Examples
-        --------
-        >>> import fotf
-        >>> resp = fotf.fotf("1/(s + 1)").step_response([0.0, 1.0])
-        >>> round(float(resp.outputs[-1]), 3)
-        0.632
-        """
-        from .timeresp import step_response
-
-        return step_response(self, *args, **kwargs)
-
-    def impulse_response(self, *args: Any, **kwargs: Any) -> Any:
-        """Exact impulse response: :func:`fotf.impulse_response`.
-
-        Parameters
-        ----------
-        *args, **kwargs
-            Passed to :func:`fotf.impulse_response`.
-
-        Returns
-        -------
-        control.TimeResponseData
-            As :func:`fotf.impulse_response`.
-
-        Examples
-        --------
-        >>> import fotf
-        >>> resp = fotf.fotf("1/(s + 1)").impulse_response([0.5, 1.0])
-        >>> round(float(resp.outputs[-1]), 4)
-        0.3679
-        """
-        from .timeresp import impulse_response
-
-        return impulse_response(self, *args, **kwargs)
-
-    def forced_response(self, *args: Any, **kwargs: Any) -> Any:
-        """Exact forced response: :func:`fotf.forced_response`.
-
-        Parameters
-        ----------
-        *args, **kwargs
-            Passed to :func:`fotf.forced_response`.
-
-        Returns
-        -------
-        control.TimeResponseData
-            As :func:`fotf.forced_response`.
-
-        Examples
-        --------
-        >>> import numpy as np, fotf
-        >>> t = np.linspace(0, 1, 101)
-        >>> resp = fotf.fotf("1/(s + 1)").forced_response(t, np.ones_like(t))
-        >>> round(float(resp.outputs[-1]), 3)
-        0.632
-        """
-        from .timeresp import forced_response
-
-        return forced_response(self, *args, **kwargs)
-
-    def bode_plot(self, *args: Any, **kwargs: Any) -> control.ControlPlot:
-        """Bode plot of the exact response: :func:`fotf.bode_plot`.
-
-        Parameters
-        ----------
-        *args, **kwargs
-            Passed to :func:`fotf.bode_plot`.
-
-        Returns
-        -------
-        control.ControlPlot
-            python-control's plot object.
-
-        Examples
-        --------
-        >>> import fotf
-        >>> cplt = fotf.fotf("1/(s^0.5 + 1)").bode_plot()
-        >>> cplt.axes.shape
-        (2, 1)
-        """
-        from .freqplot import bode_plot
-
-        return bode_plot(self, *args, **kwargs)
-
-    def nyquist_plot(self, *args: Any, **kwargs: Any) -> control.ControlPlot:
-        """Nyquist plot of the exact response: :func:`fotf.nyquist_plot`.
-
-        Parameters
-        ----------
-        *args, **kwargs
-            Passed to :func:`fotf.nyquist_plot`.
-
-        Returns
-        -------
-        control.ControlPlot
-            python-control's plot object.
-
-        Examples
-        --------
-        >>> import fotf
-        >>> cplt = fotf.fotf("1/(s^0.5 + 1)").nyquist_plot()
-        >>> len(cplt.lines)
-        1
-        """
-        from .freqplot import nyquist_plot
-
-        return nyquist_plot(self, *args, **kwargs)
-
-    def nichols_plot(self, *args: Any, **kwargs: Any) -> control.ControlPlot:
-        """Nichols plot of the exact response: :func:`fotf.nichols_plot`.
-
-        Parameters
-        ----------
-        *args, **kwargs
-            Passed to :func:`fotf.nichols_plot`.
-
-        Returns
-        -------
-        control.ControlPlot
-            python-control's plot object.
-
-        Examples
-        --------
-        >>> import fotf
-        >>> cplt = fotf.fotf("1/(s^0.5 + 1)").nichols_plot()
-        >>> len(cplt.lines[0])
-        1
-        """
-        from .freqplot import nichols_plot
-
-        return nichols_plot(self, *args, **kwargs)
+    step_response = _routed(
+        "timeresp", "step_response", "control.TimeResponseData", "Exact step response",
+        ">>> resp = fotf.fotf('1/(s + 1)').step_response([0.0, 1.0])\n"
+        ">>> round(float(resp.outputs[-1]), 3)\n0.632",
+    )
+    impulse_response = _routed(
+        "timeresp", "impulse_response", "control.TimeResponseData", "Exact impulse response",
+        ">>> resp = fotf.fotf('1/(s + 1)').impulse_response([0.5, 1.0])\n"
+        ">>> round(float(resp.outputs[-1]), 4)\n0.3679",
+    )
+    forced_response = _routed(
+        "timeresp", "forced_response", "control.TimeResponseData", "Exact forced response",
+        ">>> resp = fotf.fotf('1/(s + 1)').forced_response([0.0, 1.0], [1.0, 1.0])\n"
+        ">>> resp.outputs.shape\n(2,)",
+    )
+    bode_plot = _routed(
+        "freqplot", "bode_plot", "control.ControlPlot", "Bode plot of the exact response",
+        ">>> fotf.fotf('1/(s^0.5 + 1)').bode_plot().axes.shape\n(2, 1)",
+    )
+    nyquist_plot = _routed(
+        "freqplot", "nyquist_plot", "control.ControlPlot", "Nyquist plot of the exact response",
+        ">>> len(fotf.fotf('1/(s^0.5 + 1)').nyquist_plot().lines)\n1",
+    )
+    nichols_plot = _routed(
+        "freqplot", "nichols_plot", "control.ControlPlot", "Nichols plot of the exact response",
+        ">>> len(fotf.fotf('1/(s^0.5 + 1)').nichols_plot().lines)\n1",
+    )
 

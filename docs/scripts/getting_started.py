@@ -2,7 +2,6 @@
 
 from pathlib import Path
 
-import control
 import matplotlib
 
 matplotlib.use("Agg")
@@ -17,13 +16,10 @@ OUT = Path(__file__).resolve().parents[1] / "_static" / "generated"
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     omega = np.logspace(-2, 2, 400)
-    G = fotf.fotf("1/(s^0.5 + 1)")
-    Gd = fotf.fotf("exp(-0.2*s)/(s^0.5 + 1)")
+    G = fotf.fotf("1/(s^0.5 + 1)", name="G")
+    Gd = fotf.fotf("exp(-0.2*s)/(s^0.5 + 1)", name="G_delay")
     fig, axs = plt.subplots(2, 1, figsize=(6.4, 4.8), squeeze=False)
-    control.bode_plot(
-        [G.frequency_response(omega, name="G"), Gd.frequency_response(omega, name="G_delay")],
-        ax=axs,
-    )
+    fotf.bode_plot([G, Gd], omega, ax=axs)
     fig.savefig(OUT / "getting_started_bode.png", dpi=90)
     plt.close(fig)
 

@@ -307,3 +307,15 @@ def test_sympy_round_trip_of_a_named_system(G):
 
     back = fotf.from_sympy(G.to_sympy(), sympy.Symbol("s"))
     assert back == G
+
+
+def test_default_grid_without_poles_for_incommensurate_orders():
+    # G.poles() refuses here, so python-control's default grid does too; fotf's does not
+    G = fotf.fotf("1/(s^1.41421356 + s^0.3 + 1)")
+    with pytest.raises(ValueError, match="max_degree"):
+        control.frequency_response(G)
+    resp = fotf.frequency_response(G)
+    w = resp.omega
+    ref = 1 / ((1j * w) ** 1.41421356 + (1j * w) ** 0.3 + 1)
+    assert np.allclose(resp.frdata[0, 0], ref, rtol=1e-13, atol=0)
+    assert np.allclose(control.frequency_response(G, OMEGA).frdata[0, 0], G(1j * OMEGA))
