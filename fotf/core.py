@@ -276,7 +276,11 @@ class FOTF(FractionalLTI):
     decimals are snapped to it, so ``s**0.8 * s**0.1`` has the order ``0.9``.
     ``tf / G`` with a python-control ``tf`` on the left raises python-control's
     own ``TypeError`` (its ``__truediv__`` does not return ``NotImplemented``);
-    write ``fotf.fotf(tf) / G``.
+    write ``fotf.fotf(tf) / G``. An FOTF is a SISO continuous-time
+    :class:`control.LTI` (base :class:`fotf.lti.FractionalLTI`): python-control's
+    ``frequency_response``, ``evalfr``, ``dcgain``, ``series``, ``parallel`` and
+    ``feedback`` take it; :func:`fotf.bode_plot` and friends plot it; calls that need
+    a rational model refuse with a message naming the exact ``fotf`` function.
 
     Examples
     --------

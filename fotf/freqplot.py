@@ -65,6 +65,7 @@ import control.freqplot as _ct_freqplot
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .approx import _check_int
 from .config import get_default
 from .core import FOTF
 from .margins import _hi_dominance, _lo_dominance
@@ -139,9 +140,7 @@ def _check_limits(omega_limits: Any) -> tuple[float, float]:
 
 def _check_num(omega_num: Any) -> int:
     num = control.config.defaults["freqplot.number_of_samples"] if omega_num is None else omega_num
-    if isinstance(num, bool) or not isinstance(num, (int, np.integer)) or num < 2:
-        raise ValueError(f"omega_num must be an integer >= 2, got {omega_num!r}")
-    return int(num)
+    return _check_int(num, "omega_num", 2)
 
 
 # ------------------------------------------------------------ default grid

@@ -98,7 +98,7 @@ def test_default_frequency_range_options(G, P):
     [
         ({"feature_periphery_decades": 0}, ValueError, "feature_periphery_decades"),
         ({"omega_num": 1}, ValueError, "omega_num must be an integer >= 2, got 1"),
-        ({"omega_num": 2.5}, ValueError, "omega_num"),
+        ({"omega_num": 2.5}, TypeError, "omega_num must be an integer >= 2, got 2.5"),
     ],
 )
 def test_default_frequency_range_bad_input(kwargs, exc, words, G):
