@@ -17,10 +17,12 @@ from collections.abc import Sequence
 from typing import Any
 
 import control
+import numpy as np
 from numpy.typing import ArrayLike
 
 import fotf
 from fotf.config import get_default
+from fotf.parse import _to_fotf
 
 __all__ = ["exact_frequency_responses", "exact_bode_plot", "exact_nyquist_plot"]
 
@@ -40,12 +42,16 @@ def _named(systems: Any, labels: Sequence[str] | None, replacement: str) -> list
         raise ValueError(
             f"labels must have one entry per system ({len(items)}), got {len(labels)}"
         )
-    return [fotf.fotf(G, name=str(label)) for G, label in zip(items, labels, strict=True)]
+    named = []
+    for i, (G, label) in enumerate(zip(items, labels, strict=True)):
+        G = _to_fotf(G, f"systems[{i}]")
+        named.append(fotf.FOTF(G.num, G.num_orders, G.den, G.den_orders, G.delay, name=label))
+    return named
 
 
 def _old_grid(omega: ArrayLike | None) -> dict[str, Any]:
     if omega is not None:
-        return {"omega": omega}
+        return {"omega": np.asarray(omega)}  # an array: a list of two is not a range here
     return {
         "omega_limits": get_default("freq.omega_limits"),
         "omega_num": get_default("freq.omega_num"),
@@ -62,8 +68,8 @@ def exact_frequency_responses(
     systems : FOTF, str, control.TransferFunction or a list of them
         Systems accepted by :func:`fotf.fotf`.
     omega : array_like, optional
-        Frequencies in rad/s (> 0). Default: ``freq.omega_num`` log-spaced points in
-        ``freq.omega_limits``.
+        Frequencies in rad/s (> 0), in the order given. Default: ``freq.omega_num``
+        log-spaced points in ``freq.omega_limits``.
     labels : sequence of str, optional
         One name per system (default ``"G1"``, ``"G2"``, ...).
 
@@ -74,6 +80,8 @@ def exact_frequency_responses(
 
     Raises
     ------
+    TypeError
+        If a system is not one :func:`fotf.fotf` accepts or `omega` is not numeric.
     ValueError
         If `labels` does not have one entry per system or `omega` is not positive.
 
@@ -88,7 +96,17 @@ def exact_frequency_responses(
     ('G', 0.5)
     """
     named = _named(systems, labels, "fotf.frequency_response")
-    return list(fotf.frequency_response(named, **_old_grid(omega)))
+    if omega is not None:
+        # as before: the frequencies as given (a list of two is two frequencies)
+        try:
+            omega = np.asarray(omega, dtype=float)
+        except (TypeError, ValueError) as err:
+            raise TypeError(f"omega must be an array of frequencies, got {omega!r}") from err
+        if omega.ndim != 1 or omega.size == 0 or not np.all((omega > 0) & np.isfinite(omega)):
+            raise ValueError(
+                f"omega must be a 1-D array of finite frequencies > 0, got {omega!r}"
+            )
+    return [G.frequency_response(omega) for G in named]
 
 
 def exact_bode_plot(

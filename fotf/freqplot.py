@@ -123,7 +123,10 @@ def _as_model(item: Any) -> FOTF | None:
 
 
 def _check_omega(omega: Any) -> np.ndarray:
-    w = np.sort(np.asarray(omega, dtype=float).ravel())
+    try:
+        w = np.sort(np.asarray(omega, dtype=float).ravel())
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"omega must be an array of frequencies in rad/s, got {omega!r}") from err
     if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
         raise ValueError(f"omega must hold finite frequencies > 0 in rad/s, got {omega!r}")
     return w

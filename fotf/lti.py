@@ -177,8 +177,9 @@ class FractionalLTI(control.LTI):
         Parameters
         ----------
         omega : array_like, optional
-            Angular frequencies in rad/s (finite, >= 0), sorted as python-control
-            does. Default: ``freq.omega_num`` log-spaced points in
+            Angular frequencies in rad/s (finite, >= 0), kept in the order given
+            (:func:`fotf.frequency_response` sorts them, as python-control does for
+            its systems). Default: ``freq.omega_num`` log-spaced points in
             ``freq.omega_limits`` (see :mod:`fotf.config`).
         squeeze : bool, optional
             python-control's ``squeeze`` for the arrays the FRD unpacks to.
@@ -210,7 +211,7 @@ class FractionalLTI(control.LTI):
             lo, hi = get_default("freq.omega_limits")
             omega_arr = np.logspace(np.log10(lo), np.log10(hi), get_default("freq.omega_num"))
         else:
-            omega_arr = np.sort(_as_real_vector(omega, "omega"))
+            omega_arr = _as_real_vector(omega, "omega")
             if np.any(omega_arr < 0):
                 raise ValueError(f"omega must be >= 0, got {omega_arr.min()}")
         if name is None:

@@ -172,6 +172,14 @@ def test_deprecated_freqplot_names_delegate_to_fotf():
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
     with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="labels"):
         exact_frequency_responses([axis_loop("pid")], labels=["a", "b"])
+    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match=r"systems\[1\]"):
+        exact_frequency_responses(["1/s", None])
+    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match="omega"):
+        exact_frequency_responses("1/s", "x")
+    # frequencies as given, in their order (a list of two is two frequencies)
+    with pytest.warns(DeprecationWarning):
+        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=[2.0, 1.0])
+    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(np.array([2.0, 1.0])), rtol=1e-13)
     # without omega the old grid: freq.omega_num points in freq.omega_limits
     with pytest.warns(DeprecationWarning):
         (frd,) = exact_frequency_responses(axis_loop("pid"))

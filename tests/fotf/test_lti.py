@@ -116,9 +116,11 @@ def test_control_frequency_response_with_omega_is_exact(G):
     mag, phase, omega = resp  # python-control's unpacking
     assert np.allclose(mag * np.exp(1j * phase), _g(1j * OMEGA), rtol=1e-14, atol=0)
     assert resp.sysname == "G"
-    # unsorted frequencies are sorted, as python-control does
+    # the method keeps the order given (as before); fotf.frequency_response sorts
     back = control.frequency_response(G, OMEGA[::-1])
-    assert np.array_equal(back.omega, OMEGA)
+    assert np.array_equal(back.omega, OMEGA[::-1])
+    assert np.array_equal(back.frdata[0, 0], G(1j * OMEGA[::-1]))
+    assert np.array_equal(fotf.frequency_response(G, OMEGA[::-1]).omega, OMEGA)
 
 
 def test_control_frequency_response_without_omega(G):
