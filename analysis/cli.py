@@ -10,8 +10,11 @@ Examples
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
+import inspect
 import sys
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -19,8 +22,12 @@ __all__ = ["build_parser", "main", "REPORT_SECTIONS"]
 
 #: Report sections in order, as ``module:function`` names; each function takes the
 #: output folder and returns an :class:`analysis.report.Section`.
+#: A function with a ``loops`` parameter is given the loops of ``--controller`` and
+#: ``--plant`` (:func:`analysis.loopspec.make_loops`).
 REPORT_SECTIONS: tuple[str, ...] = (
     "analysis.sections.loop_section:build",
+    "analysis.sections.time_section:build",
+    "analysis.sections.stability_section:build",
     "analysis.sections.approx_section:build",
     "analysis.sections.uam_section:build",
 )
@@ -32,12 +39,53 @@ def _load(spec: str) -> Callable:
 
 
 def _run_report(args: argparse.Namespace) -> int:
+    from .loopspec import make_loops, one_line
     from .report import write_report
 
-    builders = [_load(spec) for spec in REPORT_SECTIONS]
-    result = write_report(Path(args.out), builders)
-    print(f"wrote {result.html} and {result.markdown}")
+    t0 = time.perf_counter()
+    loops = make_loops(args.controller, args.plant)
+    builders = []
+    for spec in REPORT_SECTIONS:
+        build = _load(spec)
+        if "loops" in inspect.signature(build).parameters:
+            build = functools.partial(build, loops=loops)
+        builders.append(build)
+    settings = {
+        "controllers": "; ".join(lp.description for lp in loops),
+        "plant": one_line(loops[0].plant),
+        "sections": ", ".join(REPORT_SECTIONS),
+    }
+    result = write_report(
+        Path(args.out),
+        builders,
+        settings=settings,
+        progress=lambda msg: print(msg, file=sys.stderr, flush=True),
+    )
+    print(
+        f"report written to {result.html.parent.resolve()}/ (index.html, report.md) "
+        f"in {time.perf_counter() - t0:.1f} s"
+    )
     return 0
+
+
+def _controller_arg(text: str) -> str:
+    from .loopspec import parse_controller
+
+    try:
+        parse_controller(text)
+    except (TypeError, ValueError) as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
+
+
+def _plant_arg(text: str) -> str:
+    from .loopspec import parse_plant
+
+    try:
+        parse_plant(text)
+    except (TypeError, ValueError) as exc:
+        raise argparse.ArgumentTypeError(f"plant {text!r}: {exc}") from None
+    return text
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -61,6 +109,22 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     rep = sub.add_parser("report", help="write the HTML/Markdown report")
     rep.add_argument("--out", default="report", help="output folder (default: report)")
+    rep.add_argument(
+        "--controller",
+        action="append",
+        type=_controller_arg,
+        metavar="SPEC",
+        help='controller of the analysed loops, e.g. "fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8" '
+        'or "pid:kp=3,ki=0.1,kd=1" (gains left out are 0; N= adds a derivative filter); '
+        "repeatable (default: the paper's PID and FOPID)",
+    )
+    rep.add_argument(
+        "--plant",
+        type=_plant_arg,
+        metavar="EXPR",
+        help='plant of the analysed loops, e.g. "1/(s^1.5 + 1)" (default: 1/s, the '
+        "kinematic axis of the UAM)",
+    )
     rep.set_defaults(func=_run_report)
     from uam.cli import add_subcommands
 

@@ -106,6 +106,11 @@ class LoopReport:
     notes : list of str
         Plain-language remarks on margins that python-control's conventions report
         as ``inf``.
+    mt : float
+        Complementary sensitivity peak ``sup |T(j omega)|``.
+    w_mt : float
+        Frequency of `mt` (``0`` when the peak is ``|T(0)|``, ``inf`` for the limit
+        ``omega -> inf``).
 
     Examples
     --------
@@ -128,6 +133,8 @@ class LoopReport:
     w_ms: float
     bandwidth: float
     notes: list[str] = field(default_factory=list)
+    mt: float = math.nan
+    w_mt: float = math.nan
 
     def to_markdown_row(self) -> str:
         """One row of the table of :func:`markdown_table`.
@@ -352,6 +359,7 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
     T = L.feedback(1)
     S = FOTF([1.0], [0.0], [1.0], [0.0]).feedback(L)
     ms, w_ms = fotf.hinf_norm(S)
+    mt, w_mt = fotf.hinf_norm(T)
     low = float(L.num_orders[-1])
     return LoopReport(
         name=name,
@@ -367,6 +375,8 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
         w_ms=w_ms,
         bandwidth=float(fotf.bandwidth(T)),
         notes=_notes(L, margins, ms, w_ms),
+        mt=float(mt),
+        w_mt=float(w_mt),
     )
 
 

@@ -1,21 +1,58 @@
 """The report written by ``fopid-uam report``: sections -> ``report.md`` and ``index.html``.
 
 Each section is built by a function ``build(outdir: Path) -> Section`` that saves its
-figures (PNG) into ``outdir`` and returns Markdown that refers to them by file name.
-:func:`write_report` collects the sections, writes ``report.md`` next to the figures and a
-self-contained ``index.html`` with every figure embedded as a data URI.
+figures (PNG, with :func:`save_figure`) into ``outdir`` and returns Markdown that refers
+to them by file name. :func:`write_report` collects the sections, writes ``report.md``
+next to the figures and a self-contained ``index.html`` with every figure embedded as a
+data URI.
+
+The report opens with a summary table: one row per controller, one column per
+quantity. Sections contribute to it through :attr:`Section.summary`, a mapping
+``{row label: {column: cell}}``; rows and columns appear in the order in which the
+sections first name them, and every row links to the sections that filled it
+(``#anchor`` of each section's heading). A later section (Lyapunov certificates,
+tuning) adds its own columns by returning its own ``summary``.
+
+``report.md`` depends on the inputs only, so two runs give identical bytes: the time
+stamp, the package version, the settings and the run times go into the HTML footer.
 """
 
 from __future__ import annotations
 
 import base64
 import datetime as _dt
+import html as _html
 import re
-from collections.abc import Callable, Sequence
+import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-__all__ = ["Section", "write_report", "ReportResult"]
+__all__ = ["Section", "write_report", "ReportResult", "save_figure", "summary_table", "slug"]
+
+
+def slug(text: str) -> str:
+    """Anchor for a heading: lower case ASCII words joined by ``-``.
+
+    Parameters
+    ----------
+    text : str
+        Heading text.
+
+    Returns
+    -------
+    str
+        The anchor (``"section"`` if nothing is left).
+
+    Examples
+    --------
+    >>> from analysis.report import slug
+    >>> slug("Per-axis loop: exact frequency analysis")
+    'per-axis-loop-exact-frequency-analysis'
+    """
+    words = re.findall(r"[a-z0-9]+", text.lower())
+    return "-".join(words) or "section"
 
 
 @dataclass
@@ -31,17 +68,37 @@ class Section:
         inside it should start at level 3.
     figures : list of pathlib.Path
         PNG files the body refers to, already saved in the output folder.
+    summary : dict, optional
+        Cells this section contributes to the summary table,
+        ``{row label: {column: cell text}}`` (Markdown allowed in cells, no ``|``).
+    anchor : str, optional
+        Id of the section heading (default: :func:`slug` of `title`).
 
     Examples
     --------
     >>> from analysis.report import Section
-    >>> Section("Margins", "| a | b |\\n|---|---|\\n| 1 | 2 |").title
-    'Margins'
+    >>> sec = Section("Margins", "| a |\\n|---|\\n| 1 |", summary={"PID": {"PM": "60"}})
+    >>> sec.title, sec.anchor
+    ('Margins', 'margins')
     """
 
     title: str
     markdown: str
     figures: list[Path] = field(default_factory=list)
+    summary: dict[str, dict[str, str]] = field(default_factory=dict)
+    anchor: str = ""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.title, str) or not self.title.strip():
+            raise ValueError(f"title must be a non-empty string, got {self.title!r}")
+        if not self.anchor:
+            self.anchor = slug(self.title)
+        for row, cells in self.summary.items():
+            for column, cell in cells.items():
+                if "|" in str(cell) or "|" in column or "|" in row:
+                    raise ValueError(
+                        f"summary cells must not contain '|', got {row!r}/{column!r}: {cell!r}"
+                    )
 
 
 @dataclass
@@ -56,6 +113,10 @@ class ReportResult:
         ``index.html`` (self-contained).
     sections : list of Section
         The sections, in order.
+    seconds : float
+        Wall-clock time of the whole report.
+    stage_seconds : list of float
+        Wall-clock time of each section.
 
     Examples
     --------
@@ -70,6 +131,97 @@ class ReportResult:
     markdown: Path
     html: Path
     sections: list[Section]
+    seconds: float = 0.0
+    stage_seconds: list[float] = field(default_factory=list)
+
+
+def save_figure(fig: Any, path: str | Path, dpi: int = 110) -> Path:
+    """Save a matplotlib figure as a reproducible PNG and close it.
+
+    The PNG carries no ``Software`` entry (matplotlib writes no date into PNG
+    files), so the bytes depend on the drawing only, not on the matplotlib version.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or pathlib.Path
+        Target file (``.png``).
+    dpi : int, optional
+        Resolution.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import matplotlib.pyplot as plt
+    >>> from analysis.report import save_figure
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     fig, ax = plt.subplots()
+    ...     _ = ax.plot([0, 1])
+    ...     a = save_figure(fig, pathlib.Path(d) / "a.png").read_bytes()
+    ...     fig, ax = plt.subplots()
+    ...     _ = ax.plot([0, 1])
+    ...     a == save_figure(fig, pathlib.Path(d) / "b.png").read_bytes()
+    True
+    """
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    fig.savefig(path, dpi=dpi, metadata={"Software": None})
+    plt.close(fig)
+    return path
+
+
+def summary_table(sections: Sequence[Section]) -> str:
+    """The summary table: one row per label of the sections' `summary`.
+
+    Parameters
+    ----------
+    sections : sequence of Section
+        Sections in report order.
+
+    Returns
+    -------
+    str
+        A Markdown table (empty string if no section has a summary). Each row label
+        links to the first section that named it, each column heading to the
+        section that filled that column; a missing cell is ``–``.
+
+    Examples
+    --------
+    >>> from analysis.report import Section, summary_table
+    >>> a = Section("Margins", "", summary={"PID": {"PM": "60"}})
+    >>> b = Section("Time", "", summary={"PID": {"overshoot": "5%"}, "FOPID": {"PM": "70"}})
+    >>> print(summary_table([a, b]))
+    | controller | [PM](#margins) | [overshoot](#time) |
+    |---|---|---|
+    | [PID](#margins) | 60 | 5% |
+    | [FOPID](#time) | 70 | – |
+    """
+    rows: dict[str, dict[str, str]] = {}
+    row_link: dict[str, str] = {}
+    column_link: dict[str, str] = {}
+    for sec in sections:
+        for label, cells in sec.summary.items():
+            rows.setdefault(label, {}).update(cells)
+            row_link.setdefault(label, sec.anchor)
+            for column in cells:
+                column_link.setdefault(column, sec.anchor)
+    if not rows:
+        return ""
+    lines = [
+        "| controller | " + " | ".join(f"[{c}](#{a})" for c, a in column_link.items()) + " |",
+        "|" + "---|" * (len(column_link) + 1),
+    ]
+    for label, cells in rows.items():
+        values = [cells.get(c, "–") for c in column_link]
+        lines.append(f"| [{label}](#{row_link[label]}) | " + " | ".join(values) + " |")
+    return "\n".join(lines)
 
 
 _CSS = """
@@ -99,12 +251,49 @@ def _embed_images(html: str, folder: Path) -> str:
     return re.sub(r'src="([^"]+)"', repl, html)
 
 
+def _builder_name(build: Callable) -> str:
+    func = getattr(build, "func", build)  # functools.partial
+    module = getattr(func, "__module__", "") or ""
+    name = getattr(func, "__qualname__", type(func).__name__)
+    return f"{module}:{name}" if module else name
+
+
+def _footer(version: str, seconds: float, stages: Sequence[tuple[str, float]],
+            settings: Mapping[str, str]) -> str:
+    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
+    items = [f"<li>{_html.escape(k)}: <code>{_html.escape(v)}</code></li>"
+             for k, v in settings.items()]
+    times = ", ".join(f"{_html.escape(t)} {sec:.1f} s" for t, sec in stages)
+    return (
+        "<hr><footer><p>Generated " + stamp + f" by fopid-uam {_html.escape(version)} in "
+        f"{seconds:.1f} s ({times}).</p>"
+        + (f"<p>Settings:</p><ul>{''.join(items)}</ul>" if items else "")
+        + "</footer>"
+    )
+
+
+def _package_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("fopid-uam")
+    except PackageNotFoundError:  # running from a source tree that is not installed
+        return "(not installed)"
+
+
 def write_report(
     outdir: str | Path,
     builders: Sequence[Callable[[Path], Section]],
     title: str = "fopid-uam report",
+    settings: Mapping[str, str] | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> ReportResult:
     """Build every section and write ``report.md`` and ``index.html`` into `outdir`.
+
+    ``report.md`` holds the summary table (see :func:`summary_table`), the contents
+    and the sections, and nothing that changes between runs with the same inputs;
+    ``index.html`` is the same text rendered, with the figures embedded and a footer
+    giving the time, the package version, `settings` and the run times.
 
     Parameters
     ----------
@@ -114,11 +303,23 @@ def write_report(
         Each takes the output folder and returns a :class:`Section`.
     title : str, optional
         Report title.
+    settings : mapping of str to str, optional
+        Inputs that shaped the report (controllers, plant, ...), listed in the HTML
+        footer.
+    progress : callable, optional
+        Called with a one-line message before and after each section.
 
     Returns
     -------
     ReportResult
-        Paths of the files written and the sections.
+        Paths of the files written, the sections and the run times.
+
+    Raises
+    ------
+    TypeError
+        If a builder does not return a :class:`Section`.
+    ValueError
+        If two sections have the same anchor.
 
     Examples
     --------
@@ -131,26 +332,55 @@ def write_report(
     """
     import markdown as md
 
+    t_start = time.perf_counter()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
-    sections = [build(out) for build in builders]
-    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    parts = [f"# {title}\n", f"Generated {stamp}.\n"]
-    parts.append("## Contents\n")
-    parts += [f"{i}. {s.title}" for i, s in enumerate(sections, 1)]
+    sections: list[Section] = []
+    stages: list[tuple[str, float]] = []
+    for i, build in enumerate(builders, 1):
+        if progress is not None:
+            progress(f"[{i}/{len(builders)}] {_builder_name(build)} ...")
+        t0 = time.perf_counter()
+        sec = build(out)
+        if not isinstance(sec, Section):
+            raise TypeError(
+                f"report builder {_builder_name(build)} must return a Section, got {sec!r}"
+            )
+        stages.append((sec.title, time.perf_counter() - t0))
+        if progress is not None:
+            progress(f"[{i}/{len(builders)}] {sec.title}: {stages[-1][1]:.1f} s")
+        sections.append(sec)
+    anchors = [s.anchor for s in sections] + ["summary", "contents"]
+    if len(set(anchors)) != len(anchors):
+        raise ValueError(f"section anchors must be distinct, got {anchors}")
+    parts = [f"# {title}\n"]
+    table = summary_table(sections)
+    if table:
+        parts += ["## Summary {#summary}\n", table, ""]
+    parts.append("## Contents {#contents}\n")
+    parts += [f"{i}. [{s.title}](#{s.anchor})" for i, s in enumerate(sections, 1)]
     parts.append("")
     for s in sections:
-        parts.append(f"## {s.title}\n")
+        parts.append(f"## {s.title} {{#{s.anchor}}}\n")
         parts.append(s.markdown.strip() + "\n")
     text = "\n".join(parts)
     md_path = out / "report.md"
     md_path.write_text(text, encoding="utf-8")
-    body = md.markdown(text, extensions=["tables", "fenced_code"])
+    body = md.markdown(text, extensions=["tables", "fenced_code", "attr_list"])
+    seconds = time.perf_counter() - t_start
     html = (
         "<!DOCTYPE html>\n<html><head><meta charset='utf-8'>"
-        f"<title>{title}</title><style>{_CSS}</style></head><body>\n"
-        f"{_embed_images(body, out)}\n</body></html>\n"
+        f"<title>{_html.escape(title)}</title><style>{_CSS}</style></head><body>\n"
+        f"{_embed_images(body, out)}\n"
+        f"{_footer(_package_version(), seconds, stages, dict(settings or {}))}\n"
+        "</body></html>\n"
     )
     html_path = out / "index.html"
     html_path.write_text(html, encoding="utf-8")
-    return ReportResult(markdown=md_path, html=html_path, sections=sections)
+    return ReportResult(
+        markdown=md_path,
+        html=html_path,
+        sections=sections,
+        seconds=seconds,
+        stage_seconds=[sec for _, sec in stages],
+    )

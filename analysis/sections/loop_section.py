@@ -1,27 +1,38 @@
 """Report section "Per-axis loop: exact frequency analysis".
 
-Builds the paper's PID and FOPID axis loops (``kp = 3, ki = 0.1, kd = 1``,
-``lambda = 0.1, mu = 0.8``), saves their exact Bode and Nyquist plots and returns the
-margins table and the Matignon verdicts as Markdown.
+By default it analyses the paper's PID and FOPID axis loops (``kp = 3, ki = 0.1,
+kd = 1``, ``lambda = 0.1, mu = 0.8``, plant ``1/s``); ``build(outdir, loops=...)``
+takes any :class:`analysis.loopspec.AxisLoop` list instead (``fopid-uam report
+--controller ... --plant ...``). It saves the Bode plot with the crossovers and
+margins marked, the Nyquist plot near -1 (unit circle, Ms circle, phase-margin
+point) and in full, the Nichols chart and ``|S|``, ``|T|`` with Ms and Mt, and
+returns the margins table as Markdown and the margins, Ms/Mt and bandwidth as
+summary cells.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis.freqplot import exact_bode_plot, exact_nyquist_plot
+from analysis.freqplot import exact_nyquist_plot
 from analysis.loop import (
     LoopReport,
-    axis_loop,
+    fmt_angle,
     fmt_value,
     loop_report,
     markdown_table,
-    pseudo_polynomial,
 )
-from analysis.report import Section
+from analysis.loopplots import (
+    critical_nyquist_plot,
+    margin_bode_plot,
+    nichols_chart,
+    sensitivity_plot,
+)
+from analysis.loopspec import AxisLoop, one_line, paper_loops
+from analysis.report import Section, save_figure
 from uam.paper import GAINS
 
 __all__ = ["build", "TITLE", "PAPER_GAINS"]
@@ -31,38 +42,6 @@ TITLE = "Per-axis loop: exact frequency analysis"
 
 #: the paper's gains and orders (its section 4)
 PAPER_GAINS = dict(GAINS)
-
-
-def _poles_text(rep: LoopReport) -> str:
-    poles = rep.L.poles()
-    others = poles[np.abs(poles) > 1e-12]
-    text = f"s = 0 (order {rep.origin_pole_order:g})" if rep.origin_pole_order else ""
-    if others.size:
-        listed = ", ".join(f"{p.real:.4g}{p.imag:+.4g}j" for p in others)
-        text = f"{text}, {listed}" if text else listed
-    return text or "none"
-
-
-def _verdicts(rep: LoopReport) -> str:
-    ol = rep.open_loop
-    cl = rep.closed_loop
-    k = rep.origin_pole_order
-    lines = [
-        f"**{rep.name}**",
-        "",
-        f"- loop: L(s) = ({pseudo_polynomial(rep.L.num, rep.L.num_orders + k)}) / "
-        f"s^{k:g}; open-loop poles: {_poles_text(rep)}.",
-        f"- open loop (Matignon on L): {'stable' if ol.stable else 'not stable'} — {ol.reason}.",
-        f"- closed loop T = L/(1+L), characteristic pseudo-polynomial "
-        f"{pseudo_polynomial(rep.T.den, rep.T.den_orders)}: "
-        f"**{'stable' if cl.stable else 'unstable'}** — {cl.reason} "
-        f"(commensurate order q = {cl.q:.4g}).",
-        f"- sensitivity S = 1/(1+L): {'stable' if rep.sensitivity.stable else 'unstable'}; "
-        f"Ms = {fmt_value(rep.ms)}, so the Nyquist curve stays at distance "
-        f"{fmt_value(1 / rep.ms)} or more from -1.",
-    ]
-    lines += [f"- note: {n}." for n in rep.notes]
-    return "\n".join(lines)
 
 
 def _biproper_remark(rep: LoopReport) -> str:
@@ -84,19 +63,60 @@ def _biproper_remark(rep: LoopReport) -> str:
     return text
 
 
-def build(outdir: Path) -> Section:
-    """Save ``bode.png`` and ``nyquist.png`` and return the section.
+def summary_cells(rep: LoopReport) -> dict[str, str]:
+    """Summary-table cells of one loop: margins, Ms/Mt and bandwidth.
+
+    Parameters
+    ----------
+    rep : LoopReport
+        The loop's analysis.
+
+    Returns
+    -------
+    dict of str to str
+        Cells keyed by column name.
+
+    Examples
+    --------
+    >>> from analysis.loop import axis_loop, loop_report
+    >>> from analysis.sections.loop_section import summary_cells
+    >>> summary_cells(loop_report(axis_loop("fopid"), "FOPID"))["PM (deg) at ω_gc"]
+    '131.77 at 5.832'
+    """
+    m = rep.margins
+    pm = fmt_angle(m.pm) + (f" at {fmt_value(m.wgc)}" if np.isfinite(m.wgc) else "")
+    gm = fmt_value(m.gm) + (f" at {fmt_value(m.wpc)}" if np.isfinite(m.wpc) else "")
+    return {
+        "GM at ω_pc": gm,
+        "PM (deg) at ω_gc": pm,
+        "Ms / Mt": f"{fmt_value(rep.ms)} / {fmt_value(rep.mt)}",
+        "bandwidth (rad/s)": fmt_value(rep.bandwidth),
+    }
+
+
+def _is_paper(loops: Sequence[AxisLoop]) -> bool:
+    def key(lp: AxisLoop) -> tuple[str, str, str]:
+        return lp.name, lp.description, one_line(lp.plant)
+
+    return [key(lp) for lp in loops] == [key(lp) for lp in paper_loops()]
+
+
+def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
+    """Save the frequency views of the loops and return the section.
 
     Parameters
     ----------
     outdir : pathlib.Path
         Folder for the figures (must exist or be creatable).
+    loops : sequence of AxisLoop, optional
+        Loops to analyse (default: the paper's PID and FOPID around ``1/s``).
 
     Returns
     -------
     analysis.report.Section
-        Title :data:`TITLE`, Markdown with the margins table and the stability
-        verdicts, and the two figure paths.
+        Title :data:`TITLE`, Markdown with the margins table and the figures
+        ``bode.png``, ``nyquist_critical.png``, ``nyquist.png``, ``nichols.png``,
+        ``sensitivity.png``, and the summary cells of every loop.
 
     Examples
     --------
@@ -105,57 +125,95 @@ def build(outdir: Path) -> Section:
     >>> from analysis.sections.loop_section import build
     >>> with tempfile.TemporaryDirectory() as d:
     ...     sec = build(Path(d))
-    ...     sorted(p.name for p in sec.figures)
-    ['bode.png', 'nyquist.png']
+    ...     sorted(p.name for p in sec.figures), sorted(sec.summary)
+    (['bode.png', 'nichols.png', 'nyquist.png', 'nyquist_critical.png', 'sensitivity.png'], \
+['FOPID', 'PID'])
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    g = PAPER_GAINS
-    loops = {
-        "PID": axis_loop("pid", kp=g["kp"], ki=g["ki"], kd=g["kd"]),
-        "FOPID": axis_loop("fopid", **g),
-    }
-    reports = [loop_report(L, name) for name, L in loops.items()]
+    loops = list(paper_loops() if loops is None else loops)
+    if not loops or not all(isinstance(lp, AxisLoop) for lp in loops):
+        raise TypeError(f"loops must be a non-empty sequence of AxisLoop, got {loops!r}")
+    reports = [loop_report(lp.L, lp.name) for lp in loops]
     omega = np.logspace(-3, 3, 1200)
-
-    bode = exact_bode_plot(
-        list(loops.values()), omega=omega, labels=list(loops), title="Exact Bode: L = C/s"
-    )
-    bode_path = outdir / "bode.png"
-    bode.figure.savefig(bode_path, dpi=110)
-    plt.close(bode.figure)
-
+    figs = {
+        "bode.png": margin_bode_plot(reports, omega).figure,
+        "nyquist_critical.png": critical_nyquist_plot(reports, omega).figure,
+        "nichols.png": nichols_chart(reports, omega).figure,
+        "sensitivity.png": sensitivity_plot(reports, omega).figure,
+    }
     nyq = exact_nyquist_plot(
-        list(loops.values()),
+        [r.L for r in reports],
         omega=omega,
-        labels=list(loops),
+        labels=[r.name for r in reports],
         unit_circle=True,
-        title="Exact Nyquist: L = C/s (ω from 1e-3 to 1e3 rad/s)",
+        title="Exact Nyquist: L = C P (ω from 1e-3 to 1e3 rad/s), full view",
     )
-    nyq_path = outdir / "nyquist.png"
-    nyq.figure.savefig(nyq_path, dpi=110)
-    plt.close(nyq.figure)
+    figs["nyquist.png"] = nyq.figure
+    paths = {name: save_figure(fig, outdir / name) for name, fig in figs.items()}
 
-    text = f"""
+    g = GAINS
+    if _is_paper(loops):
+        intro = f"""
 Each error axis of the UAM closes, under perfect velocity tracking and J J# = I, the
 loop L(s) = C(s)/s (the kinematic plant is an integrator), with the paper's gains
 kp = {g["kp"]:g}, ki = {g["ki"]:g}, kd = {g["kd"]:g} and, for the FOPID, λ = {g["lam"]:g},
 μ = {g["mu"]:g}. Everything below is computed on the exact response L(jω) (principal
 branch), not on a rational approximation; margins follow python-control's conventions
 (gain margin as a ratio, `inf` where there is no crossover).
+"""
+        remark = _biproper_remark(reports[0]) if reports[0].L.relative_order() == 0 else ""
+    else:
+        listed = "\n".join(f"- {lp.name}: C(s) = {lp.description}" for lp in loops)
+        intro = f"""
+The loops L = C P of the controllers below around the plant P(s) = {one_line(loops[0].plant)}
+(unity feedback), computed on the exact response L(jω) (principal branch); margins
+follow python-control's conventions (gain margin as a ratio, `inf` where there is no
+crossover).
+
+{listed}
+"""
+        remark = ""
+    notes = "\n".join(f"- {r.name}: {n}." for r in reports for n in r.notes)
+    text = f"""
+{intro.strip()}
 
 {markdown_table(reports)}
 
-{_biproper_remark(reports[0])}
+{remark}
 
-### Stability verdicts
+{notes}
 
-{_verdicts(reports[0])}
+### Bode plot with margins
 
-{_verdicts(reports[1])}
+Gain crossover ω_gc (circle on 0 dB, dotted line), phase margin (arrow from -180°),
+phase crossover ω_pc and gain margin where they exist (squares, dash-dotted).
 
-![Exact Bode plot of the PID and FOPID loops](bode.png)
+![Exact Bode plot of the loops with gain crossover and phase margin marked](bode.png)
 
-![Exact Nyquist plot of the PID and FOPID loops](nyquist.png)
+### Nyquist plot
+
+Near the critical point: the unit circle, each loop's Ms circle (centre -1, radius
+1/Ms: the curve does not enter it) and the phase-margin point L(jω_gc).
+
+![Nyquist plot near -1 with unit circle, Ms circle and phase-margin point](nyquist_critical.png)
+
+The full view (python-control's compression of large magnitudes):
+
+![Full exact Nyquist plot of the loops](nyquist.png)
+
+### Nichols chart
+
+![Nichols chart of the loops with closed-loop contours](nichols.png)
+
+### Sensitivity and complementary sensitivity
+
+![Magnitudes of S and T with Ms and Mt marked](sensitivity.png)
 """
-    return Section(title=TITLE, markdown=text.strip() + "\n", figures=[bode_path, nyq_path])
+    summary = {r.name: summary_cells(r) for r in reports}
+    return Section(
+        title=TITLE,
+        markdown=text.strip() + "\n",
+        figures=list(paths.values()),
+        summary=summary,
+    )

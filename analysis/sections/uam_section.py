@@ -240,4 +240,27 @@ def build(outdir: Path) -> Section:
         title="Reproducing the paper's Table 1 and Figures 6-8",
         markdown="\n".join(md),
         figures=figures,
+        summary=_table1_status(T, tables),
     )
+
+
+#: largest relative deviation from the paper's Table 1 counted as reproduced
+REPRODUCED_RTOL = 0.05
+
+
+def _table1_status(paper_table, tables) -> dict[str, dict[str, str]]:
+    """Summary cells: per controller, the variant closest to the paper's Table 1."""
+    cells = {}
+    for label, key in (("PID", "pid"), ("FOPID", "fopid")):
+        want = np.asarray(getattr(paper_table, key), dtype=float)
+        errors = {
+            name: float(np.max(np.abs(np.asarray(getattr(res, key)) - want) / np.abs(want)))
+            for name, res in tables.items()
+        }
+        best = min(errors, key=errors.get)
+        verdict = "reproduced" if errors[best] <= REPRODUCED_RTOL else "not reproduced"
+        cells[label] = {
+            "Table 1": f"{verdict}: closest variant `{best}` is off by "
+            f"{100 * errors[best]:.0f} %"
+        }
+    return cells

@@ -33,7 +33,7 @@ def test_markdown_lists_sections_in_order(tmp_path):
     builders = [lambda out: Section("First", "one"), lambda out: Section("Second", "two")]
     text = write_report(tmp_path, builders).markdown.read_text()
     assert text.index("## First") < text.index("## Second")
-    assert "1. First" in text and "2. Second" in text
+    assert "1. [First](#first)" in text and "2. [Second](#second)" in text
 
 
 def test_missing_figure_is_an_error(tmp_path):
