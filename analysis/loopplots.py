@@ -107,7 +107,8 @@ def margin_bode_plot(
         mag = 20 * np.log10(np.abs(resp))
         ph = _phase_deg(resp)
         m = rep.margins
-        label = f"{rep.name}: PM {fmt_angle(m.pm)}°, GM {fmt_value(m.gm)}"
+        pm = fmt_angle(m.pm) + ("°" if math.isfinite(m.pm) else "")
+        label = f"{rep.name}: PM {pm}, GM {fmt_value(m.gm)}"
         lm, = am.semilogx(w, mag, color=c, label=label)
         lp, = ap.semilogx(w, ph, color=c)
         lines.append([lm, lp])

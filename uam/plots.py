@@ -351,7 +351,8 @@ def save_paper_figures(
         out = draw(results)
         path = folder / f"{prefix}fig{number}.png"
         try:
-            out.figure.savefig(path, dpi=dpi)
+            # no "Software" entry: the bytes do not depend on the matplotlib version
+            out.figure.savefig(path, dpi=dpi, metadata={"Software": None})
         finally:
             plt.close(out.figure)
         paths.append(path)

@@ -19,7 +19,7 @@ import numpy as np
 
 import fotf
 from analysis.loop import fmt_value
-from analysis.report import Section
+from analysis.report import Section, save_figure
 from uam.paper import GAINS
 
 __all__ = ["build", "TITLE", "CASES"]
@@ -65,8 +65,7 @@ def _bode(L: fotf.FOTF, approx: dict, path: Path) -> None:
     ax_mag.set_title("L(s) = C(s)/s, paper's FOPID: exact and approximations")
     ax_mag.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save_figure(fig, path, dpi=90)
 
 
 def build(outdir: Path) -> Section:

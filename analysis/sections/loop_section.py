@@ -142,14 +142,24 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
         "nichols.png": nichols_chart(reports, omega).figure,
         "sensitivity.png": sensitivity_plot(reports, omega).figure,
     }
+    # python-control refuses '.' in system names: draw with plain names, then label
     nyq = exact_nyquist_plot(
         [r.L for r in reports],
         omega=omega,
-        labels=[r.name for r in reports],
+        labels=[f"L{i}" for i in range(len(reports))],
         unit_circle=True,
         title="Exact Nyquist: L = C P (ω from 1e-3 to 1e3 rad/s), full view",
     )
-    figs["nyquist.png"] = nyq.figure
+    for rep, lines in zip(reports, nyq.lines, strict=True):
+        lines[0][0].set_label(rep.name)
+    nyq.axes[0, 0].legend(fontsize=8)
+    figs = {
+        "bode.png": figs["bode.png"],
+        "nyquist_critical.png": figs["nyquist_critical.png"],
+        "nyquist.png": nyq.figure,
+        "nichols.png": figs["nichols.png"],
+        "sensitivity.png": figs["sensitivity.png"],
+    }  # in the order of the text
     paths = {name: save_figure(fig, outdir / name) for name, fig in figs.items()}
 
     g = GAINS
