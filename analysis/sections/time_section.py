@@ -5,8 +5,8 @@ response (:func:`fotf.step_response` with ``method="laplace"``, the numerical
 inverse Laplace transform, exact to about 1e-14 on any time points): the unit step
 and the paper's reference pulse (2 m from 20 s to 40 s on each axis, which by
 linearity is ``2 (y_step(t - 20) - y_step(t - 40))``). Overshoot and the 2 %
-settling time are read off the step response (:func:`control.step_info` with the
-exact final value ``T(0)``).
+settling time are read off the step response (:func:`step_metrics`, with the exact
+final value ``T(0)``).
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import control
 import matplotlib.pyplot as plt
 import numpy as np
 from numpy.typing import NDArray
@@ -74,9 +73,12 @@ def step_metrics(
 ) -> StepMetrics:
     """Overshoot and 2 % settling time of a step response.
 
-    :func:`control.step_info` does the reading; a response still outside the band
-    at the end of the window gets ``settling_time = inf`` rather than the last
-    sample time.
+    The settling time is the first sample time from which the response stays
+    within 2 % of `final_value` (``inf`` if it is still outside at the end of the
+    window); the overshoot is the excess of the extreme value over `final_value`
+    in percent, in the direction of `final_value` (0 if it never exceeds it).
+    (:func:`control.step_info` computes the same from data, but fails on a response
+    that never reaches 90 % of its final value.)
 
     Parameters
     ----------
@@ -93,7 +95,7 @@ def step_metrics(
     Raises
     ------
     ValueError
-        If `final_value` is zero or not finite.
+        If `final_value` is zero or not finite, or `t` and `y` differ in shape.
 
     Examples
     --------
@@ -106,12 +108,22 @@ def step_metrics(
     """
     if not (math.isfinite(final_value) and final_value != 0):
         raise ValueError(f"final_value must be finite and non-zero, got {final_value}")
-    info = control.step_info(y, t, final_output=final_value)
-    band = 0.02 * abs(final_value)
-    settled = abs(y[-1] - final_value) <= band
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.shape != y.shape or t.ndim != 1 or t.size == 0:
+        raise ValueError(f"t and y must be 1-D of the same length, got {t.shape} and {y.shape}")
+    outside = np.nonzero(np.abs(y - final_value) > 0.02 * abs(final_value))[0]
+    if outside.size == 0:
+        settling = float(t[0])
+    elif outside[-1] == t.size - 1:
+        settling = math.inf
+    else:
+        settling = float(t[outside[-1] + 1])
+    sign = 1.0 if final_value > 0 else -1.0
+    excess = float(np.max(sign * (y - final_value))) / abs(final_value)
     return StepMetrics(
-        overshoot=float(info["Overshoot"]),
-        settling_time=float(info["SettlingTime"]) if settled else math.inf,
+        overshoot=100.0 * max(0.0, excess),
+        settling_time=settling,
         final_value=float(final_value),
         peak=float(np.max(y)),
     )
@@ -207,14 +219,16 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
     ax_s.set_ylabel("y(t)")
     ax_s.set_title("Closed-loop unit step response (exact), 2 % band dashed")
     ax_s.grid(True, alpha=0.3)
-    ax_s.legend(fontsize=8, loc="lower right")
+    if ax_s.get_legend_handles_labels()[0]:
+        ax_s.legend(fontsize=8, loc="lower right")
     ax_p.set_ylabel("y(t) (m)")
     ax_p.set_title(f"Reference pulse {amp:g} m for {t_on:g} s <= t < {t_off:g} s (exact)")
     ax_e.set_ylabel("e(t) = r - y (m)")
     ax_e.set_xlabel("t (s)")
     for a in (ax_p, ax_e):
         a.grid(True, alpha=0.3)
-        a.legend(fontsize=8, loc="upper right")
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=8, loc="upper right")
     fig_s.tight_layout()
     fig_p.tight_layout()
     step_path = save_figure(fig_s, outdir / "step.png")
@@ -228,7 +242,7 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
 The closed loops T = L/(1 + L) from the exact fractional time response
 (`fotf.step_response(T, t, method="laplace")`, {_N_POINTS} points on 0..{HORIZON:g} s).
 Overshoot and settling time (2 % band around the exact final value T(0)) are read off
-the step response with `control.step_info`; "not settled" means still outside the
+the step response; "not settled" means still outside the
 band at {HORIZON:g} s. For comparison, the -3 dB bandwidths of T: {bw or "–"}.{skipped}
 
 {chr(10).join(rows)}
