@@ -19,7 +19,7 @@ from analysis.loop import (
     loop_report,
     markdown_table,
 )
-from analysis.sections import loop_section
+from analysis.sections import loop_section, stability_section
 
 KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
 
@@ -195,9 +195,11 @@ def test_section_builder(tmp_path, fopid_brute):
     pm = float(np.degrees(np.angle(_fopid_loop_direct(np.array([wgc]))))[0] + 180)
     assert f"| {fmt_angle(pm)} | {fmt_value(wgc)} |" in sec.markdown
     assert f"| {fmt_value(1 / (1 + KD))} (at ∞) |" in sec.markdown  # PID Ms
-    assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in sec.markdown
-    assert "2 s^2 + 3 s + 0.1" in sec.markdown
-    assert sec.markdown.count("**stable**") == 2
+    # the verdicts are in the stability section
+    stab = stability_section.build(tmp_path).markdown
+    assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in stab
+    assert "2 s^2 + 3 s + 0.1" in stab
+    assert stab.count("**stable**") == 2
     # open loop: L = C/s has its only poles at the origin, of order 2 (PID), 1 + lam
-    assert "open-loop poles: s = 0 (order 2)." in sec.markdown
-    assert f"open-loop poles: s = 0 (order {1 + LAM:g})." in sec.markdown
+    assert "open-loop poles: s = 0 (order 2)." in stab
+    assert f"open-loop poles: s = 0 (order {1 + LAM:g})." in stab
