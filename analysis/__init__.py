@@ -6,6 +6,14 @@ objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 
 from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from .loop import LoopReport, Margins, axis_loop, loop_report
+from .loopplots import (
+    critical_nyquist_plot,
+    margin_bode_plot,
+    nichols_chart,
+    sensitivity_plot,
+    wplane_plot,
+)
+from .loopspec import AxisLoop, make_loops, parse_controller
 from .report import ReportResult, Section, write_report
 
 __all__ = [
@@ -19,4 +27,12 @@ __all__ = [
     "exact_nyquist_plot",
     "loop_report",
     "write_report",
+    "AxisLoop",
+    "make_loops",
+    "parse_controller",
+    "critical_nyquist_plot",
+    "margin_bode_plot",
+    "nichols_chart",
+    "sensitivity_plot",
+    "wplane_plot",
 ]
