@@ -29,6 +29,7 @@ pytest: $(STAMP)
 
 docs: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
+	$(BIN)/python docs/check_offline.py docs/_build/html
 
 table1: $(STAMP)
 	$(BIN)/fopid-uam table1 --variant all
@@ -37,7 +38,7 @@ simulate: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/fopid-uam simulate --plot report/figs
 
 bench: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py
+	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py --json benchmarks/results.json
 
 clean:
 	rm -rf $(VENV) docs/_build report .pytest_cache .ruff_cache

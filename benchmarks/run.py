@@ -22,13 +22,16 @@ error, target)``:
 Each row is marked PASS or MISS (a condition on a missing value is a MISS). The
 exit status is 0 whenever every module ran, so that a slow shared machine does not
 break the build; a benchmark that raises is reported and the exit status is 1.
-Usage: ``python benchmarks/run.py [substring ...]`` runs the modules whose name
-contains one of the substrings (all by default).
+Usage: ``python benchmarks/run.py [--json PATH] [substring ...]`` runs the modules
+whose name contains one of the substrings (all by default); ``--json PATH`` also
+writes the table (with the machine's CPU count and load) as JSON, which ``make bench``
+saves as ``benchmarks/results.json`` for the documentation's performance page.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import json
 import operator
 import os
 import sys
@@ -79,7 +82,25 @@ def _fmt(x: float | None, spec: str) -> str:
     return f"{'-':>{width}}" if x is None else format(x, spec)
 
 
+def _write_json(path: Path, rows: list[tuple], load: float) -> None:
+    """The table as ``{"cpus", "load", "rows": [{field: value}]}``."""
+    keys = ("module", "name", "seconds", "baseline", "ratio", "error", "target")
+    records = [dict(zip(keys, r, strict=True)) for r in rows]
+    for rec, row in zip(records, rows, strict=True):
+        rec["status"] = "PASS" if check(tuple(row[1:])) else "MISS"
+    data = {"cpus": os.cpu_count(), "load": round(load, 2), "rows": records}
+    path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
 def main(argv: list[str]) -> int:
+    json_path = None
+    if "--json" in argv:
+        i = argv.index("--json")
+        if i + 1 >= len(argv):
+            print("--json needs a file name", file=sys.stderr)
+            return 2
+        json_path = Path(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
     here = Path(__file__).resolve().parent
     modules = sorted(here.glob("bench_*.py"))
     if argv:
@@ -107,6 +128,8 @@ def main(argv: list[str]) -> int:
         status = "PASS" if check(tuple(row)) else "MISS"
         print(f"{mod_name:<{wmod}} {name:<{wname}} {_fmt(sec, '9.4f')} {_fmt(base, '9.3f')} "
               f"{_fmt(ratio, '9.1f')} {_fmt(err, '9.1e')}  {status:<6}  {target}")
+    if json_path is not None:
+        _write_json(json_path, rows, load)
     return 1 if failed else 0
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import runpy
 import sys
+import zlib
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -22,6 +23,8 @@ extensions = [
     "sphinx.ext.intersphinx",
     "sphinx.ext.viewcode",
     "numpydoc",
+    "sphinx_gallery.gen_gallery",
+    "sphinx-mathjax-offline",  # MathJax bundled into _static/mathjax: formulas render offline
 ]
 
 autosummary_generate = True
@@ -30,12 +33,72 @@ numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
 templates_path = ["_templates"]
-exclude_patterns = ["_build", "scripts", "_static/generated/*.rst"]
+exclude_patterns = [
+    "_build",
+    "scripts",
+    "_static/generated/*.rst",
+    "auto_examples/*.ipynb",
+    "auto_examples/*.py",
+    "auto_examples/*.zip",
+    "auto_examples/*.json",
+    "auto_examples/*.md5",
+]
 html_theme = "pydata_sphinx_theme"
 html_static_path = ["_static"]
 html_theme_options = {"navigation_with_keys": False}
-intersphinx_mapping: dict[str, tuple[str, None]] = {}
 nitpicky = False
+
+# intersphinx: links into the projects we build on. The build must not need the
+# network (CI reaches package registries only), so by default each inventory is a
+# small hand-kept excerpt (docs/_intersphinx/<name>.txt: name, role, page) turned
+# into an objects.inv here; FOPID_DOCS_INTERSPHINX=online uses the full remote ones.
+_INTERSPHINX = {
+    "numpy": "https://numpy.org/doc/stable/",
+    "scipy": "https://docs.scipy.org/doc/scipy/",
+    "matplotlib": "https://matplotlib.org/stable/",
+    "sympy": "https://docs.sympy.org/latest/",
+    "control": "https://python-control.readthedocs.io/en/0.10.2/",
+}
+
+
+def _local_inventory(name: str) -> str:
+    """Write ``_build/_intersphinx/<name>.inv`` from ``_intersphinx/<name>.txt``."""
+    lines = []
+    for line in (HERE / "_intersphinx" / f"{name}.txt").read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            obj, role, uri = line.split()
+            lines.append(f"{obj} {role} 1 {uri} -\n")
+    header = (f"# Sphinx inventory version 2\n# Project: {name}\n# Version: \n"
+              "# The remainder of this file is compressed using zlib.\n")
+    out = HERE / "_build" / "_intersphinx" / f"{name}.inv"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_bytes(header.encode() + zlib.compress("".join(lines).encode()))
+    return str(out)
+
+
+if os.environ.get("FOPID_DOCS_INTERSPHINX") == "online":
+    intersphinx_mapping = {k: (url, None) for k, url in _INTERSPHINX.items()}
+else:
+    intersphinx_mapping = {k: (url, _local_inventory(k)) for k, url in _INTERSPHINX.items()}
+intersphinx_timeout = 5
+
+# the examples gallery: every docs/examples/plot_*.py runs during the build and its
+# first figure is the thumbnail
+sphinx_gallery_conf = {
+    "examples_dirs": str(HERE / "examples"),
+    "gallery_dirs": str(HERE / "auto_examples"),
+    "filename_pattern": r"/plot_",
+    "within_subsection_order": "FileNameSortKey",
+    "download_all_examples": False,
+    "abort_on_example_error": True,
+    "reset_modules": ("matplotlib",),
+    "remove_config_comments": True,
+    "show_memory": False,
+    "min_reported_time": 1000,
+    "backreferences_dir": None,
+    "doc_module": (),
+    "image_scrapers": ("matplotlib",),
+}
 
 
 def _run_figure_scripts(app) -> None:  # noqa: ANN001
