@@ -236,6 +236,19 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
     skipped = (
         f"\n\nNot drawn (closed loop unstable): {', '.join(unstable)}." if unstable else ""
     )
+    jumps = []
+    for lp in loops:
+        T = lp.L.feedback(1)
+        if lp.name not in unstable and T.relative_order() == 0:
+            jumps.append(f"{lp.name} (T(∞) = {fmt_value(abs(T.num[0] / T.den[0]))})")
+    if jumps:
+        skipped += (
+            "\n\nBiproper closed loops jump at once by T(∞) times the step: "
+            f"{', '.join(jumps)}. In this unity-feedback loop an ideal derivative acts "
+            "on the error signal, step included; the paper's law (9) differentiates the "
+            "smooth trajectory instead, which is why the Table 1 section finds a larger "
+            "PID error after a step than this loop shows."
+        )
     reports = {lp.name: loop_report(lp.L, lp.name) for lp in loops if lp.name not in unstable}
     bw = ", ".join(f"{n} {fmt_value(r.bandwidth)} rad/s" for n, r in reports.items())
     text = f"""
