@@ -37,6 +37,7 @@ exclude_patterns = [
     "_build",
     "scripts",
     "_static/generated/*.rst",
+    "examples/*.rst",
     "auto_examples/*.ipynb",
     "auto_examples/*.py",
     "auto_examples/*.zip",
@@ -88,7 +89,7 @@ sphinx_gallery_conf = {
     "examples_dirs": str(HERE / "examples"),
     "gallery_dirs": str(HERE / "auto_examples"),
     "filename_pattern": r"/plot_",
-    "within_subsection_order": "FileNameSortKey",
+    "within_subsection_order": "FileNameSortKey",  # plot_0N_*: ours first, in order
     "download_all_examples": False,
     "abort_on_example_error": True,
     "reset_modules": ("matplotlib",),
@@ -98,6 +99,8 @@ sphinx_gallery_conf = {
     "backreferences_dir": None,
     "doc_module": (),
     "image_scrapers": ("matplotlib",),
+    # its timing pages load jQuery/DataTables from a CDN: not offline
+    "write_computation_times": False,
 }
 
 

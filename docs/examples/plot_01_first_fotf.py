@@ -6,7 +6,7 @@ The loop :math:`L(s) = \\dfrac{5}{s\\,(s^{0.5} + 1)(0.1 s + 1)}` has a half-orde
 lag between an integrator and a first-order roll-off. :func:`fotf.fotf` parses it,
 :func:`fotf.stability_margins` computes the margins on the exact response
 :math:`L(j\\omega)` (no rational approximation), and
-:func:`analysis.margin_bode_plot` marks them on the Bode plot.
+:func:`analysis.loopplots.margin_bode_plot` marks them on the Bode plot.
 """
 
 import fotf
