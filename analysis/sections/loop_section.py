@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis.freqplot import exact_nyquist_plot
+import fotf
 from analysis.loop import (
     LoopReport,
     fmt_angle,
@@ -143,10 +143,9 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
         "sensitivity.png": sensitivity_plot(reports, omega).figure,
     }
     # python-control refuses '.' in system names: draw with plain names, then label
-    nyq = exact_nyquist_plot(
-        [r.L for r in reports],
-        omega=omega,
-        labels=[f"L{i}" for i in range(len(reports))],
+    nyq = fotf.nyquist_plot(
+        [fotf.fotf(r.L, name=f"L{i}") for i, r in enumerate(reports)],
+        omega,
         unit_circle=True,
         title="Exact Nyquist: L = C P (ω from 1e-3 to 1e3 rad/s), full view",
     )
