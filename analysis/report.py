@@ -234,6 +234,8 @@ td:first-child, th:first-child { text-align: left; }
 img { max-width: 100%; }
 code { background: #f4f4f4; padding: 0 0.2em; }
 pre { background: #f4f4f4; padding: 0.6em; overflow-x: auto; }
+h2#summary + p + table td { text-align: left; }
+footer { color: #666; font-size: 0.85em; }
 """
 
 
@@ -356,7 +358,13 @@ def write_report(
     parts = [f"# {title}\n"]
     table = summary_table(sections)
     if table:
-        parts += ["## Summary {#summary}\n", table, ""]
+        parts += [
+            "## Summary {#summary}\n",
+            "One row per controller; a controller or a column heading links to the "
+            "section it comes from.\n",
+            table,
+            "",
+        ]
     parts.append("## Contents {#contents}\n")
     parts += [f"{i}. [{s.title}](#{s.anchor})" for i, s in enumerate(sections, 1)]
     parts.append("")
