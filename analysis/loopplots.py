@@ -121,7 +121,8 @@ def margin_bode_plot(
             ap.axhline(base, color="0.5", lw=0.8, ls="--")
             ap.annotate("", xy=(m.wgc, p_gc), xytext=(m.wgc, base),
                         arrowprops=dict(arrowstyle="<->", color=c))
-            ap.text(m.wgc * 1.15, (p_gc + base) / 2,
+            # labels of neighbouring loops are staggered along the arrow
+            ap.text(m.wgc * 1.15, base + (p_gc - base) * (0.5 - 0.22 * (k % 3)),
                     f"PM = {fmt_angle(m.pm)}°\nω_gc = {fmt_value(m.wgc)} rad/s",
                     color=c, fontsize=8, va="center")
         if math.isfinite(m.wpc):
@@ -131,7 +132,7 @@ def margin_bode_plot(
                 a.axvline(m.wpc, color=c, ls="-.", lw=1)
             am.annotate("", xy=(m.wpc, g_pc), xytext=(m.wpc, 0.0),
                         arrowprops=dict(arrowstyle="<->", color=c))
-            am.text(m.wpc * 1.15, g_pc / 2,
+            am.text(m.wpc * 1.15, g_pc * (0.5 - 0.22 * (k % 3)),
                     f"GM = {fmt_value(20 * math.log10(m.gm))} dB\nω_pc = {fmt_value(m.wpc)} rad/s",
                     color=c, fontsize=8, va="center")
     am.axhline(0.0, color="0.5", lw=0.8, ls="--")
