@@ -29,8 +29,7 @@ def main() -> None:
         ".. list-table::",
         "   :header-rows: 1",
         "",
-        "   * - module",
-        "     - benchmark (method, size)",
+        "   * - benchmark (module: method, size)",
         "     - time (s)",
         "     - baseline (s)",
         "     - speed-up",
@@ -40,13 +39,12 @@ def main() -> None:
     ]
     for r in data["rows"]:
         cells = [
-            r["module"].removeprefix("bench_"),
-            r["name"],
+            f"{r['module'].removeprefix('bench_')}: {r['name']}",
             _cell(r["seconds"], ".4f"),
             _cell(r["baseline"], ".3f"),
             _cell(r["ratio"], ".1f"),
             _cell(r["error"], ".1e"),
-            f"``{r['target']}``" if r["target"] else "–",
+            r["target"] or "–",
             r["status"],
         ]
         lines.append("   * - " + cells[0])
