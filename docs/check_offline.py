@@ -53,7 +53,9 @@ def main(argv: list[str]) -> int:
         problems += [f"{page}: loads {url} from another host" for url in parser.remote]
         if parser.math:
             math_pages += 1
-            if not any(s.endswith("mathjax/tex-chtml.js") for s in parser.scripts):
+            # Sphinx appends ?v=<checksum> when the file exists at write time
+            paths = [s.split("?")[0].split("#")[0] for s in parser.scripts]
+            if not any(p.endswith("mathjax/tex-chtml.js") for p in paths):
                 problems.append(f"{page}: has formulas but does not load the bundled MathJax")
     for p in problems:
         print(p, file=sys.stderr)

@@ -24,8 +24,10 @@ LOCAL = ('<html><head><script src="_static/mathjax/tex-chtml.js"></script></head
          "</html>")
 
 
-def test_local_site_passes_and_counts_formula_pages(tmp_path, capsys):
-    assert check_offline.main([str(_site(tmp_path, LOCAL))]) == 0
+@pytest.mark.parametrize("suffix", ["", "?v=20daa33d"])
+def test_local_site_passes_and_counts_formula_pages(tmp_path, capsys, suffix):
+    page = LOCAL.replace("tex-chtml.js", "tex-chtml.js" + suffix)
+    assert check_offline.main([str(_site(tmp_path, page))]) == 0
     assert "1 pages, 1 with formulas, no remote assets" in capsys.readouterr().out
 
 
