@@ -34,8 +34,7 @@ def main() -> None:
         "     - baseline (s)",
         "     - speed-up",
         "     - error",
-        "     - target",
-        "     - status",
+        "     - target: status",
     ]
     for r in data["rows"]:
         cells = [
@@ -44,8 +43,7 @@ def main() -> None:
             _cell(r["baseline"], ".3f"),
             _cell(r["ratio"], ".1f"),
             _cell(r["error"], ".1e"),
-            r["target"] or "–",
-            r["status"],
+            f"{r['target'] or 'none'}: {r['status']}",
         ]
         lines.append("   * - " + cells[0])
         lines += [f"     - {c}" for c in cells[1:]]
