@@ -1,5 +1,12 @@
 """The ``fopid-uam`` command line: ``report`` and the subcommands of the uam package.
 
+No traceback reaches a user: :func:`main` turns a usage error into argparse's
+message and exit status 2, and any failure while a subcommand runs into one line on
+stderr and exit status 1 (``--debug``, before or after the subcommand, shows the
+traceback instead). A subcommand added to :func:`build_parser` inherits both; one
+that writes files takes its paths through :func:`analysis.output_paths.output_path`,
+so that a path that cannot be written is refused before any work is done.
+
 Examples
 --------
 >>> from analysis.cli import build_parser
@@ -14,6 +21,8 @@ import importlib
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
+
+from .output_paths import output_path
 
 __all__ = ["build_parser", "main", "REPORT_SECTIONS"]
 
@@ -60,12 +69,36 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     rep = sub.add_parser("report", help="write the HTML/Markdown report")
-    rep.add_argument("--out", default="report", help="output folder (default: report)")
+    rep.add_argument(
+        "--out", default="report", type=output_path("folder"),
+        help="output folder (default: report)",
+    )
     rep.set_defaults(func=_run_report)
     from uam.cli import add_subcommands
 
     add_subcommands(sub)
+    parser.add_argument(
+        "--debug", action="store_true", help="show the full traceback of a failure"
+    )
+    seen = set()
+    for subparser in sub.choices.values():  # also accepted after the subcommand
+        if id(subparser) not in seen:
+            seen.add(id(subparser))
+            subparser.add_argument(
+                "--debug", action="store_true", default=argparse.SUPPRESS,
+                help="show the full traceback of a failure",
+            )
     return parser
+
+
+def _one_line(err: BaseException) -> str:
+    """The exception as one line: its type (unless a plain ValueError) and message."""
+    lines = [line.strip() for line in str(err).splitlines() if line.strip()]
+    message = " | ".join(lines)
+    if type(err) is ValueError and message:
+        return message
+    name = "out of memory" if isinstance(err, MemoryError) else type(err).__name__
+    return f"{name}: {message}" if message else name
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -79,7 +112,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status.
+        Exit status: 0 on success, 1 if the subcommand failed (one line on stderr
+        naming what went wrong; with ``--debug`` the traceback), 130 if interrupted.
+
+    Raises
+    ------
+    SystemExit
+        With status 2 for a usage error (argparse's message), 0 for ``--help``.
 
     Examples
     --------
@@ -90,9 +129,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     ...     exc.code
     usage: fopid-uam ...
     0
+    >>> import contextlib, io
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     main(["report", "--out", "/proc/fopid-uam-report"])
+    Traceback (most recent call last):
+    ...
+    SystemExit: 2
+    >>> print(err.getvalue().splitlines()[-1])  # doctest: +ELLIPSIS
+    fopid-uam report: error: argument --out: cannot write '/proc/fopid-uam-report': ...
     """
-    args = build_parser().parse_args(argv)
-    return int(args.func(args) or 0)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.debug:
+        return int(args.func(args) or 0)
+    prog = f"{parser.prog} {args.command}"
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:  # any failure: one line, no traceback (--debug shows it)
+        print(f"{prog}: error: {_one_line(err)} (--debug shows the traceback)",
+              file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

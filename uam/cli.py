@@ -23,10 +23,18 @@ from typing import Any
 
 import numpy as np
 
+from analysis.output_paths import output_path
+from fotf.config import get_default, register_default
+
 from . import paper
 from .simulate import SOLVERS
 
 __all__ = ["add_subcommands", "run_simulate", "run_table1"]
+
+#: most time steps ``simulate`` accepts (t_final / dt); a run keeps about
+#: _BYTES_PER_STEP bytes per step at its peak (measured with tracemalloc)
+register_default("cli.simulate.max_steps", 2_000_000)
+_BYTES_PER_STEP = 1400
 
 
 def _positive_float(text: str) -> float:
@@ -68,8 +76,14 @@ def add_subcommands(subparsers: Any) -> None:
     )
     sim.add_argument("--dt", type=_positive_float, default=None, help="step (default: variant's)")
     sim.add_argument("--solver", choices=SOLVERS, default=None, help="default: variant's")
-    sim.add_argument("--out", default=None, help="save t, q, U, h, hd, e to FILE.npz or FILE.csv")
-    sim.add_argument("--plot", default=None, metavar="DIR", help="save fig6-8 PNGs into DIR")
+    sim.add_argument(
+        "--out", default=None, type=output_path("file", (".npz", ".csv")), metavar="FILE",
+        help="save t, q, U, h, hd, e to FILE.npz or FILE.csv",
+    )
+    sim.add_argument(
+        "--plot", default=None, type=output_path("folder"), metavar="DIR",
+        help="save fig6-8 PNGs into DIR",
+    )
     sim.set_defaults(func=run_simulate, parser=sim)
 
     tab = subparsers.add_parser(
@@ -117,6 +131,20 @@ def _fail(args: argparse.Namespace, err: Exception) -> None:
     parser.error(str(err))
 
 
+def _check_steps(t_final: float, dt: float) -> None:
+    """Refuse a run longer than ``cli.simulate.max_steps`` steps, before allocating it."""
+    limit = int(get_default("cli.simulate.max_steps"))
+    steps = t_final / dt
+    if steps > limit:
+        count = f"{steps:.0f}" if steps < 1e10 else f"{steps:.3g}"
+        raise ValueError(
+            f"--t-final {t_final:.10g} with --dt {dt:.10g} is {count} steps (about "
+            f"{steps * _BYTES_PER_STEP / 2**30:.3g} GiB); the limit is {limit} steps "
+            f"(about {limit * _BYTES_PER_STEP / 2**30:.2g} GiB, fotf.config default "
+            "'cli.simulate.max_steps'): lower --t-final or raise --dt"
+        )
+
+
 def run_simulate(args: argparse.Namespace) -> int:
     """Run the ``simulate`` subcommand: simulate, print the ISE, save.
 
@@ -134,9 +162,11 @@ def run_simulate(args: argparse.Namespace) -> int:
     Raises
     ------
     ValueError
-        If ``--out`` does not end in ``.npz`` or ``.csv`` or the options are
-        rejected by :func:`uam.paper.run` (for example a ``--dt`` that does not
-        divide ``--t-final``). When `args` carries the sub-parser (``parser``,
+        If ``--out`` does not end in ``.npz`` or ``.csv``, the run would be longer
+        than ``fotf.config`` default ``cli.simulate.max_steps`` steps (checked
+        before anything is allocated), or the options are rejected by
+        :func:`uam.paper.run` (for example a ``--dt`` that does not divide
+        ``--t-final``). When `args` carries the sub-parser (``parser``,
         as set by :func:`add_subcommands`) the message goes through
         ``parser.error`` instead: usage and message on stderr, exit status 2.
 
@@ -153,6 +183,11 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.out is not None and Path(args.out).suffix not in (".npz", ".csv"):
         _fail(args, ValueError(f"--out must end in .npz or .csv, got {args.out!r}"))
     try:
+        dt = paper._variant(args.variant).dt if args.dt is None else args.dt
+        _check_steps(args.t_final, dt)
+    except ValueError as err:
+        _fail(args, err)
+    try:
         runs = paper.run(args.variant, t_final=args.t_final, dt=args.dt, solver=args.solver)
     except (ValueError, TypeError) as err:  # bad option combination, e.g. --dt 0.3
         _fail(args, err)
@@ -162,20 +197,16 @@ def run_simulate(args: argparse.Namespace) -> int:
         f"{args.controller.upper()}, variant {args.variant!r}, {args.t_final:g} s: "
         f"ISE x {ise[0]:.4f} y {ise[1]:.4f} z {ise[2]:.4f}"
     )
+    # the paths were checked when parsed (analysis.output_paths); what fails now
+    # (a full disk, ...) is a runtime error: one line, exit 1 (analysis.cli.main)
     if args.out is not None:
-        try:
-            _save(result, Path(args.out))
-        except OSError as err:  # unwritable path, a folder of that name, ...
-            _fail(args, ValueError(f"cannot write --out {args.out!r}: {err}"))
+        _save(result, Path(args.out))
         print(f"wrote {args.out}")
     if args.plot is not None:
         from . import plots
 
         folder = Path(args.plot)
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as err:  # e.g. a file of that name
-            _fail(args, ValueError(f"cannot use --plot {args.plot!r} as a folder: {err}"))
+        folder.mkdir(parents=True, exist_ok=True)
         plots.save_paper_figures({"PID": runs.pid, "FOPID": runs.fopid}, folder, dpi=120)
         print(f"wrote fig6.png, fig7.png, fig8.png into {folder}")
     return 0

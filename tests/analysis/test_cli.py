@@ -1,5 +1,6 @@
 """Smoke tests of the console script and its parser."""
 
+import argparse
 import shutil
 import subprocess
 import sys
@@ -32,3 +33,105 @@ def test_unknown_command_exits_with_usage_error():
     with pytest.raises(SystemExit) as exc:
         cli.main(["no-such-command"])
     assert exc.value.code == 2
+
+
+# --- no traceback reaches a user --------------------------------------------------
+_BUILT = []
+
+
+def _recording_section(out):
+    _BUILT.append(out)
+    return Section("Recorded", "body")
+
+
+def _failing_section(out):
+    raise RuntimeError("the section could not be built\nsecond line of detail")
+
+
+def _oom_section(out):
+    raise MemoryError("Unable to allocate 7.00 TiB for an array")
+
+
+def _interrupted_section(out):
+    raise KeyboardInterrupt
+
+
+def _error_lines(err: str) -> list[str]:
+    assert "Traceback" not in err
+    return [line for line in err.splitlines() if "error:" in line]
+
+
+@pytest.mark.parametrize("out,match", [
+    ("/proc/fopid-uam-x", "nothing can be created in '/proc'"),
+    ("", "expected the name of a folder, got ''"),
+    ("   ", "expected the name of a folder, got '   '"),
+    (None, "it is an existing file, not a folder"),  # None: an existing file
+])
+def test_report_refuses_an_unwritable_out_before_building(out, match, tmp_path, capsys,
+                                                          monkeypatch):
+    if out is None:
+        out = str(tmp_path / "existing")
+        (tmp_path / "existing").write_text("keep")
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_recording_section",))
+    monkeypatch.chdir(tmp_path)
+    _BUILT.clear()
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["report", "--out", out])
+    assert exc.value.code == 2
+    lines = _error_lines(capsys.readouterr().err)
+    assert len(lines) == 1 and lines[0].startswith("fopid-uam report: error: argument --out: ")
+    assert match in lines[0]
+    assert _BUILT == []  # refused before any section ran
+    assert sorted(p.name for p in tmp_path.iterdir()) == (["existing"] if "existing" in out
+                                                         else [])
+
+
+def test_runtime_failure_is_one_line_and_exit_1(capsys, monkeypatch):
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_failing_section",))
+    assert cli.main(["report", "--out", "unused"]) == 1
+    captured = capsys.readouterr()
+    assert captured.err.count("\n") == 1 and "Traceback" not in captured.err
+    assert captured.err == (
+        "fopid-uam report: error: RuntimeError: the section could not be built | second line "
+        "of detail (--debug shows the traceback)\n"
+    )
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_oom_section",))
+    assert cli.main(["report", "--out", "unused"]) == 1
+    assert "error: out of memory: Unable to allocate 7.00 TiB" in capsys.readouterr().err
+    monkeypatch.setattr(cli, "REPORT_SECTIONS",
+                        ("tests.analysis.test_cli:_interrupted_section",))
+    assert cli.main(["report", "--out", "unused"]) == 130
+    assert capsys.readouterr().err == "fopid-uam report: interrupted\n"
+
+
+@pytest.mark.parametrize("argv", [
+    ["--debug", "report", "--out", "unused"],
+    ["report", "--debug", "--out", "unused"],
+])
+def test_debug_shows_the_exception(argv, monkeypatch):
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_failing_section",))
+    with pytest.raises(RuntimeError, match="could not be built"):
+        cli.main(argv)
+
+
+def test_every_subcommand_accepts_debug():
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name in sub.choices:
+        args = parser.parse_args([name, "--debug"] if name != "report" else
+                                 ["report", "--debug"])
+        assert args.debug is True and args.command == name
+    assert parser.parse_args(["table1"]).debug is False
+
+
+def test_console_script_prints_no_traceback(tmp_path):
+    exe = shutil.which("fopid-uam") or shutil.which("fopid-uam", path=sys.prefix + "/bin")
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    run = subprocess.run([exe, "report", "--out", str(blocker)], capture_output=True,
+                         text=True, cwd=tmp_path)
+    assert run.returncode == 2 and run.stdout == ""
+    assert _error_lines(run.stderr) == [
+        f"fopid-uam report: error: argument --out: cannot write into {str(blocker)!r}: "
+        "it is an existing file, not a folder"
+    ]

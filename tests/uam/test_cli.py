@@ -76,13 +76,14 @@ def test_cli_rejects_bad_options(capsys, tmp_path):
         assert exc.value.code == 2
         err = capsys.readouterr().err
         assert "fopid-uam simulate: error:" in err and match in err
-    # an output path that cannot be written: a usage error too, after the run
+    # an output path that cannot be written: a usage error too, before the run
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
     for argv, match in (
-        (["simulate", "--t-final", "0.1", "--plot", str(blocker)], "cannot use --plot"),
+        (["simulate", "--t-final", "0.1", "--plot", str(blocker)],
+         "argument --plot: cannot write into"),
         (["simulate", "--t-final", "0.1", "--out", str(blocker / "run.npz")],
-         "cannot write --out"),
+         "argument --out: cannot write"),
     ):
         with pytest.raises(SystemExit) as exc:
             main(argv)
@@ -92,3 +93,65 @@ def test_cli_rejects_bad_options(capsys, tmp_path):
                             solver=None, out=None, plot=None)
     with pytest.raises(ValueError, match="integer multiple"):
         cli.run_simulate(ns)
+
+
+def _no_run(*args, **kwargs):
+    raise AssertionError("the simulation ran although an option was refused")
+
+
+@pytest.mark.parametrize("argv,match", [
+    (["simulate", "--out", "/proc/fopid-uam-x.npz"],
+     "argument --out: cannot write '/proc/fopid-uam-x.npz': nothing can be created in '/proc'"),
+    (["simulate", "--out", ""], "argument --out: expected the name of a file, got ''"),
+    (["simulate", "--plot", "/proc/fopid-uam-figs"],
+     "argument --plot: cannot write '/proc/fopid-uam-figs'"),
+    (["simulate", "--t-final", "1e9"],
+     "--t-final 1000000000 with --dt 0.001 is 1e+12 steps (about 1.3e+06 GiB); the limit is "
+     "2000000 steps"),
+    (["simulate", "--variant", "simulink", "--dt", "1e-12", "--t-final", "1"],
+     "--t-final 1 with --dt 1e-12 is 1e+12 steps"),
+    (["simulate", "--variant", "simulink", "--t-final", "20000.01"],
+     "--t-final 20000.01 with --dt 0.01 is 2000001 steps"),
+])
+def test_simulate_refuses_before_running(argv, match, capsys, monkeypatch):
+    monkeypatch.setattr(paper, "run", _no_run)
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    lines = [line for line in err.splitlines() if "error:" in line]
+    assert len(lines) == 1 and lines[0].startswith("fopid-uam simulate: error: ")
+    assert match in lines[0]
+
+
+def test_step_limit_is_a_default_and_allows_the_limit_itself(monkeypatch, capsys):
+    calls = []
+    monkeypatch.setattr(paper, "run", lambda *a, **k: calls.append(k) or _no_run())
+    # exactly at the limit (20000 s at the simulink step) the simulation is called
+    with pytest.raises(AssertionError, match="the simulation ran"):
+        main(["simulate", "--variant", "simulink", "--t-final", "20000", "--debug"])
+    assert calls and calls[0]["t_final"] == 20000.0
+    from fotf.config import reset_defaults, set_defaults
+
+    set_defaults(cli__simulate__max_steps=10)
+    try:
+        with pytest.raises(SystemExit):
+            main(["simulate", "--variant", "simulink", "--t-final", "0.2"])
+    finally:
+        reset_defaults()
+    assert "the limit is 10 steps" in capsys.readouterr().err
+
+
+def test_simulate_write_failure_is_a_runtime_error(tmp_path, capsys, monkeypatch):
+    # the path was fine when checked; writing fails later (a full disk): exit 1, one line
+    def full_disk(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(cli, "_save", full_disk)
+    assert main(["simulate", "--variant", "simulink", "--t-final", "0.1",
+                 "--out", str(tmp_path / "r.npz")]) == 1
+    err = capsys.readouterr().err
+    assert err.endswith("fopid-uam simulate: error: OSError: [Errno 28] No space left on "
+                        "device (--debug shows the traceback)\n")
+    assert "Traceback" not in err
