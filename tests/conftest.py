@@ -9,14 +9,20 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
-from hypothesis import settings  # noqa: E402
+from hypothesis import HealthCheck, settings  # noqa: E402
 
 import fotf.config  # noqa: E402
 
-# CI runs a fixed, reproducible set of examples; local runs explore new ones.
-settings.register_profile("ci", derandomize=True, print_blob=True)
-settings.register_profile("dev", print_blob=True)
-settings.load_profile("ci" if os.environ.get("CI") else "dev")
+# Every run (make test, CI, a plain pytest) draws the same examples: derandomised, no
+# example database (.hypothesis/ is neither read nor written), and no timing-based
+# failures (deadline, too_slow) that a busy machine would turn on and off. To explore
+# new examples on purpose: HYPOTHESIS_PROFILE=random (see README, "Tests").
+_REPRODUCIBLE = dict(
+    database=None, deadline=None, print_blob=True, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.register_profile("ci", derandomize=True, **_REPRODUCIBLE)
+settings.register_profile("random", derandomize=False, **_REPRODUCIBLE)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 
 @pytest.fixture(autouse=True)
