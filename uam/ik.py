@@ -216,6 +216,9 @@ def resolve(
     ------
     SingularJacobianError
         ``method="pinv"`` and ``sigma_min(J W^-1/2) < tol``.
+    ValueError
+        For arrays of the wrong shape or with non-finite entries, or `J` and
+        `v` so large that the manipulability or the inputs overflow a float.
 
     Notes
     -----
@@ -270,7 +273,13 @@ def resolve(
     Jw = Ja * np.sqrt(winv)  # J W^-1/2
     sing = np.linalg.svd(Jw, compute_uv=False)
     sigma_min = float(sing[-1])
-    manip = float(np.prod(sing))
+    with np.errstate(over="ignore"):
+        manip = float(np.prod(sing))
+    if not math.isfinite(manip):
+        raise ValueError(
+            f"J is too large: its manipulability (product of singular values, largest "
+            f"{sing[0]:.3g}) overflows a float; rescale the task"
+        )
     lam = 0.0
     if method == "pinv":
         tol = _positive(get_default("uam.ik.sigma_tol", tol), "tol", allow_zero=True)
@@ -281,13 +290,21 @@ def resolve(
         lam_max = _positive(get_default("uam.ik.dls_lambda_max", damping), "damping")
         if sigma_min < eps:
             lam = lam_max * math.sqrt(1.0 - (sigma_min / eps) ** 2)
-    A = (Ja * winv) @ Ja.T + lam**2 * np.eye(m)
-    rhs = va if u0 is None else va - Ja @ u0
-    y = np.linalg.solve(A, rhs)
-    u = winv * (Ja.T @ y)
-    if u0 is not None:
-        u = u + u0
-    residual = float(np.linalg.norm(Ja @ u - va))
+    with np.errstate(over="ignore", invalid="ignore"):  # overflow refused below
+        A = (Ja * winv) @ Ja.T + lam**2 * np.eye(m)
+        rhs = va if u0 is None else va - Ja @ u0
+        y = np.linalg.solve(A, rhs) if np.all(np.isfinite(A)) else np.full(m, np.nan)
+        u = winv * (Ja.T @ y)
+        if u0 is not None:
+            u = u + u0
+        r = Ja @ u - va
+    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(r))):
+        raise ValueError(
+            f"J and v are too large: the resolved inputs overflow a float (max |J| = "
+            f"{np.max(np.abs(Ja)):.3g}, max |v| = {np.max(np.abs(va)):.3g}); rescale the task"
+        )
+    scale = float(np.max(np.abs(r)))  # an overflow-safe 2-norm
+    residual = scale * float(np.linalg.norm(r / scale)) if scale > 0 else 0.0
     return IKResult(u, sigma_min, manip, lam, residual, method)
 
 

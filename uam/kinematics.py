@@ -98,7 +98,7 @@ Convention = Literal["paper", "geometric"]
 
 
 def _check_convention(convention: Any) -> str:
-    if convention not in CONVENTIONS:
+    if not isinstance(convention, str) or convention not in CONVENTIONS:
         raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
     return convention
 

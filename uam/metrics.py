@@ -119,6 +119,39 @@ def _time(value: Any, name: str) -> float:
     return float(value)
 
 
+def _floats(value: Any, name: str) -> NDArray[np.float64]:
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"{name} must be an array of real numbers, got {value!r}") from err
+
+
+def _integrals(tw, ew, elw, Uw, t0, i0, i1, head, tail, ise_method, ise_state, has_u):
+    """ISE, IAE, ITAE, ITSE and per-input effort over the window samples."""
+    tau = (tw - t0)[:, None]
+    if ise_method == "state":
+        if ise_state is None:
+            raise ValueError("ise_method='state' needs a SimulationResult with ise_state")
+        if i1 - 1 > i0:  # grid points inside the window: states there, trapezoid pieces
+            ise = np.asarray(ise_state[i1 - 1] - ise_state[i0], dtype=float)
+            if head:
+                ise = ise + _trapz_left(tw[:2], ew[:2] ** 2, elw[:2] ** 2)
+            if tail:
+                ise = ise + _trapz_left(tw[-2:], ew[-2:] ** 2, elw[-2:] ** 2)
+        else:
+            ise = _trapz_left(tw, ew**2, elw**2)
+    else:
+        ise = _trapz_left(tw, ew**2, elw**2)
+    iae = _trapz_left(tw, np.abs(ew), np.abs(elw))
+    itae = _trapz_left(tw, tau * np.abs(ew), tau * np.abs(elw))
+    itse = _trapz_left(tw, tau * ew**2, tau * elw**2)
+    if has_u:
+        per_input = np.sum(0.5 * np.diff(tw)[:, None] * (Uw[:-1] ** 2 + Uw[1:] ** 2), axis=0)
+    else:
+        per_input = np.zeros(7)
+    return ise, iae, itae, itse, per_input
+
+
 def compute_metrics(
     result: Any = None,
     *,
@@ -169,8 +202,11 @@ def compute_metrics(
 
     Raises
     ------
+    TypeError
+        If `result` is not a run, or `t`, `e`, `U` are not arrays of numbers.
     ValueError
-        On inconsistent shapes, non-finite values or a window outside the run.
+        On inconsistent shapes, non-finite values, a window outside the run, or
+        errors/inputs so large that an integral overflows.
 
     Notes
     -----
@@ -193,6 +229,11 @@ def compute_metrics(
         raise ValueError(f"ise_method must be 'trapezoid' or 'state', got {ise_method!r}")
     ise_state = None
     if result is not None:
+        if not all(hasattr(result, name) for name in ("t", "e", "U", "step_times")):
+            raise TypeError(
+                f"result must be a uam.SimulationResult (or give t and e), got "
+                f"{type(result).__name__}"
+            )
         ise_state = getattr(result, "ise_state", None)
         if t is not None or e is not None:
             raise TypeError("give either result or t and e, not both")
@@ -201,17 +242,19 @@ def compute_metrics(
         step_times = tuple(result.step_times)
     if t is None or e is None:
         raise TypeError("compute_metrics needs a result or both t and e")
-    t = np.asarray(t, dtype=float)
-    e = np.asarray(e, dtype=float)
+    t = _floats(t, "t")
+    e = _floats(e, "e")
     if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) < 0):
         raise ValueError(f"t must be a non-decreasing 1-D array of >= 2 times, got {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise ValueError("t must be finite; it holds NaN or inf")
     if e.shape != (t.size, 3):
         raise ValueError(f"e must have shape ({t.size}, 3), got {e.shape}")
-    e_left = e if e_left is None else np.asarray(e_left, dtype=float)
+    e_left = e if e_left is None else _floats(e_left, "e_left")
     if e_left.shape != e.shape:
         raise ValueError(f"e_left must have shape {e.shape}, got {e_left.shape}")
     if U is not None:
-        U = np.asarray(U, dtype=float)
+        U = _floats(U, "U")
         if U.shape != (t.size, 7):
             raise ValueError(f"U must have shape ({t.size}, 7), got {U.shape}")
     t0 = t[0] if t_start is None else _time(t_start, "t_start")
@@ -252,27 +295,16 @@ def compute_metrics(
         e1 = e[k] + f * (e_left[k + 1] - e[k])
         tw, ew, elw = np.r_[tw, t1], np.vstack([ew, e1]), np.vstack([elw, e1])
         Uw = np.vstack([Uw, Uall[k] + f * (Uall[k + 1] - Uall[k])])
-    tau = (tw - t0)[:, None]
-    if ise_method == "state":
-        if ise_state is None:
-            raise ValueError("ise_method='state' needs a SimulationResult with ise_state")
-        if i1 - 1 > i0:  # grid points inside the window: states there, trapezoid pieces
-            ise = np.asarray(ise_state[i1 - 1] - ise_state[i0], dtype=float)
-            if head:
-                ise = ise + _trapz_left(tw[:2], ew[:2] ** 2, elw[:2] ** 2)
-            if tail:
-                ise = ise + _trapz_left(tw[-2:], ew[-2:] ** 2, elw[-2:] ** 2)
-        else:
-            ise = _trapz_left(tw, ew**2, elw**2)
-    else:
-        ise = _trapz_left(tw, ew**2, elw**2)
-    iae = _trapz_left(tw, np.abs(ew), np.abs(elw))
-    itae = _trapz_left(tw, tau * np.abs(ew), tau * np.abs(elw))
-    itse = _trapz_left(tw, tau * ew**2, tau * elw**2)
-    if U is not None:
-        per_input = np.sum(0.5 * np.diff(tw)[:, None] * (Uw[:-1] ** 2 + Uw[1:] ** 2), axis=0)
-    else:
-        per_input = np.zeros(7)
+    with np.errstate(over="ignore"):  # an overflow is detected below and refused
+        ise, iae, itae, itse, per_input = _integrals(
+            tw, ew, elw, Uw, t0, i0, i1, head, tail, ise_method, ise_state, U is not None
+        )
+    for name, value in (("e", (ise, iae, itae, itse)), ("U", (per_input,))):
+        if not np.all(np.isfinite(np.concatenate(value))):
+            raise ValueError(
+                f"{name} is too large: its integral overflows a float (max ~1.8e308); "
+                f"largest |{name}| = {np.max(np.abs(ew if name == 'e' else Uw)):.3g}"
+            )
 
     # settling window
     if event_time is None:

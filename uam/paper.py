@@ -237,6 +237,24 @@ def _variant(variant: Any) -> Variant:
     return VARIANTS[variant]
 
 
+def _model(model: Any) -> UAM:
+    if model is None:
+        return UAM()
+    if not isinstance(model, UAM):
+        raise TypeError(f"model must be a uam.UAM, got {type(model).__name__}")
+    return model
+
+
+def _finite(value: Any, name: str, size: int, what: str) -> NDArray[np.float64]:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        arr = np.full(0, np.nan)
+    if arr.shape != (size,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    return arr
+
+
 def _gains(gains: Any) -> dict[str, float]:
     out = dict(GAINS)
     if gains is None:
@@ -433,6 +451,8 @@ def start_configuration(
 
     Raises
     ------
+    TypeError
+        If `model` is not a :class:`uam.UAM`.
     ValueError
         If `initial_error` is not three finite numbers or `arm` not four.
 
@@ -445,16 +465,11 @@ def start_configuration(
     >>> np.round(paper.trajectory().hd(0.0) - model.fkine(q0), 12) + 0.0
     array([ 0.1,  0. , -0.2])
     """
-    model = UAM() if model is None else model
-    e0 = np.asarray(initial_error, dtype=float)
-    if e0.shape != (3,) or not np.all(np.isfinite(e0)):
-        raise ValueError(f"initial_error must be three finite numbers, got {initial_error!r}")
+    model = _model(model)
+    e0 = _finite(initial_error, "initial_error", 3, "three finite numbers")
     q = np.array(model.qh, dtype=float)
     if arm is not None:
-        a = np.asarray(arm, dtype=float)
-        if a.shape != (4,) or not np.all(np.isfinite(a)):
-            raise ValueError(f"arm must be four finite angles [psi, th1, th2, th3], got {arm!r}")
-        q[3:] = a
+        q[3:] = _finite(arm, "arm", 4, "four finite angles [psi, th1, th2, th3]")
     q[:3] = 0.0
     offset = model.fkine(q)  # end effector relative to the quadrotor position
     q[:3] = trajectory().hd(0.0) - e0 - offset
@@ -533,6 +548,9 @@ def run(
 
     Raises
     ------
+    TypeError
+        If `model` is not a :class:`uam.UAM` (or input that :func:`uam.simulate`
+        rejects by type).
     ValueError
         For an unknown variant, both `q0` and `initial_error`, or input that
         :func:`uam.simulate` rejects (wrong-length `q0`, bad gains, ...).
@@ -547,7 +565,7 @@ def run(
     from .simulate import simulate
 
     v = _variant(variant)
-    model = UAM() if model is None else model
+    model = _model(model)
     if q0 is not None and initial_error is not None:
         raise ValueError("give q0 or initial_error, not both")
     if q0 is None:

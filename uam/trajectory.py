@@ -39,6 +39,23 @@ def _as_time(t: Any, name: str = "t") -> NDArray[np.float64]:
     return arr
 
 
+def _as_floats(value: Any, name: str) -> NDArray[np.float64]:
+    """What a user's ``position``/``velocity`` returned, as floats (or an error naming it)."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"{name}(t) must return real numbers, got {value!r}") from err
+
+
+def _window_bound(value: Any, name: str) -> float:
+    """A real number or +-inf (not NaN) bounding a time window."""
+    if not isinstance(value, numbers.Real) or isinstance(value, bool):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    if math.isnan(value):
+        raise ValueError(f"{name} must not be NaN, got {value!r}")
+    return float(value)
+
+
 class Trajectory:
     r"""Desired end-effector position: smooth part plus steps.
 
@@ -107,6 +124,12 @@ class Trajectory:
         self._velocity = velocity
         self._vectorized = vectorized
         parsed = []
+        try:
+            steps = list(steps)
+        except TypeError as err:
+            raise TypeError(
+                f"steps must be an iterable of (time, amplitude) pairs, got {steps!r}"
+            ) from err
         for k, step in enumerate(steps):
             try:
                 time, amp = step
@@ -160,7 +183,7 @@ class Trajectory:
     def _call(self, fn: Callable, name: str, t: NDArray[np.float64]) -> NDArray[np.float64]:
         """Evaluate ``fn`` at the 1-D times ``t``; returns ``(M, 3)``."""
         if self._vectorized:
-            out = np.asarray(fn(t), dtype=float)
+            out = _as_floats(fn(t), name)
             if out.shape != (3, t.size):
                 raise ValueError(
                     f"{name}(t) with a vector t of {t.size} times must return shape "
@@ -170,7 +193,7 @@ class Trajectory:
         else:
             out = np.empty((t.size, 3))
             for i, ti in enumerate(t):
-                v = np.asarray(fn(float(ti)), dtype=float)
+                v = _as_floats(fn(float(ti)), name)
                 if v.shape != (3,):
                     raise ValueError(f"{name}(t) must return shape (3,), got {v.shape}")
                 out[i] = v
@@ -323,7 +346,8 @@ class Trajectory:
         Parameters
         ----------
         t_start, t_end : float
-            Closed time window.
+            Closed time window (``-inf``/``inf`` allowed; empty if
+            ``t_start > t_end``).
 
         Returns
         -------
@@ -339,6 +363,7 @@ class Trajectory:
         >>> tr.impulses(0.0, 2.0)
         [(1.0, array([2., 2., 2.]))]
         """
+        t_start, t_end = _window_bound(t_start, "t_start"), _window_bound(t_end, "t_end")
         out: dict[float, NDArray[np.float64]] = {}
         for time, amp in self._steps:
             if t_start <= time <= t_end:
