@@ -14,6 +14,7 @@ always returns an :class:`FOTF`.
 
 from __future__ import annotations
 
+import math
 import numbers
 from typing import TYPE_CHECKING, Any
 
@@ -61,6 +62,14 @@ def _snap_orders(orders: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.where(snap, short, orders) + 0.0  # + 0.0 turns -0.0 into 0.0
 
 
+class _CoefficientRangeError(ValueError):
+    """A coefficient of an arithmetic result is beyond the range of doubles."""
+
+
+#: smallest positive normal double: a product below it has lost digits or vanished
+_TINY = float(np.finfo(float).tiny)
+
+
 def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
     """Convert ``x`` to a 1-D float array, rejecting non-real or non-finite input."""
     if isinstance(x, str):
@@ -80,6 +89,20 @@ def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
     return arr
 
 
+def _merge_into(
+    out_c: list[float], out_a: list[float], out_o: list[float], coef: NDArray, orders: NDArray
+) -> None:
+    """Append sorted terms to the lists, summing orders equal within ORDER_MERGE_TOL."""
+    for c, o in zip(coef, orders, strict=True):
+        if out_o and abs(out_o[-1] - o) <= ORDER_MERGE_TOL * max(1.0, abs(o)):
+            out_c[-1] += c
+            out_a[-1] += abs(c)
+        else:
+            out_c.append(float(c))
+            out_a.append(abs(float(c)))
+            out_o.append(float(o))
+
+
 def _normalise_terms(
     coef: NDArray[np.float64], orders: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -95,15 +118,14 @@ def _normalise_terms(
     out_c: list[float] = []
     out_a: list[float] = []
     out_o: list[float] = []
-    for c, o in zip(coef, orders, strict=True):
-        if out_o and abs(out_o[-1] - o) <= ORDER_MERGE_TOL * max(1.0, abs(o)):
-            out_c[-1] += c
-            out_a[-1] += abs(c)
-        else:
-            out_c.append(float(c))
-            out_a.append(abs(float(c)))
-            out_o.append(float(o))
+    with np.errstate(over="ignore", invalid="ignore"):  # a sum beyond range: checked below
+        _merge_into(out_c, out_a, out_o, coef, orders)
     c_arr, o_arr, a_arr = np.array(out_c), np.array(out_o), np.array(out_a)
+    if not np.all(np.isfinite(c_arr)):
+        raise _CoefficientRangeError(
+            "a coefficient of the result overflows double precision (|c| > 1.8e308): "
+            "the system's gain is not representable"
+        )
     keep = np.abs(c_arr) > _CANCEL_ULPS * np.finfo(float).eps * a_arr
     keep &= c_arr != 0.0
     return c_arr[keep], o_arr[keep]
@@ -118,7 +140,10 @@ def _proportional(
     shift = nb - na
     if np.max(np.abs(shift - shift[0])) > ORDER_MERGE_TOL * max(1.0, float(np.max(np.abs(nb)))):
         return None
-    ratio = b / a
+    with np.errstate(over="ignore", under="ignore"):
+        ratio = b / a
+    if not (np.all(np.isfinite(ratio)) and abs(ratio[0]) >= _TINY):
+        return None
     if np.max(np.abs(ratio - ratio[0])) > rtol * abs(ratio[0]):
         return None
     return float(ratio[0]), float(shift[0])
@@ -127,9 +152,24 @@ def _proportional(
 def _mul_terms(
     c1: NDArray, o1: NDArray, c2: NDArray, o2: NDArray
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Product of two pseudo-polynomials: term convolution, then merge."""
-    coef = np.outer(c1, c2).ravel()
+    """Product of two pseudo-polynomials: term convolution, then merge.
+
+    A product term that overflows raises; one that underflows below the smallest
+    normal double raises too unless another product of the same order (which then
+    dominates it by more than 1e300) survives: a term is never dropped silently.
+    """
+    with np.errstate(over="ignore", under="ignore"):
+        coef = np.outer(c1, c2).ravel()
     orders = np.add.outer(o1, o2).ravel()
+    lost = np.abs(coef) < _TINY
+    if np.any(lost):
+        alive = orders[~lost]
+        for o in np.unique(orders[lost]):
+            if not np.any(np.abs(alive - o) <= ORDER_MERGE_TOL * max(1.0, abs(o))):
+                raise _CoefficientRangeError(
+                    f"the coefficient of s^{o:g} of a product underflows double precision "
+                    "(|c| < 2.2e-308): the system's terms span too many decades"
+                )
     return _normalise_terms(coef, orders)
 
 
@@ -169,7 +209,10 @@ def _exact_quotient(top: _Terms, bottom: _Terms) -> _Terms | None:
         qo = rem_o[0] - bo[0]
         if qo < q_low - ORDER_MERGE_TOL * max(1.0, abs(q_low)):
             return None
-        qc = rem_c[0] / bc[0]
+        with np.errstate(over="ignore", under="ignore"):
+            qc = rem_c[0] / bc[0]
+        if not (np.isfinite(qc) and abs(qc) >= _TINY):
+            return None
         quo_c.append(qc)
         quo_o.append(qo)
         rem_c, rem_o = _add_terms(rem_c, rem_o, -qc * bc, bo + qo)
@@ -196,12 +239,13 @@ def _cancel_pair(top: _Terms, bottom: _Terms) -> tuple[_Terms, _Terms]:
     prop = _proportional(top[0], top[1], bottom[0], bottom[1])
     if prop is not None:
         return (np.array([prop[0]]), np.array([prop[1]])), one
-    quotient = _exact_quotient(top, bottom)
-    if quotient is not None:
-        return quotient, one
-    quotient = _exact_quotient(bottom, top)
-    if quotient is not None:
-        return one, quotient
+    for a, b, flip in ((top, bottom, False), (bottom, top, True)):
+        try:
+            quotient = _exact_quotient(a, b)
+        except _CoefficientRangeError:  # the division left double range: no cancellation
+            quotient = None
+        if quotient is not None:
+            return (one, quotient) if flip else (quotient, one)
     return top, bottom
 
 
@@ -215,6 +259,37 @@ def _mul_fractions(n1: _Terms, d1: _Terms, n2: _Terms, d2: _Terms) -> tuple[_Ter
     n1, d2 = _cancel_pair(n1, d2)
     n2, d1 = _cancel_pair(n2, d1)
     return _mul_terms(*n1, *n2), _mul_terms(*d1, *d2)
+
+
+def _unit_scaled(num: _Terms, den: _Terms) -> tuple[_Terms, _Terms]:
+    """``num/den`` with both divided by ``max|den|`` (the same system, den of size one)."""
+    scale = float(np.max(np.abs(den[0])))
+    with np.errstate(over="ignore", under="ignore"):
+        return (num[0] / scale, num[1]), (den[0] / scale, den[1])
+
+
+def _combine(op: Any, G: FOTF, H: FOTF, what: str) -> tuple[_Terms, _Terms]:
+    """``op(nG, dG, nH, dH) -> (num, den)``, rescaled if the direct result leaves double range.
+
+    The operands are first combined as stored (so results are unchanged where nothing
+    overflows); if a coefficient overflows or underflows, each operand is rescaled so
+    that its largest denominator coefficient is one and the combination is retried.
+    If that fails too the result is not representable in double precision and
+    ``ValueError`` says so.
+    """
+    gn, gd = (G.num, G.num_orders), (G.den, G.den_orders)
+    hn, hd = (H.num, H.num_orders), (H.den, H.den_orders)
+    try:
+        return op(gn, gd, hn, hd)
+    except _CoefficientRangeError:
+        pass
+    try:
+        return op(*_unit_scaled(gn, gd), *_unit_scaled(hn, hd))
+    except _CoefficientRangeError as exc:
+        raise ValueError(
+            f"{what} is not representable in double precision: {exc} (G = {G!r}, other = "
+            f"{H!r}); rescale the systems' gains or time unit"
+        ) from None
 
 
 def _delays_equal(t1: float, t2: float) -> bool:
@@ -312,8 +387,14 @@ class FOTF:
             raise ValueError(f"delay must be a finite number >= 0, got {delay}")
         # -0.0 -> 0.0, and 0.1 + 0.2 -> 0.3 like the orders
         delay = float(_snap_orders(np.array([delay]))[0])
-        b, nb = _normalise_terms(b, _snap_orders(nb))
-        a, na = _normalise_terms(a, _snap_orders(na))
+        try:
+            b, nb = _normalise_terms(b, _snap_orders(nb))
+            a, na = _normalise_terms(a, _snap_orders(na))
+        except _CoefficientRangeError:
+            raise ValueError(
+                "num and den: merging the coefficients of equal orders overflows double "
+                f"precision (num={b.tolist()}, den={a.tolist()})"
+            ) from None
         if a.size == 0:
             raise ValueError("den must have at least one non-zero coefficient, got all zeros")
         shift = na[-1]
@@ -423,15 +504,10 @@ class FOTF:
         >>> complex(FOTF([2.0], [0.0], [1.0], [1.0])(2j))    # 2/s at s = 2j
         -1j
         """
-        s_arr = np.asarray(s, dtype=complex)
+        s_arr = _as_points(s, "s")
         scalar = s_arr.ndim == 0
         s_arr = np.atleast_1d(s_arr)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            value = _eval_terms(self.num, self.num_orders, s_arr) / _eval_terms(
-                self.den, self.den_orders, s_arr
-            )
-            if self.delay:
-                value = value * np.exp(-self.delay * s_arr)
+        value = _evaluate(self, s_arr)
         origin = s_arr == 0
         if np.any(origin):
             value[origin] = self._value_at_origin()
@@ -447,7 +523,18 @@ class FOTF:
             return complex(np.inf)
         if low > 0:
             return 0.0
-        return complex(self.num[-1] / self.den[-1])
+        return complex(self._static_ratio())
+
+    def _static_ratio(self) -> float:
+        """``b_0 / a_0`` of the lowest-order terms, or ValueError if beyond double range."""
+        with np.errstate(over="ignore", under="ignore"):
+            ratio = float(self.num[-1] / self.den[-1])
+        if not math.isfinite(ratio):
+            raise ValueError(
+                f"the gain {self.num[-1]:g}/{self.den[-1]:g} of G at s = 0 is not "
+                "representable in double precision"
+            )
+        return ratio
 
     def frequency_response(
         self, omega: ArrayLike | None = None, *, name: str | None = None
@@ -512,7 +599,7 @@ class FOTF:
         """
         if self.is_zero():
             return 0.0
-        ratio = float(self.num[-1] / self.den[-1])
+        ratio = self._static_ratio()
         low = self.num_orders[-1]
         if low < 0:
             return float(np.copysign(np.inf, ratio))
@@ -547,14 +634,14 @@ class FOTF:
             and np.allclose(self.den_orders, other.den_orders, rtol=0, atol=ORDER_MERGE_TOL)
             and np.allclose(self.den, other.den, rtol=EQUALITY_RTOL, atol=0)
         )
-        if same_den:
-            num = _add_terms(self.num, self.num_orders, other.num, other.num_orders)
-            den = (self.den, self.den_orders)
-        else:
-            n1 = _mul_terms(self.num, self.num_orders, other.den, other.den_orders)
-            n2 = _mul_terms(other.num, other.num_orders, self.den, self.den_orders)
-            num = _add_terms(*n1, *n2)
-            den = _mul_terms(self.den, self.den_orders, other.den, other.den_orders)
+
+        def add(n1: _Terms, d1: _Terms, n2: _Terms, d2: _Terms) -> tuple[_Terms, _Terms]:
+            if same_den:
+                return _add_terms(*n1, *n2), d1
+            num = _add_terms(*_mul_terms(*n1, *d2), *_mul_terms(*n2, *d1))
+            return num, _mul_terms(*d1, *d2)
+
+        num, den = _combine(add, self, other, "the sum G + other")
         return FOTF(*num, *den, delay=self.delay)
 
     def __radd__(self, other: Any) -> FOTF:
@@ -577,12 +664,7 @@ class FOTF:
             return NotImplemented
         if self.is_zero() or other.is_zero():
             return FOTF([0.0], [0.0], [1.0], [0.0])
-        num, den = _mul_fractions(
-            (self.num, self.num_orders),
-            (self.den, self.den_orders),
-            (other.num, other.num_orders),
-            (other.den, other.den_orders),
-        )
+        num, den = _combine(_mul_fractions, self, other, "the product G * other")
         return FOTF(*num, *den, delay=self.delay + other.delay)
 
     def __rmul__(self, other: Any) -> FOTF:
@@ -643,8 +725,16 @@ class FOTF:
                 f"a negative power (exponent={alpha}) of a system with delay={self.delay} "
                 "would need a negative delay"
             )
+        log_gain = alpha * math.log(c)
+        if not math.log(_TINY) <= log_gain <= math.log(np.finfo(float).max):
+            raise ValueError(
+                f"the power G**{alpha} has gain {c:g}**{alpha} = "
+                f"10^{log_gain / math.log(10):.4g}, which is not representable in double "
+                "precision"
+            )
         return FOTF(
-            [c**alpha], [self.num_orders[0] * alpha], [1.0], [0.0], delay=self.delay * alpha
+            [math.exp(log_gain)], [self.num_orders[0] * alpha], [1.0], [0.0],
+            delay=self.delay * alpha,
         )
 
     # ----------------------------------------------------------- connections
@@ -691,10 +781,12 @@ class FOTF:
                 f"{self.delay + H.delay} (G: {self.delay}, H: {H.delay}); approximate the "
                 "delay first"
             )
-        num = _mul_terms(self.num, self.num_orders, H.den, H.den_orders)
-        dd = _mul_terms(self.den, self.den_orders, H.den, H.den_orders)
-        nn = _mul_terms(self.num, self.num_orders, H.num, H.num_orders)
-        den = _add_terms(*dd, -sign * nn[0], nn[1])
+
+        def close(nG: _Terms, dG: _Terms, nH: _Terms, dH: _Terms) -> tuple[_Terms, _Terms]:
+            nn = _mul_terms(*nG, *nH)
+            return _mul_terms(*nG, *dH), _add_terms(*_mul_terms(*dG, *dH), -sign * nn[0], nn[1])
+
+        num, den = _combine(close, self, H, "the closed loop G/(1 - sign*G*H)")
         if den[0].size == 0:
             raise ValueError("the closed loop 1 - sign*G*H is identically zero (algebraic loop)")
         return FOTF(*num, *den)
@@ -941,9 +1033,11 @@ def _divide(a: FOTF, b: FOTF) -> FOTF:
         )
     if a.is_zero():
         return FOTF([0.0], [0.0], [1.0], [0.0])
-    num, den = _mul_fractions(
-        (a.num, a.num_orders), (a.den, a.den_orders), (b.den, b.den_orders), (b.num, b.num_orders)
-    )
+
+    def divide(n1: _Terms, d1: _Terms, n2: _Terms, d2: _Terms) -> tuple[_Terms, _Terms]:
+        return _mul_fractions(n1, d1, d2, n2)
+
+    num, den = _combine(divide, a, b, "the quotient G / other")
     return FOTF(*num, *den, delay=delay)
 
 
@@ -985,6 +1079,25 @@ def _convert(x: Any, name: str) -> FOTF:
     )
 
 
+def _as_points(s: Any, name: str) -> NDArray[np.complex128]:
+    """`s` as a complex array of finite points, or a TypeError/ValueError naming `name`."""
+    if isinstance(s, (str, bytes)):
+        raise TypeError(
+            f"{name} must be a complex number or an array of complex numbers, got the "
+            f"string {s!r} (to build a system from a string use fotf.fotf)"
+        )
+    arr = np.asarray(s)
+    if arr.dtype.kind not in "biufc":
+        raise TypeError(
+            f"{name} must be a complex number or an array of complex numbers, got "
+            f"{type(s).__name__} of dtype {arr.dtype}"
+        )
+    arr = arr.astype(complex)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got non-finite points (nan or inf)")
+    return arr
+
+
 def _eval_terms(coef: NDArray, orders: NDArray, s: NDArray) -> NDArray:
     """sum_k coef_k s^order_k on the principal branch (s != 0)."""
     out = np.zeros(s.shape, dtype=complex)
@@ -998,4 +1111,72 @@ def _eval_terms(coef: NDArray, orders: NDArray, s: NDArray) -> NDArray:
             out += c * s ** int(o)
         else:
             out += c * np.exp(o * log_s)
+    return out
+
+
+def _log_terms(
+    coef: NDArray, orders: NDArray, log_s: NDArray
+) -> tuple[NDArray[np.float64], NDArray[np.complex128]]:
+    """``sum_k c_k s^o_k = exp(m) * r`` with ``m`` the largest ``log|c_k s^o_k|``."""
+    expo = np.log(coef.astype(complex))[:, None] + orders[:, None] * log_s[None, :]
+    m = np.max(expo.real, axis=0)
+    return m, np.sum(np.exp(expo - m[None, :]), axis=0)
+
+
+def _evaluate(G: FOTF, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``G(s)`` at points ``s != 0`` (the origin is set by the caller).
+
+    Direct summation first; where a term overflows (``s^1000`` at ``|s| = 10``) the
+    numerator and denominator are evaluated in scaled form, ``exp(m) r`` with the
+    dominant term factored out (log domain), and combined as
+    ``exp(m_num - m_den + log delay factor) r_num / r_den``. A value that is finite
+    but beyond double range raises ``ValueError``; at a pole (denominator exactly
+    zero) the value is ``inf``.
+    """
+    out = np.empty(s.shape, dtype=complex)
+    nonzero = s != 0
+    out[~nonzero] = 0.0
+    sp = s[nonzero]
+    with np.errstate(all="ignore"):
+        num = _eval_terms(G.num, G.num_orders, sp)
+        den = _eval_terms(G.den, G.den_orders, sp)
+        delay = np.exp(-G.delay * sp) if G.delay else np.ones(sp.shape, dtype=complex)
+        value = num / den * delay
+    ok = np.isfinite(num) & np.isfinite(den) & np.isfinite(delay) & np.isfinite(value)
+    ok |= np.isfinite(num) & np.isfinite(delay) & (den == 0)  # a pole: handled below
+    bad = ~ok
+    if np.any(bad):
+        sb = sp[bad]
+        log_s = np.log(sb)
+        with np.errstate(all="ignore"):
+            m_den, r_den = _log_terms(G.den, G.den_orders, log_s)
+            if G.num.size:
+                m_num, r_num = _log_terms(G.num, G.num_orders, log_s)
+            else:
+                m_num, r_num = np.zeros(sb.shape), np.zeros(sb.shape, dtype=complex)
+            log_mag = m_num - m_den - G.delay * sb.real + np.log(np.abs(r_num / r_den))
+            phase = np.angle(r_num / r_den) - G.delay * sb.imag
+            scaled = np.exp(log_mag + 1j * phase)
+        scaled[r_num == 0] = 0.0
+        overflow = log_mag > math.log(np.finfo(float).max)
+        if np.any(overflow & (r_den != 0)):
+            where = sb[overflow][0]
+            raise ValueError(
+                f"G(s) is not representable in double precision at s = {complex(where)}: "
+                f"|G(s)| = 10^{log_mag[overflow][0] / math.log(10):.6g}"
+            )
+        value[bad] = scaled
+        den = den.copy()
+        den[bad] = r_den
+        num = num.copy()
+        num[bad] = r_num
+    pole = den == 0
+    if np.any(pole):
+        if np.any(num[pole] == 0):
+            raise ValueError(
+                f"G(s) is 0/0 at s = {complex(sp[pole & (num == 0)][0])}: numerator and "
+                "denominator vanish together"
+            )
+        value[pole] = complex(np.inf)
+    out[nonzero] = value
     return out

@@ -26,7 +26,11 @@ from typing import Any
 import control
 import numpy as np
 
+from .config import get_default, register_default
 from .core import FOTF, _convert, _from_transfer_function
+
+#: deepest nesting of parentheses, exp(...) and unary signs the parser accepts
+register_default("parse.max_depth", 100)
 
 __all__ = ["FOTFParseError", "fotf", "parse"]
 
@@ -121,6 +125,18 @@ class _Parser:
         self.text = text
         self.tokens = _tokenise(text)
         self.i = 0
+        self.depth = 0
+        self.max_depth = int(get_default("parse.max_depth"))
+
+    def nested(self, tok: _Token) -> None:
+        """Enter one level of nesting at `tok` (parenthesis, exp, sign or exponent)."""
+        self.depth += 1
+        if self.depth > self.max_depth:
+            raise self.error(
+                f"nesting deeper than {self.max_depth} levels (parentheses, exp(...), signs "
+                "and exponents; the limit is fotf.config 'parse.max_depth')",
+                tok.pos,
+            )
 
     # token helpers
     def peek(self) -> _Token:
@@ -188,7 +204,9 @@ class _Parser:
         tok = self.peek()
         if tok.kind == "op" and tok.text in "+-":
             self.take()
+            self.nested(tok)
             operand = self.unary()
+            self.depth -= 1
             return -operand if tok.text == "-" else operand
         return self.power()
 
@@ -198,7 +216,9 @@ class _Parser:
         if tok.kind == "op" and tok.text in ("^", "**"):
             self.take()
             exp_pos = self.peek().pos
+            self.nested(tok)
             exponent = self.unary()
+            self.depth -= 1
             if not exponent.is_static():
                 raise self.error(
                     "the exponent must be a real constant (no s, no exp)", exp_pos
@@ -219,16 +239,20 @@ class _Parser:
                 return _S
             if tok.text == "exp":
                 self.expect("(")
+                self.nested(tok)
                 arg_pos = self.peek().pos
                 arg = self.expr()
                 self.expect(")")
+                self.depth -= 1
                 return self.delay_factor(arg, arg_pos)
             raise self.error(
                 f"unknown name {tok.text!r} (allowed: the variable 's' and 'exp')", tok.pos
             )
         if tok.kind == "op" and tok.text == "(":
+            self.nested(tok)
             value = self.expr()
             self.expect(")")
+            self.depth -= 1
             return value
         found = "end of input" if tok.kind == "end" else repr(tok.text)
         raise self.error(f"expected a number, 's', 'exp(' or '(', found {found}", tok.pos)
@@ -284,7 +308,9 @@ def parse(text: str) -> FOTF:
     ------
     FOTFParseError
         (a ``ValueError``) with the position of the offending character and a caret
-        line under the text.
+        line under the text; also for nesting (parentheses, ``exp(...)``, signs and
+        exponents) deeper than the default ``"parse.max_depth"`` (100), and for
+        coefficients that leave double precision (``1e200*1e200``).
 
     Examples
     --------

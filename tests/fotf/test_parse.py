@@ -140,3 +140,25 @@ def test_number_overflow_points_at_the_number():
     with pytest.raises(fotf.FOTFParseError, match="overflows") as info:
         fotf.fotf("1/(s + 1e400)")
     assert info.value.position == 7
+
+
+@pytest.mark.parametrize(
+    "text", ["(" * 2000 + "s" + ")" * 2000, "-" * 3000 + "s", "s^" * 3000 + "2",
+             "exp(" * 150 + "-s" + ")" * 150]
+)
+def test_deep_nesting_is_a_parse_error_not_a_recursion_error(text):
+    with pytest.raises(FOTFParseError, match="nesting deeper than 100") as err:
+        fotf.fotf(text)
+    assert err.value.position == 100 or err.value.position > 0
+    assert "^" in str(err.value).splitlines()[-1]
+
+
+def test_nesting_up_to_the_limit_parses():
+    assert fotf.fotf("(" * 100 + "s" + ")" * 100) == fotf.fotf("s")
+    assert fotf.fotf("-" * 100 + "s") == fotf.fotf("s")
+
+
+def test_coefficient_overflow_in_a_string_is_a_parse_error():
+    with pytest.raises(FOTFParseError, match="not representable") as err:
+        fotf.fotf("1e200*1e200*s")
+    assert err.value.position == 5  # the "*" whose product overflows
