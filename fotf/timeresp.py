@@ -11,7 +11,8 @@ r"""Time responses of fractional transfer functions.
     reciprocal (Newton iteration with FFT products) and one FFT convolution.
 ``"gl"``
     First-order Grünwald–Letnikov: the same solver with ``delta(z) = 1 - z`` and no
-    start correction (the classical method, first order).
+    start correction (the classical method, first order), at rest up to ``t_0``
+    as in FOMCON's ``lsim`` (``y(0) = 0``; the input sample at ``t_0`` is not used).
 ``"laplace"``
     Numerical inverse Laplace transform of ``G(s)/s`` or ``G(s)`` by
     :func:`fotf.laplace.inverse_laplace_response` (step and impulse only, any
@@ -340,7 +341,7 @@ def _grid_solve(
     else:
         assert u is not None
         if order == 1:
-            u_rem = u
+            u_rem = _gl_input(u)
         else:
             # Taylor part of degree order - 2 from one-sided differences
             u_series = [(1.0, float(u[0]))]
@@ -372,9 +373,10 @@ def _grid_solve(
 
     if order == 1:
         # plain convolution quadrature of the exact input: for step/impulse the
-        # discrete input is the sampled step / a discrete unit impulse 1/h at t=0
+        # discrete input is the sampled step (at rest at t_0) / a discrete unit
+        # impulse 1/h at t=0
         if kind == "step":
-            u_rem = np.ones(n)
+            u_rem = _gl_input(np.ones(n))
         elif kind == "impulse":
             u_rem = np.zeros(n)
             u_rem[0] = 1.0 / h
@@ -391,6 +393,8 @@ def _grid_solve(
 
     if order == 1:
         y = solve(rhs_sampled)
+        if kind != "impulse":
+            y[0] = 0.0  # exactly: at rest up to t_0 (FFT products leave round-off)
     else:
         # subtract the start expansion up to t^(p-1); if its terms grow so large on
         # [0, T] that the subtraction would cancel digits, keep fewer terms (warned)
@@ -428,6 +432,22 @@ def _grid_solve(
             "the response overflows double precision on this time span (unstable system)"
         )
     return y
+
+
+def _gl_input(u: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The input as the Grünwald–Letnikov scheme sees it: at rest up to ``t_0``.
+
+    The GL sums are backward rectangle rules: the equation at ``t_k`` integrates the
+    input over ``[t_{j-1}, t_j]``, ``j <= k``, by its right-end sample. With the
+    system at rest before the start the sample that stands for ``[t_{-1}, t_0]`` is
+    0, so ``u_0`` is replaced by 0 and ``y_0 = 0``, as in Xue's FOTF toolbox and
+    FOMCON (``lsim``: ``y(1) = 0``, the recursion from the second sample on; D. Xue,
+    "Fractional-order control systems", de Gruyter 2017, Sec. 4.2). Keeping ``u_0``
+    would start the response one step early (``y_k = (k + 1) h`` for ``1/s``).
+    """
+    out = np.array(u, dtype=float, copy=True)
+    out[0] = 0.0
+    return out
 
 
 def _exponential_weight(g: NDArray[np.float64], t: NDArray[np.float64]) -> NDArray | None:
@@ -667,7 +687,10 @@ def step_response(
     weighted by ``exp(-sigma t)`` (``sigma`` the observed growth rate) so that FFT
     round-off stays relative to the local size of the solution. For
     ``method="gl"`` the same solver runs with the Grünwald–Letnikov weights and no
-    correction (first order).
+    correction (first order), in the standard form of Xue's FOTF toolbox and
+    FOMCON's ``lsim``: the system is at rest up to and including ``t_0``
+    (``y(0) = 0``) and the equation at ``t_k``, ``k >= 1``, uses the input samples
+    ``u(t_1) .. u(t_k)`` (so ``1/s`` gives ``y(t_k) = t_k`` exactly).
 
     Examples
     --------

@@ -100,10 +100,27 @@ def test_integer_order_systems_match_python_control():
 
 
 def test_gl_step_response_is_first_order_quadrature():
-    # GL for the integrator 1/s with a step: rectangle rule including t_0, y_n = (n+1) h
+    # GL for the integrator 1/s with a step, at rest up to t_0 (FOMCON's lsim): the
+    # rectangle rule over [0, t_n] is exact, y_n = n h (was (n + 1) h, one step early)
     t = grid(1.0, 0.01)
     y = step_response(FOTF([1.0], [0.0], [1.0], [1.0]), t, method="gl").outputs
-    assert np.allclose(y, t + 0.01, atol=1e-13)
+    assert np.allclose(y, t, atol=1e-13)
+
+
+@pytest.mark.parametrize("alpha", [0.5, 0.8, 1.5])
+def test_gl_step_response_against_mittag_leffler(alpha):
+    # step response of 1/(s^a + 1): y(t) = t^a E_{a,a+1}(-t^a); GL starts at y(0) = 0
+    # (was 1/(1 + h^-a)) and converges at first order everywhere, t = h included
+    G = FOTF([1.0], [0.0], [1.0, 1.0], [alpha, 0.0])
+    errs = []
+    for h in (1e-2, 5e-3):
+        t = grid(5.0, h)
+        y = step_response(G, t, method="gl").outputs
+        assert y[0] == 0.0
+        exact = t**alpha * fotf.mittag_leffler(-(t**alpha), alpha, alpha + 1)
+        errs.append(np.max(np.abs(y - exact)[t >= 0.5]))
+        assert abs(y[1] - exact[1]) < h**alpha  # the first step is O(h^a), not early
+    assert errs[0] < 5e-3 and 1.9 < errs[0] / errs[1] < 2.1
 
 
 def test_improper_system_step():
@@ -210,7 +227,8 @@ def test_gl_equals_the_classical_direct_gl_recursion():
     w = sum(a * gl_weights(o, n) * h**-o for a, o in terms)
     y = np.zeros(n)
     for k in range(n):
-        y[k] = (1.0 - w[1 : k + 1] @ y[k - 1 :: -1][:k]) / w[0] if k else 1.0 / w[0]
+        # at rest up to t_0 (FOMCON's lsim): y_0 = 0, the recursion from k = 1 on
+        y[k] = (1.0 - w[1 : k + 1] @ y[k - 1 :: -1][:k]) / w[0] if k else 0.0
     r = step_response(THREE, h * np.arange(n), method="gl")
     # round-off only (the method error is ~1e-2): the recursion itself loses digits
     assert np.max(np.abs(r.outputs - y)) < 1e-9
