@@ -69,9 +69,12 @@ def test_cancellation_is_still_exact_and_zero_still_zero():
 def _mp_value(num, num_orders, den, den_orders, point):
     with mp.workdps(40):
         z = mp.mpc(point.real, point.imag)
-        top = sum(mp.mpf(c) * mp.power(z, mp.mpf(o)) for c, o in zip(num, num_orders, strict=True))
-        bottom = sum(mp.mpf(c) * mp.power(z, mp.mpf(o)) for c, o in zip(den, den_orders, strict=True))
-        return complex(top / bottom)
+
+        def poly(coef, orders):
+            pairs = zip(coef, orders, strict=True)
+            return sum(mp.mpf(c) * mp.power(z, mp.mpf(o)) for c, o in pairs)
+
+        return complex(poly(num, num_orders) / poly(den, den_orders))
 
 
 @pytest.mark.parametrize(
