@@ -488,6 +488,19 @@ def stability_margins(
     Crossings through a zero or pole of `L` on the imaginary axis other than the
     origin are not counted.
 
+    Static and negative gains follow the same rule, with no special case: a loop
+    with ``L(0) < 0`` has a phase crossover at ``omega = 0`` with ``gm = 1/|L(0)|``
+    (python-control: ``stability_margins(tf(-0.5, [1, 1]))`` gives ``gm = 2`` at
+    ``0``). For a static gain ``k < 0`` this gives ``gm = 1/|k|`` at ``omega = 0``
+    (``gm = 1`` for ``k = -1``, whose closed loop ``1/(1 + k)`` is singular), the
+    limit of ``k/(epsilon s + 1)`` as ``epsilon -> 0``: any lag in the loop makes
+    it unstable for gains above ``1/|k|``. python-control returns ``inf`` for a
+    static ``tf(k, 1)`` because its frequency grid finds no crossing of a constant
+    phase; we depart from it there on purpose. A static ``k > 0`` has no phase
+    crossover (``gm = inf``). For every static gain ``pm = inf`` and ``sm = inf``
+    with frequency ``nan`` (a constant ``|L|`` or ``|1 + L|`` has no crossing and no
+    stationary minimum), as in python-control.
+
     References
     ----------
     .. [1] R. P. Brent, *Algorithms for Minimization without Derivatives*,

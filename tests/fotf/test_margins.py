@@ -571,3 +571,23 @@ def test_unresolvable_delay_grid_is_refused_at_once():
     i = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
     assert wgc.size == i.size == 1 and w[i[0]] <= wgc[0] <= w[i[0] + 1]
     assert abs(L(1j * wgc[0])) == pytest.approx(1.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("k", [-2.0, -1.0, -0.5, 0.5, 1.0, 3.0])
+def test_static_and_negative_gains_match_python_control_limit(k):
+    # a static gain k has the margins of k/(eps s + 1) as eps -> 0 (python-control);
+    # python-control's static tf(k, 1) itself reports no crossover (constant phase)
+    gm, pm, sm, wpc, wgc, wms = fotf.stability_margins(k)
+    ref = ct.stability_margins(ct.tf([k], [1e-6, 1.0]))
+    if k < 0:
+        assert wpc == 0.0 and gm == pytest.approx(1 / abs(k), rel=1e-12)
+        assert ref[3] == 0.0 and ref[0] == pytest.approx(1 / abs(k), rel=1e-9)
+    else:
+        assert gm == math.inf and math.isnan(wpc)
+    assert pm == math.inf and math.isnan(wgc) and sm == math.inf and math.isnan(wms)
+    # a dynamic loop with L(0) < 0: identical to python-control
+    L = ct.tf([k], [1.0, 1.0])
+    ours = fotf.stability_margins(L)
+    theirs = ct.stability_margins(L)
+    for a, b in zip(ours, theirs, strict=True):
+        assert (math.isnan(a) and math.isnan(b)) or a == pytest.approx(b, rel=1e-9, abs=1e-9)
