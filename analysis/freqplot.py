@@ -16,8 +16,8 @@ import control
 import numpy as np
 from numpy.typing import ArrayLike
 
-import fotf
 from fotf.config import get_default
+from fotf.parse import _to_fotf
 
 __all__ = ["exact_frequency_responses", "exact_bode_plot", "exact_nyquist_plot"]
 
@@ -45,6 +45,8 @@ def exact_frequency_responses(
 
     Raises
     ------
+    TypeError
+        If a system is not one :func:`fotf.fotf` accepts or `omega` is not numeric.
     ValueError
         If `labels` does not have one entry per system or `omega` is not positive.
 
@@ -69,12 +71,15 @@ def exact_frequency_responses(
     if omega is None:
         lo, hi = get_default("freq.omega_limits")
         omega = np.geomspace(lo, hi, get_default("freq.omega_num"))
-    omega = np.asarray(omega, dtype=float)
+    try:
+        omega = np.asarray(omega, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"omega must be an array of frequencies, got {omega!r}") from err
     if omega.ndim != 1 or omega.size == 0 or not np.all((omega > 0) & np.isfinite(omega)):
         raise ValueError(f"omega must be a 1-D array of finite frequencies > 0, got {omega!r}")
     return [
-        fotf.fotf(G).frequency_response(omega, name=str(label))
-        for G, label in zip(items, labels, strict=True)
+        _to_fotf(G, f"systems[{i}]").frequency_response(omega, name=str(label))
+        for i, (G, label) in enumerate(zip(items, labels, strict=True))
     ]
 
 

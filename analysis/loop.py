@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 
 import fotf
 from fotf import FOTF, StabilityResult
+from fotf.parse import _to_fotf
 
 __all__ = [
     "Margins",
@@ -186,6 +187,8 @@ def fmt_value(x: float) -> str:
     >>> fmt_value(0.123456), fmt_value(float("inf"))
     ('0.1235', '∞')
     """
+    if not isinstance(x, numbers.Real) or isinstance(x, bool):
+        raise TypeError(f"x must be a real number, got {x!r}")
     if math.isnan(x):
         return "none"
     if math.isinf(x):
@@ -212,6 +215,8 @@ def fmt_angle(x: float) -> str:
     >>> fmt_angle(131.77186)
     '131.77'
     """
+    if not isinstance(x, numbers.Real) or isinstance(x, bool):
+        raise TypeError(f"x must be a real number, got {x!r}")
     if math.isnan(x) or math.isinf(x):
         return fmt_value(x)
     return f"{x:.2f}"
@@ -333,8 +338,10 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
 
     Raises
     ------
+    TypeError
+        If `L` is not something :func:`fotf.fotf` accepts or `name` is not a string.
     ValueError
-        If `L` has a delay.
+        If `L` has a delay, is zero, or ``1 + L`` is identically zero.
 
     Examples
     --------
@@ -343,14 +350,19 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
     >>> rep.closed_loop.stable, rep.ms, rep.w_ms       # Ms = 1/(1 + kd) as omega -> inf
     (True, 0.5, inf)
     """
-    L = fotf.fotf(L)
+    L = _to_fotf(L, "L")
     if not isinstance(name, str):
         raise TypeError(f"name must be a string, got {name!r}")
     if L.delay:
         raise ValueError(f"L must not have a delay for the closed-loop test, got {L.delay}")
+    if not np.any(L.num):
+        raise ValueError("L must not be the zero system (there is no loop to analyse)")
+    try:
+        T = L.feedback(1)
+        S = FOTF([1.0], [0.0], [1.0], [0.0]).feedback(L)
+    except ValueError as err:  # 1 + L identically zero, e.g. L = -1
+        raise ValueError(f"L = {L!r} has no closed loop: {err}") from err
     margins = Margins(*(float(v) for v in fotf.stability_margins(L)))
-    T = L.feedback(1)
-    S = FOTF([1.0], [0.0], [1.0], [0.0]).feedback(L)
     ms, w_ms = fotf.hinf_norm(S)
     low = float(L.num_orders[-1])
     return LoopReport(

@@ -11,9 +11,10 @@ from __future__ import annotations
 import base64
 import datetime as _dt
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 __all__ = ["Section", "write_report", "ReportResult"]
 
@@ -99,6 +100,31 @@ def _embed_images(html: str, folder: Path) -> str:
     return re.sub(r'src="([^"]+)"', repl, html)
 
 
+def _checked_outdir(outdir: Any) -> Path:
+    from .output_paths import check_output_path
+
+    try:
+        return check_output_path(outdir, "folder")
+    except (TypeError, ValueError) as err:
+        raise type(err)(f"outdir: {err}") from err
+
+
+def _checked_builders(builders: Any) -> list[Callable[[Path], Section]]:
+    if isinstance(builders, str) or not isinstance(builders, Iterable):
+        raise TypeError(f"builders must be a sequence of callables, got {builders!r}")
+    builders = list(builders)
+    for i, build in enumerate(builders):
+        if not callable(build):
+            raise TypeError(f"builders[{i}] must be callable (outdir -> Section), got {build!r}")
+    return builders
+
+
+def _checked_section(section: Any, i: int) -> Section:
+    if not isinstance(section, Section):
+        raise TypeError(f"builders[{i}] must return a Section, got {type(section).__name__}")
+    return section
+
+
 def write_report(
     outdir: str | Path,
     builders: Sequence[Callable[[Path], Section]],
@@ -120,6 +146,18 @@ def write_report(
     ReportResult
         Paths of the files written and the sections.
 
+    Raises
+    ------
+    TypeError
+        If `builders` is not a sequence of callables, a builder does not return a
+        :class:`Section`, or `title` is not a string.
+    ValueError
+        If `outdir` cannot be a folder that is written (an empty name, an existing
+        file, a place where nothing can be created); checked before any section
+        is built (:func:`analysis.output_paths.check_output_path`).
+    FileNotFoundError
+        If a section refers to a figure that is not in `outdir`.
+
     Examples
     --------
     >>> import tempfile
@@ -131,9 +169,12 @@ def write_report(
     """
     import markdown as md
 
-    out = Path(outdir)
+    out = _checked_outdir(outdir)
+    builders = _checked_builders(builders)
+    if not isinstance(title, str):
+        raise TypeError(f"title must be a string, got {title!r}")
     out.mkdir(parents=True, exist_ok=True)
-    sections = [build(out) for build in builders]
+    sections = [_checked_section(build(out), i) for i, build in enumerate(builders)]
     stamp = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     parts = [f"# {title}\n", f"Generated {stamp}.\n"]
     parts.append("## Contents\n")

@@ -122,11 +122,11 @@ def _save(result: Any, path: Path) -> None:
 def _fail(args: argparse.Namespace, err: Exception) -> None:
     """Report a rejected option: ``parser.error`` (exit 2) from the command line.
 
-    Called without the sub-parser (``run_simulate`` used as a function), the
-    exception is raised as it is.
+    Called without the sub-parser (``run_simulate`` used as a function) or with
+    ``--debug``, the exception is raised as it is (with its traceback).
     """
     parser = getattr(args, "parser", None)
-    if parser is None:
+    if parser is None or getattr(args, "debug", False):
         raise err
     parser.error(str(err))
 

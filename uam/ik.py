@@ -167,6 +167,17 @@ def _positive(value: float, name: str, allow_zero: bool = False) -> float:
     return value
 
 
+def _solve(A: NDArray, rhs: NDArray, sigma_min: float, lam: float) -> NDArray:
+    try:
+        return np.linalg.solve(A, rhs)
+    except np.linalg.LinAlgError as err:  # J J^T + lam^2 I singular to working precision
+        raise ValueError(
+            f"J W^-1 J^T + damping^2 I is singular to working precision (sigma_min of J "
+            f"{sigma_min:.3g}, damping {lam:.3g}): the damping is too small for the scale "
+            "of J; raise damping/threshold or rescale J"
+        ) from err
+
+
 def resolve(
     J: ArrayLike,
     v: ArrayLike,
@@ -293,7 +304,7 @@ def resolve(
     with np.errstate(over="ignore", invalid="ignore"):  # overflow refused below
         A = (Ja * winv) @ Ja.T + lam**2 * np.eye(m)
         rhs = va if u0 is None else va - Ja @ u0
-        y = np.linalg.solve(A, rhs) if np.all(np.isfinite(A)) else np.full(m, np.nan)
+        y = _solve(A, rhs, sigma_min, lam) if np.all(np.isfinite(A)) else np.full(m, np.nan)
         u = winv * (Ja.T @ y)
         if u0 is not None:
             u = u + u0

@@ -240,8 +240,18 @@ def _rotate_xy(q: ArrayLike, x: ArrayLike, name: str, sign: float) -> NDArray[np
         raise ValueError(f"{name} must have the shape of q {qa.shape}, got shape {xa.shape}")
     c, s = np.cos(qa[..., 3]), sign * np.sin(qa[..., 3])
     out = xa.copy()
-    out[..., 0] = c * xa[..., 0] - s * xa[..., 1]
-    out[..., 1] = s * xa[..., 0] + c * xa[..., 1]
+    with np.errstate(over="ignore", invalid="ignore"):  # refused by _finite below
+        out[..., 0] = c * xa[..., 0] - s * xa[..., 1]
+        out[..., 1] = s * xa[..., 0] + c * xa[..., 1]
+    return _finite(out, f"the rotated {name}", name)
+
+
+def _finite(out: NDArray[np.float64], what: str, names: str) -> NDArray[np.float64]:
+    """`out`, or a ValueError when finite inputs overflowed on the way to it."""
+    if not np.all(np.isfinite(out)):
+        raise ValueError(
+            f"{names} too large: {what} overflows a float (max ~1.8e308)"
+        )
     return out
 
 
@@ -350,7 +360,9 @@ class UAM:
         """
         qa = _as_config(q)
         out = np.empty(qa.shape[:-1] + (3,))
-        return self._fk(qa, *self._args, out)
+        with np.errstate(over="ignore", invalid="ignore"):  # refused by _finite
+            out = self._fk(qa, *self._args, out)
+        return _finite(out, "the end-effector position", "q or the link lengths")
 
     def jacobian(self, q: ArrayLike) -> NDArray[np.float64]:
         """Jacobian ``J(q)`` with ``hdot = J(q) U`` (body-frame ``V``).
@@ -377,7 +389,9 @@ class UAM:
         """
         qa = _as_config(q)
         out = np.empty(qa.shape[:-1] + (3, 7))
-        return self._jac(qa, *self._args, out)
+        with np.errstate(over="ignore", invalid="ignore"):  # refused by _finite
+            out = self._jac(qa, *self._args, out)
+        return _finite(out, "the Jacobian", "q or the link lengths")
 
     def input_to_rate(self, q: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """Configuration rates ``qdot = T(q) U`` from inputs ``U``.

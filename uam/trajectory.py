@@ -141,7 +141,10 @@ class Trajectory:
                 raise TypeError(f"steps[{k}] time must be a real number, got {time!r}")
             if not math.isfinite(float(time)):
                 raise ValueError(f"steps[{k}] time must be finite, got {time!r}")
-            a = np.asarray(amp, dtype=float)
+            try:
+                a = np.asarray(amp, dtype=float)
+            except (TypeError, ValueError):
+                a = np.full(0, np.nan)  # refused just below
             if a.ndim == 0:
                 a = np.full(3, float(a))
             if a.shape != (3,) or not np.all(np.isfinite(a)):
