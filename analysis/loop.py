@@ -395,6 +395,11 @@ def markdown_table(reports: Sequence[LoopReport]) -> str:
     str
         Header, separator and one row per report.
 
+    Raises
+    ------
+    TypeError
+        If `reports` is not a sequence of :class:`LoopReport`.
+
     Examples
     --------
     >>> from analysis.loop import axis_loop, loop_report, markdown_table
@@ -402,6 +407,11 @@ def markdown_table(reports: Sequence[LoopReport]) -> str:
     >>> table.count("\\n")
     2
     """
+    if isinstance(reports, str) or not isinstance(reports, Sequence):
+        raise TypeError(f"reports must be a sequence of LoopReport, got {reports!r}")
+    for i, r in enumerate(reports):
+        if not isinstance(r, LoopReport):
+            raise TypeError(f"reports[{i}] must be a LoopReport, got {type(r).__name__}")
     return "\n".join([_HEADER] + [r.to_markdown_row() for r in reports])
 
 
@@ -418,6 +428,11 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
     str
         E.g. ``"s^1.1 + s^0.9 + 3 s^0.1 + 0.1"``.
 
+    Raises
+    ------
+    TypeError, ValueError
+        If `coef` and `orders` are not 1-D real arrays of one length.
+
     Examples
     --------
     >>> import numpy as np
@@ -425,6 +440,15 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
     >>> pseudo_polynomial(np.array([2.0, 3.0, 0.1]), np.array([2.0, 0.10000000000000009, 0]))
     '2 s^2 + 3 s^0.1 + 0.1'
     """
+    try:
+        coef, orders = np.asarray(coef, dtype=float), np.asarray(orders, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"coef and orders must be arrays of real numbers: {err}") from err
+    if coef.ndim != 1 or coef.shape != orders.shape:
+        raise ValueError(
+            f"coef and orders must be 1-D of one length, got shapes {coef.shape} and "
+            f"{orders.shape}"
+        )
     parts = []
     for c, o in zip(coef, orders, strict=True):
         o = round(float(o), 10)

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -373,7 +373,7 @@ def home_task(
     if qh.ndim != 1:
         raise ValueError(f"q_home must have shape (7,), got shape {qh.shape}")
     gain = _positive(gain, "gain")
-    idx = list(joints)
+    idx = list(joints) if isinstance(joints, Iterable) and not isinstance(joints, str) else []
     if not idx or any(
         isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < 7 for k in idx
     ):

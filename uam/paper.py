@@ -54,6 +54,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fotf.approx import _check_int, _check_positive
+
 from .kinematics import UAM
 from .trajectory import Trajectory
 
@@ -824,8 +826,9 @@ def fit_initial_errors(
 
     Raises
     ------
-    ValueError
-        For an unknown variant or if `run_options` sets the start.
+    TypeError, ValueError
+        For an unknown variant, if `run_options` sets the start, or if `rtol`
+        is not a positive number or `max_iter` not an integer >= 0.
 
     Examples
     --------
@@ -838,6 +841,8 @@ def fit_initial_errors(
         raise ValueError(
             "fit_initial_errors chooses the start itself; do not pass q0 or initial_error"
         )
+    rtol = _check_positive(rtol, "rtol")
+    max_iter = _check_int(max_iter, "max_iter", 0)
     v = _variant(variant)
     r = run(v, initial_error=(0.0, 1.0, -1.0), **run_options)
     cp = _quadratic(_ise(r.pid))

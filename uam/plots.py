@@ -19,6 +19,7 @@ Examples
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -331,6 +332,13 @@ def save_paper_figures(
     list of pathlib.Path
         The three files, in the order of the figures.
 
+    Raises
+    ------
+    TypeError, ValueError
+        If `prefix` is not a plain file-name prefix or `dpi` not in ``(0, 10000)``.
+    OSError
+        If the files cannot be written into `folder`.
+
     Examples
     --------
     >>> import tempfile
@@ -345,6 +353,14 @@ def save_paper_figures(
     """
     import matplotlib.pyplot as plt
 
+    if not isinstance(prefix, str):
+        raise TypeError(f"prefix must be a string, got {prefix!r}")
+    if "/" in prefix or "\\" in prefix:
+        raise ValueError(f"prefix must be a file-name prefix (no folders), got {prefix!r}")
+    if isinstance(dpi, bool) or not isinstance(dpi, numbers.Real):
+        raise TypeError(f"dpi must be a real number, got {dpi!r}")
+    if not 0 < dpi < 10_000:
+        raise ValueError(f"dpi must be in (0, 10000), got {dpi!r}")
     folder = Path(folder)
     paths = []
     for number, draw in ((6, trajectory_plot), (7, error_plot), (8, velocity_plot)):

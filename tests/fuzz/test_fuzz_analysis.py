@@ -20,8 +20,16 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import fotf
-from analysis import Section, axis_loop, exact_frequency_responses, loop_report, write_report
-from analysis.loop import fmt_angle, fmt_value
+from analysis import (
+    Section,
+    axis_loop,
+    exact_bode_plot,
+    exact_frequency_responses,
+    exact_nyquist_plot,
+    loop_report,
+    write_report,
+)
+from analysis.loop import fmt_angle, fmt_value, markdown_table, pseudo_polynomial
 from fotf.parse import FOTFParseError
 from tests.fuzz.harness import assert_clean
 
@@ -75,6 +83,10 @@ CASES = [
     ("outdir-proc", _report, ("/proc/fopid-uam-x", []), ("outdir",)),
     ("outdir-none", _report, (None, []), ("outdir",)),
     ("title-int", _report_tmp, ([], 5), ("title",)),
+    ("table-text", markdown_table, ("x",), ("reports",)),
+    ("table-item-int", markdown_table, ([1],), ("reports[0]",)),
+    ("poly-lengths", pseudo_polynomial, (np.ones(1), np.ones(2)), ("coef", "orders")),
+    ("poly-text", pseudo_polynomial, ("x", "y"), ("coef", "orders")),
     # already clean
     ("report-delay", _clean_report, ("exp(-s)/s",), ("L",)),
     ("report-name-int", _clean_report, ("1/s", 5), ("name",)),
@@ -98,6 +110,15 @@ def test_report_of_an_existing_file_is_refused_before_any_section(tmp_path):
     out = assert_clean(_report, blocker, [lambda o: built.append(o) or Section("A", "b")],
                        names=("outdir",))
     assert out.raised and built == [] and blocker.read_text() == "keep"
+
+
+@pytest.mark.parametrize("plot", [exact_bode_plot, exact_nyquist_plot])
+def test_plot_keywords_follow_python_control(plot):
+    # unknown keywords reach matplotlib as in control.bode_plot/nyquist_plot, whose own
+    # kwargs tests expect AttributeError ("unexpected keyword argument 'nonsense'")
+    out = assert_clean(plot, "1/(s+1)", nonsense=1, accept=(AttributeError,),
+                       names=("nonsense",))
+    assert out.raised
 
 
 def test_parse_errors_of_a_string_loop_keep_their_caret():

@@ -21,7 +21,7 @@ from hypothesis.extra import numpy as hnp
 
 import uam
 from tests.fuzz.harness import assert_clean
-from uam import ik, paper
+from uam import ik, paper, plots
 from uam.metrics import compute_metrics
 
 MODEL = uam.UAM()
@@ -82,6 +82,12 @@ CASES = [
     ("start-error-text", paper.start_configuration, (MODEL, "x"), {}, ("initial_error",)),
     ("start-model-text", paper.start_configuration, ("x", [0, 0, 0]), {}, ("model",)),
     ("run-model-text", paper.run, ("exact",), dict(t_final=0.05, model="x"), ("model",)),
+    ("home-joints-int", ik.home_task, (MODEL, MODEL.qh), dict(joints=5), ("joints",)),
+    ("fit-rtol-text", paper.fit_initial_errors, ("simulink",), dict(rtol="x"), ("rtol",)),
+    ("fit-max-iter-text", paper.fit_initial_errors, ("simulink",), dict(max_iter="x"),
+     ("max_iter",)),
+    ("fit-max-iter-negative", paper.fit_initial_errors, ("simulink",), dict(max_iter=-1),
+     ("max_iter",)),
     # refusals that were already clean (kept so)
     ("params-nan", uam.UAMParams, (), dict(l1=float("nan")), ("l1",)),
     ("params-negative", uam.UAMParams, (), dict(l3=-1.0), ("l3",)),
@@ -228,6 +234,15 @@ def test_simulate_short_runs(gains, fractional, solver, offset):
         res = out.value
         assert res.t[-1] == pytest.approx(0.05) and res.q.shape == (res.t.size, 7)
         np.testing.assert_allclose(res.e, res.hd - res.h, atol=1e-12)
+
+
+@pytest.mark.parametrize("option,value", [("dpi", "x"), ("dpi", -1), ("prefix", 5),
+                                          ("prefix", "../../x")])
+def test_paper_figures_refuse_bad_options(option, value, tmp_path):
+    result = _run(paper.pid_controller("exact"))
+    out = assert_clean(plots.save_paper_figures, {"PID": result}, tmp_path, names=(option,),
+                       seconds=60, **{option: value})
+    assert out.raised and list(tmp_path.iterdir()) == []
 
 
 # --- documented behaviour that lands with branch w8-9 (uam.simulate's own checks) ----
