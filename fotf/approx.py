@@ -48,8 +48,54 @@ register_default("approx.pade_order", 5)
 register_default("approx.carlson_order", 2)
 register_default("approx.carlson_max_denominator", 8)
 
-#: largest degree accepted for one approximation of a fractional power
-MAX_DEGREE = 200
+#: largest degree accepted for an approximation (of one power or of a whole system):
+#: beyond it the work grows without bound (``s^1e6`` has a million zeros at the
+#: origin) and the polynomial coefficients carry no accuracy
+register_default("approx.max_degree", 200)
+
+#: degree of the rational approximation of one fractional part, by method and order
+_FRAC_DEGREE: dict[str, Callable[[int], int]] = {
+    "oustaloup": lambda n: 2 * n + 1,
+    "refined_oustaloup": lambda n: 2 * n + 3,
+    "crone": lambda n: n,
+    "matsuda": lambda n: 2 * n,
+    "carlson": lambda n: 0,  # grows like (M + 1)^order: checked while iterating
+}
+
+
+def _check_degree(method: str, order: int, orders: Any, what: str, arg: str) -> None:
+    """Refuse, before any work, an approximation whose degree exceeds approx.max_degree.
+
+    The degree is at most the spread of the integer parts of `orders` plus one
+    rational approximation per distinct fractional part (see ``_FRAC_DEGREE``).
+    """
+    limit = int(get_default("approx.max_degree"))
+    split = _METHODS[method].split
+    parts = [split(float(o)) for o in np.atleast_1d(orders)]
+    ints = [n for n, _ in parts] + [0]
+    spread = max(ints) - min(ints)
+    fracs = {r for _, r in parts if r != 0.0}
+    frac_degree = _FRAC_DEGREE[method](order) * len(fracs)
+    if spread > limit:
+        raise ValueError(
+            f"{what}: the integer parts of the orders of {arg} alone give degree {spread}, "
+            f"above approx.max_degree={limit} (fotf.config); the orders must stay within "
+            f"+-{limit}"
+        )
+    if spread + frac_degree > limit:
+        raise ValueError(
+            f"{what}: order={order} gives an approximation of degree {spread + frac_degree}, "
+            f"above approx.max_degree={limit} (fotf.config); lower order (at most "
+            f"{_max_order(method, limit - spread, len(fracs))} here)"
+        )
+
+
+def _max_order(method: str, budget: int, nfrac: int) -> int:
+    """Largest order whose fractional approximations fit in `budget` degrees."""
+    order = 0
+    while _FRAC_DEGREE[method](order + 1) * nfrac <= budget and order < budget:
+        order += 1
+    return order
 
 
 # --------------------------------------------------------------------------- ZPK
@@ -270,10 +316,11 @@ def _carlson_frac(r: float, order: int, omega_c: float, max_denominator: int) ->
         upper = np.polyadd((m - 1) * hm_num, (m + 1) * np.polymul(xpoly, hm_den))
         lower = np.polyadd((m + 1) * hm_num, (m - 1) * np.polymul(xpoly, hm_den))
         num, den = np.polymul(num, upper), np.polymul(den, lower)
-        if num.size - 1 > MAX_DEGREE:
+        limit = int(get_default("approx.max_degree"))
+        if (num.size - 1) * p_exp > limit:
             raise ValueError(
-                f"carlson: degree {num.size - 1} exceeds {MAX_DEGREE}; lower order "
-                f"(got order={order} for M={m})"
+                f"carlson: order={order} gives degree {(num.size - 1) * p_exp} (or more) for "
+                f"r = {p_exp}/{m}, above approx.max_degree={limit} (fotf.config); lower order"
             )
         num, den = num / den[0], den / den[0]
     zeros = _real_poly_roots(num, "carlson numerator")
@@ -404,6 +451,7 @@ def _single(method: str, alpha: Any, band: Any, order: Any, options: dict) -> An
     band = _check_band(band)
     order = _default_order(method, order)
     options = _check_options(method, options)
+    _check_degree(method, order, [alpha], f"{method}(alpha={alpha:g})", "alpha")
     H = _to_tf(_power_zpk(method, alpha, band, order, options))
     H.fotf_info = ApproximationInfo(method, band, order, None, options)
     return H
@@ -682,7 +730,7 @@ def carlson(
     ValueError
         If the fractional part of `alpha` is not (to 1e-9) a fraction ``p/M`` with
         ``M <= max_denominator`` (e.g. an irrational order), or the degree would
-        exceed 200.
+        exceed ``"approx.max_degree"`` (200; also for ``|alpha| > 200``).
 
     Notes
     -----
@@ -854,6 +902,10 @@ def _prepare(
     order = _default_order(method, order)
     pade_order = _check_int(get_default("approx.pade_order", pade_order), "pade_order", 0)
     options = _check_options(method, options)
+    _check_degree(
+        method, order, np.concatenate([G.num_orders, G.den_orders]), f"approximate({method})",
+        "G",
+    )
     return G, method, band, order, pade_order, options
 
 

@@ -380,3 +380,30 @@ def test_numerical_failure_is_raised_with_a_remedy():
     # in the right half-plane; that must be raised, not returned
     with pytest.raises(ArithmeticError, match="lower the order"):
         fotf.matsuda(0.5, (1e-3, 1e3), 30)
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda: fotf.carlson(1e6), "alpha"),
+        (lambda: fotf.carlson(1e5), "alpha"),
+        (lambda: fotf.oustaloup(1e5, band=(1e-2, 1e2), order=3), "alpha"),
+        (lambda: fotf.oustaloup(0.5, order=100_000), "order=100000"),
+        (lambda: fotf.refined_oustaloup(0.5, order=99), "order=99"),
+        (lambda: fotf.matsuda(0.5, order=101), "order=101"),
+        (lambda: fotf.crone(0.5, order=201), "order=201"),
+        (lambda: fotf.carlson(0.5, order=100_000), "order=100000"),
+        (lambda: fotf.approximate(fotf.fotf("1/(s^300.5 + 1)")), "orders of G"),
+        (lambda: fotf.approximate(fotf.fotf("1/(s^0.5 + 1)"), order=150), "order=150"),
+    ],
+)
+def test_degree_beyond_the_limit_is_refused(call, match):
+    # these ran for minutes (s^1e6 has a million zeros at the origin)
+    with pytest.raises(ValueError, match=f"{match}.*approx.max_degree=200"):
+        call()
+
+
+def test_degree_at_the_limit_is_built():
+    H = fotf.oustaloup(0.5, order=99)  # 2*99 + 1 = 199 pole/zero pairs
+    assert len(H.poles()) == 199
+    assert len(fotf.oustaloup(200.0).zeros()) == 200
