@@ -24,6 +24,12 @@ __all__ = ["inverse_laplace_response"]
 
 register_default("laplace.tol", 1e-14)
 register_default("laplace.block_ratio", 8.0)
+#: most time points a response (step/impulse/forced, solve_fde, Laplace inversion)
+#: accepts: the grid solvers keep about 16 work arrays of doubles per point
+register_default("timeresp.max_points", 2_000_000)
+
+#: bytes of work arrays per time point assumed in the refusal message
+_BYTES_PER_POINT = 16 * 8
 
 #: nodes on the circle used for the Laurent coefficients at a pole
 _CIRCLE_NODES = 128
@@ -41,6 +47,13 @@ def _check_timepts(timepts: ArrayLike) -> NDArray[np.float64]:
         raise ValueError(f"timepts must be one-dimensional, got shape {t.shape}")
     if t.dtype.kind not in "biuf":
         raise TypeError(f"timepts must hold real numbers, got dtype {t.dtype}")
+    limit = int(get_default("timeresp.max_points"))
+    if t.size > limit:
+        raise ValueError(
+            f"timepts has {t.size} points, above timeresp.max_points={limit} (fotf.config): "
+            f"the response would need about {t.size * _BYTES_PER_POINT / 2**30:.2g} GiB of "
+            "work arrays; use fewer points (a coarser or shorter grid) or raise the limit"
+        )
     t = t.astype(float)
     if t.size == 0:
         raise ValueError("timepts must not be empty")

@@ -645,7 +645,7 @@ def step_response(
         continuous :class:`control.TransferFunction` too).
     timepts : array_like
         Times ``>= 0``, increasing; uniform and starting at 0 for ``"flmm"`` and
-        ``"gl"``.
+        ``"gl"``; at most ``"timeresp.max_points"`` (2e6, :mod:`fotf.config`) points.
     method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
         See the module docstring; ``"auto"`` is ``"laplace"`` where the inversion
         applies, else ``"flmm"`` (uniform grid from 0).
@@ -721,7 +721,8 @@ def impulse_response(
         The system; a relative order ``<= 0`` (a Dirac component) raises
         ``ValueError`` for the grid methods.
     timepts : array_like
-        Times ``>= 0``, increasing; uniform and starting at 0 for grid methods.
+        Times ``>= 0``, increasing; uniform and starting at 0 for grid methods; at
+        most ``"timeresp.max_points"`` points.
     method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
         ``"auto"`` is ``"laplace"`` where the inversion applies, else ``"flmm"``.
     order : {2, 3}, optional
@@ -765,7 +766,7 @@ def forced_response(
         The system (proper or not: improper parts use derivative weights).
     timepts : array_like
         Uniform, increasing times (``"flmm"``, ``"gl"``, ``"approx"``); they may
-        start after 0.
+        start after 0; at most ``"timeresp.max_points"`` points.
     U : array_like
         Input samples at `timepts` (a scalar is a constant input). The system is
         at rest at ``timepts[0]``, as in :func:`control.forced_response`.

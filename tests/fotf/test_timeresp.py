@@ -380,3 +380,26 @@ def test_forced_response_from_a_later_start_time(method):
         H = fotf.approximate(HALF, method="oustaloup", band=(1e-4, 1e4), order=8)
         sim = control.forced_response(H, t0 + 2.5, u).outputs
         assert np.max(np.abs(r.outputs - sim)[t0 >= 1.0]) < 2e-3
+
+
+@pytest.mark.parametrize("n", [2_000_001, 10**7])
+def test_grids_beyond_max_points_are_refused_up_front(n):
+    # 1e7 points ran for a long time, 1e8 ended in MemoryError
+    t = np.zeros(n)  # refused on its size, before any use of the values
+    for call in (lambda: step_response(HALF, t), lambda: impulse_response(HALF, t),
+                 lambda: forced_response(HALF, t, 1.0),
+                 lambda: fotf.solve_fde(lambda tt, y: -y, 0.5, [1.0], t)):
+        with pytest.raises(ValueError, match=r"timepts has \d+ points, above "
+                           r"timeresp.max_points=2000000 \(fotf.config\).*GiB"):
+            call()
+
+
+def test_max_points_is_a_default():
+    t = grid(1.0, 1e-2)
+    fotf.set_defaults(timeresp__max_points=50)
+    try:
+        with pytest.raises(ValueError, match="timeresp.max_points=50"):
+            step_response(HALF, t)
+    finally:
+        fotf.reset_defaults()
+    assert step_response(HALF, t).outputs.size == t.size
