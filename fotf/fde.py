@@ -230,7 +230,9 @@ def solve_fde(
     ------
     TypeError
         For arguments of the wrong type (`f` or `jac` not callable, non-real `alpha`,
-        `y0` or `timepts`).
+        `y0` or `timepts`), and when `f` or `jac` returns something other than real
+        numbers (``None``, a string, complex values); the message names the function,
+        what it returned and the time.
     ValueError
         For invalid argument values (each message names the argument).
     RuntimeError
@@ -275,6 +277,39 @@ def solve_fde(
     solver = _Solver(f, alpha_arr, init, t, h, method, corrector_iterations, jac,
                      float(tol), int(max_newton))
     return solver.run()
+
+
+def _real_result(value: Any, name: str, tn: float) -> NDArray[np.float64]:
+    """What `name` (``f`` or ``jac``) returned, as real floats, or a TypeError naming it.
+
+    Complex values with a zero imaginary part are accepted (their real part);
+    ``None``, strings, non-numeric objects and complex values are refused.
+    """
+    if value is None or isinstance(value, (str, bytes)):
+        raise TypeError(
+            f"{name}(t, y) must return real numbers (a float or an array of floats), got "
+            f"{value!r} at t = {tn:.6g}"
+        )
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError) as exc:  # ragged sequences and the like
+        raise TypeError(
+            f"{name}(t, y) must return real numbers, got {type(value).__name__} at "
+            f"t = {tn:.6g} ({exc})"
+        ) from None
+    if arr.dtype.kind == "c":
+        if np.any(arr.imag != 0):
+            raise TypeError(
+                f"{name}(t, y) must return real numbers, got complex values "
+                f"{np.array2string(arr, threshold=6)} at t = {tn:.6g}"
+            )
+        arr = arr.real
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(
+            f"{name}(t, y) must return real numbers, got {type(value).__name__} of dtype "
+            f"{arr.dtype} at t = {tn:.6g}"
+        )
+    return arr.astype(float)
 
 
 #: below this index the weights are computed from their definition
@@ -355,7 +390,7 @@ class _Solver:
         self.taylor = taylor
 
     def rhs(self, tn: float, yn: NDArray) -> NDArray:
-        value = np.asarray(self.f(tn, yn.copy()), dtype=float)
+        value = _real_result(self.f(tn, yn.copy()), "f", tn)
         self.nfev += 1
         if value.size != yn.size:
             raise ValueError(
@@ -454,7 +489,7 @@ class _Solver:
         self.njev += 1
         n = y_n.size
         if self.jac is not None:
-            jac = np.asarray(self.jac(tn, y_n.copy()), dtype=float)
+            jac = _real_result(self.jac(tn, y_n.copy()), "jac", tn)
             if jac.shape != (n, n):
                 jac = jac.reshape(n, n) if jac.size == n * n else None
             if jac is None:

@@ -213,3 +213,34 @@ def test_weights_against_mpmath():
                 for value, ref in zip((A[i, k], B[i, k], A0[i, k]), refs, strict=True):
                     worst = max(worst, abs(float((value - ref) / ref)))
     assert worst < 1e-13
+
+
+@pytest.mark.parametrize(
+    ("f", "match"),
+    [
+        (lambda t, y: 1j * y, r"f\(t, y\) must return real numbers, got complex"),
+        (lambda t, y: None, r"f\(t, y\) must return real numbers .*got None at t = 0"),
+        (lambda t, y: "abc", r"f\(t, y\) must return real numbers .*'abc'"),
+        (lambda t, y: [y, [1.0, 2.0]], r"f\(t, y\) must return real numbers"),
+        (lambda t, y: {"y": y}, r"f\(t, y\) must return real numbers, got dict"),
+    ],
+)
+def test_f_returning_non_real_values_names_f(f, match):
+    # these gave a ComplexWarning (imaginary part dropped), a misleading RuntimeError
+    # or numpy's own message
+    for method in ("pece", "trapezoidal"):
+        with pytest.raises(TypeError, match=match):
+            solve_fde(f, 0.5, 1.0, np.linspace(0, 1, 11), method=method)
+
+
+def test_f_returning_complex_with_zero_imaginary_part_is_accepted():
+    t = np.linspace(0, 1, 11)
+    a = solve_fde(lambda t, y: -y + 0j, 0.5, 1.0, t).y
+    b = solve_fde(lambda t, y: -y, 0.5, 1.0, t).y
+    assert np.array_equal(a, b)
+
+
+def test_jac_returning_none_names_jac():
+    with pytest.raises(TypeError, match=r"jac\(t, y\) must return real numbers"):
+        solve_fde(lambda t, y: -y, 0.5, 1.0, np.linspace(0, 1, 11), method="trapezoidal",
+                  jac=lambda t, y: None)
