@@ -22,7 +22,7 @@ from .approx import (
 )
 from .config import defaults, get_default, reset_defaults, set_defaults
 from .core import FOTF
-from .discretize import discretize, discretize_ss
+from .discretize import DiscretizationInfo, discretize, discretize_ss
 from .fde import FDEResult, solve_fde
 from .fopid import FOPID
 from .interconnect import feedback, parallel, series
@@ -65,6 +65,7 @@ __all__ = [
     # approximations, FOPID, discretisation
     "ApproximationErrorData",
     "ApproximationInfo",
+    "DiscretizationInfo",
     "FOPID",
     "approximate",
     "approximation_error",

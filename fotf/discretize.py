@@ -14,11 +14,25 @@ Three families, selected by ``method`` in :func:`discretize`:
     Grunwald-Letnikov: the power series of the backward difference
     ``((1 - z^{-1})/T)^alpha`` truncated to a FIR of given length (for
     ``alpha <= -1`` the integer part is an exact accumulator).
+``"tustin_ss"`` (the default)
+    :func:`discretize_ss`: the Tustin map of an Oustaloup approximation realised as
+    a discrete StateSpace cascade, with a band and order chosen for accuracy over
+    the *accuracy band* ``(omega_low, min(omega_high, 0.1 omega_N))`` of the default
+    ``"approx.band"`` (``omega_N = pi/dt``): the approximation band reaches two
+    decades beyond it on both sides and has about two pole/zero pairs per decade.
+    The measured error over the accuracy band is reported in ``.fotf_info``
+    (:class:`DiscretizationInfo`) and must stay below ``"discretize.band_rtol"``
+    (2 %), else ``ValueError``.
+
+Every result carries ``.fotf_info``, a :class:`DiscretizationInfo` with the largest
+relative error ``|H(e^{j omega dt}) / G(j omega) - 1|`` over its accuracy band,
+measured against the exact ``G(j omega)``.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import control
@@ -40,12 +54,86 @@ from .approx import (
 from .config import get_default, register_default
 from .weights import _binomial_series
 
-__all__ = ["discretize", "discretize_ss"]
+__all__ = ["DiscretizationInfo", "discretize", "discretize_ss"]
 
-register_default("discretize.method", "pse_al_alaoui")
+register_default("discretize.method", "tustin_ss")
 register_default("discretize.cfe_order", 5)
 register_default("discretize.series_order", 200)
 register_default("discretize.rtol", 1e-4)
+#: the default discretisation must be this accurate (relative) over its accuracy band
+register_default("discretize.band_rtol", 2e-2)
+
+#: top of the default accuracy band as a fraction of Nyquist (Tustin's warp costs a
+#: relative frequency error (omega dt)^2/12, 0.8 % there)
+_BAND_TOP = 0.1
+#: the default approximation band extends the accuracy band by this factor each side
+_BAND_MARGIN = 100.0
+#: frequencies on which the achieved error is measured
+_ERROR_POINTS = 200
+
+
+@dataclass(frozen=True)
+class DiscretizationInfo:
+    """How a discretisation was made and how accurate it is (``H.fotf_info``).
+
+    Parameters
+    ----------
+    method : str
+        The method of :func:`discretize` (``"tustin_ss"`` for :func:`discretize_ss`).
+    dt : float
+        Sampling period (s).
+    band : (float, float)
+        Accuracy band (rad/s) over which `error` was measured.
+    error : float
+        Largest relative error ``|H(exp(j omega dt)) / G(j omega) - 1|`` on
+        200 log-spaced frequencies of `band`, against the exact ``G(j omega)``.
+    approx_band : (float, float) or None
+        Band of the continuous approximation (Tustin methods), else ``None``.
+    order : int
+        Order of the continuous approximation, Pade order or series length.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> Hd = fotf.discretize(fotf.fotf("s^0.5"), 1e-3)
+    >>> Hd.fotf_info.band
+    (0.001, 314.1592653589793)
+    >>> bool(Hd.fotf_info.error < 0.02)
+    True
+    """
+
+    method: str
+    dt: float
+    band: tuple[float, float]
+    error: float
+    approx_band: tuple[float, float] | None
+    order: int
+
+
+def _accuracy_band(dt: float) -> tuple[float, float]:
+    """The default approximation band clipped to ``0.1 omega_N``, or ValueError."""
+    lo, hi = get_default("approx.band")
+    top = min(float(hi), _BAND_TOP * math.pi / dt)
+    if not top > lo:
+        raise ValueError(
+            f"dt={dt:g} puts 0.1 x Nyquist ({top:g} rad/s) below the default approximation "
+            f"band's lower edge {lo:g} rad/s: no default accuracy band; pass band= or a "
+            "smaller dt"
+        )
+    return float(lo), top
+
+
+def _measured_error(H: Any, G: Any, band: tuple[float, float]) -> float:
+    """Largest ``|H(e^{j w dt}) / G(j w) - 1|`` on log-spaced points of `band`."""
+    w = np.geomspace(band[0], band[1], _ERROR_POINTS)
+    exact = G(1j * w)
+    got = np.asarray(H.frequency_response(w).complex, dtype=complex).ravel()
+    ok = np.isfinite(exact) & (np.abs(exact) > 0)
+    if not np.any(ok):
+        return 0.0
+    with np.errstate(all="ignore"):
+        err = np.abs(got[ok] / exact[ok] - 1.0)
+    return float(np.max(err)) if np.all(np.isfinite(err)) else math.inf
 
 _DIRECT = {
     # name: (operator, expansion); operator w = gain (1 - x)/(1 + a x), x = z^-1
@@ -55,7 +143,7 @@ _DIRECT = {
     "cfe_al_alaoui": ("al_alaoui", "cfe"),
     "gl": ("backward", "pse"),
 }
-METHODS = ("tustin", *_DIRECT)
+METHODS = ("tustin_ss", "tustin", *_DIRECT)
 
 
 def _operator(kind: str, dt: float) -> tuple[float, float]:
@@ -210,7 +298,10 @@ def _tustin_map(z: _Zpk, dt: float, prewarp: float | None) -> _Zpk:
             raise ArithmeticError(f"tustin: a {what} at s = {c:g} maps to z = infinity")
     zd = (c + z.zeros) / (c - z.zeros)
     pd = (c + z.poles) / (c - z.poles)
-    gain = complex(z.gain * np.prod(c - z.zeros) / np.prod(c - z.poles))
+    # prod(c - zeros) / prod(c - poles) in log form: each product alone overflows
+    # for wide bands (dozens of factors of size up to 1e8)
+    log_gain = np.sum(np.log(c - z.zeros + 0j)) - np.sum(np.log(c - z.poles + 0j))
+    gain = complex(z.gain * np.exp(log_gain))
     if abs(gain.imag) > 1e-9 * abs(gain):
         raise ArithmeticError("tustin: complex gain (unpaired complex roots)")
     extra = z.poles.size - z.zeros.size
@@ -241,8 +332,9 @@ def _check_coefficient_form(
             f"into TransferFunction coefficients lost the accuracy of the product form "
             f"(relative error {err:.2g} > rtol={rtol:g}, up to Nyquist){slowest}. Use "
             "fotf.discretize_ss(G, dt, ...) for the same Tustin discretisation as a "
-            "StateSpace cascade; or method='pse_al_alaoui' (the default) or "
-            "'cfe_al_alaoui' for a TransferFunction; or a band whose lower edge is "
+            "StateSpace cascade (method='tustin_ss', the default); or "
+            "method='pse_al_alaoui' or 'cfe_al_alaoui' for a TransferFunction; or a band "
+            "whose lower edge is "
             f"closer to Nyquist pi/dt = {nyquist:g} rad/s (got band={band}), a lower "
             "order or a larger dt"
         )
@@ -310,9 +402,19 @@ def discretize(
         then the exact accumulator ``(T / (1 - x))^n`` and only the fractional
         part is a FIR.
 
+    ``"tustin_ss"`` (the default)
+        :func:`discretize_ss` with its default band and order: a discrete
+        StateSpace accurate to ``"discretize.band_rtol"`` (2 %) over the accuracy
+        band ``(omega_low, min(omega_high, 0.1 omega_N))`` of ``"approx.band"``
+        (``s^0.5`` at ``dt = 1e-3``: 0.5 % at 1 rad/s, where the 200-tap
+        ``"pse_al_alaoui"`` series is 80 % off). The TransferFunction methods
+        cannot hold such a band: a wide-band Tustin approximation loses its
+        coefficients to the poles crowding ``z = 1`` (see `rtol`), and a series
+        of ``L`` taps is accurate only above about ``20 / (L dt)`` rad/s.
+
     A delay that is an integer number of samples is exact (``z^{-m}``); any other
-    delay is Pade-approximated in continuous time for ``"tustin"`` and rejected by
-    the direct methods.
+    delay is Pade-approximated in continuous time for ``"tustin"`` and
+    ``"tustin_ss"`` and rejected by the direct methods.
 
     Parameters
     ----------
@@ -321,24 +423,27 @@ def discretize(
     dt : float
         Sampling period (s), ``> 0``.
     method : str, optional
-        One of ``"tustin"``, ``"pse_tustin"``, ``"pse_al_alaoui"``, ``"cfe_tustin"``,
-        ``"cfe_al_alaoui"``, ``"gl"``; default ``"discretize.method"``
-        (``"pse_al_alaoui"``: the ``"tustin"`` TransferFunction is accurate only when
-        few poles approach ``z = 1``, see `rtol`; the Al-Alaoui series is robust).
+        One of ``"tustin_ss"``, ``"tustin"``, ``"pse_tustin"``, ``"pse_al_alaoui"``,
+        ``"cfe_tustin"``, ``"cfe_al_alaoui"``, ``"gl"``; default
+        ``"discretize.method"`` (``"tustin_ss"``, the only one accurate over a wide
+        band).
     order : int, optional
-        ``"tustin"``: order of the continuous approximation (default from
-        ``fotf.config``); ``"cfe_*"``: Pade order (default
+        ``"tustin_ss"``, ``"tustin"``: order of the continuous approximation
+        (defaults: see :func:`discretize_ss`; ``"approx.order"`` for ``"tustin"``);
+        ``"cfe_*"``: Pade order (default
         ``"discretize.cfe_order"``, 5); ``"pse_*"``, ``"gl"``: last power of the
         series (default ``"discretize.series_order"``, 200).
     prewarp_frequency : float, optional
-        ``"tustin"`` only: frequency (rad/s, below Nyquist) matched exactly.
+        Tustin methods only: frequency (rad/s, below Nyquist) matched exactly.
     approx_method : str, optional
-        ``"tustin"`` only: continuous approximation method (default
+        Tustin methods only: continuous approximation method (default
         ``"approx.method"``).
     band : (float, float), optional
-        ``"tustin"`` only: continuous approximation band (default ``"approx.band"``).
+        Tustin methods only: continuous approximation band (default
+        ``"approx.band"`` for ``"tustin"``; see :func:`discretize_ss` for
+        ``"tustin_ss"``). A given band is also the band of the reported error.
     pade_order : int, optional
-        ``"tustin"`` only: Pade order for a delay that is not a whole number of
+        Tustin methods only: Pade order for a delay that is not a whole number of
         samples.
     rtol : float, optional
         ``"tustin"`` only: largest accepted relative difference between the
@@ -349,14 +454,20 @@ def discretize(
 
     Returns
     -------
-    control.TransferFunction
-        Discrete-time system with sampling time `dt`.
+    control.StateSpace or control.TransferFunction
+        Discrete-time system with sampling time `dt`: a StateSpace for
+        ``"tustin_ss"`` (the default), a TransferFunction for the other methods.
+        ``.fotf_info`` is a :class:`DiscretizationInfo` with the achieved error:
+        over the given `band` (Tustin methods), else over the accuracy band above.
 
     Raises
     ------
     ArithmeticError
         If the ``"tustin"`` TransferFunction is inaccurate (see `rtol`; use
         :func:`discretize_ss`), or a Pade expansion is singular or unstable.
+    ValueError
+        For invalid arguments, and if the default ``"tustin_ss"`` misses
+        ``"discretize.band_rtol"`` over its accuracy band.
 
     Notes
     -----
@@ -374,12 +485,19 @@ def discretize(
     >>> Hd = discretize(G, 0.01, "cfe_al_alaoui", order=5)
     >>> bool(abs(Hd.frequency_response([10.0]).complex[0] / G(10j) - 1) < 0.02)
     True
+    >>> Sd = discretize(G, 0.001)                            # default: "tustin_ss"
+    >>> Sd.fotf_info.band, bool(Sd.fotf_info.error < 0.02)
+    ((0.001, 314.1592653589793), True)
     """
     G = _as_fotf(G)
     dt = _check_positive(dt, "dt")
     method = get_default("discretize.method", method)
     if method not in METHODS:
         raise ValueError(f"method must be one of {list(METHODS)}, got {method!r}")
+    if method == "tustin_ss":
+        if rtol is not None:
+            raise ValueError(f"rtol applies to method 'tustin' only, got method={method!r}")
+        return discretize_ss(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
     if method != "tustin":
         for name, value in (
             ("prewarp_frequency", prewarp_frequency),
@@ -389,12 +507,20 @@ def discretize(
             ("rtol", rtol),
         ):
             if value is not None:
-                raise ValueError(f"{name} applies to method 'tustin' only, got method={method!r}")
+                raise ValueError(
+                    f"{name} applies to the methods 'tustin' and 'tustin_ss' only, got "
+                    f"method={method!r}"
+                )
     steps, whole = _delay_steps(G, dt)
     if method == "tustin":
         zd, bnd, _, _ = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
         Hd = control.zpk(zd.zeros, zd.poles, zd.gain, dt)
         _check_coefficient_form(Hd, zd, dt, bnd, get_default("discretize.rtol", rtol))
+        err_band = (bnd[0], min(bnd[1], 0.999 * math.pi / dt))
+        Hd.fotf_info = DiscretizationInfo(
+            method, dt, err_band, _measured_error(Hd, G, err_band), bnd,
+            int(get_default("approx.order", order)),
+        )
         return Hd
     if not whole:
         raise ValueError(
@@ -403,7 +529,15 @@ def discretize(
         )
     key = "discretize.cfe_order" if method.startswith("cfe") else "discretize.series_order"
     order = _check_int(get_default(key, order), "order", 1)
-    return _direct(G, dt, method, order, steps)
+    Hd = _direct(G, dt, method, order, steps)
+    try:
+        err_band = _accuracy_band(dt)
+    except ValueError:  # dt too large for the default band: report up to 0.1 Nyquist
+        err_band = (1e-3 * _BAND_TOP * math.pi / dt, _BAND_TOP * math.pi / dt)
+    Hd.fotf_info = DiscretizationInfo(
+        method, dt, err_band, _measured_error(Hd, G, err_band), None, order
+    )
+    return Hd
 
 
 def _delay_steps(G: Any, dt: float) -> tuple[int, bool]:
@@ -489,9 +623,20 @@ def discretize_ss(
     against a band reaching low frequencies) cost no accuracy (tested to ``1e-6``
     relative at ``dt = 1e-5`` for a band down to ``1e-3`` rad/s). An improper
     ``Hc`` (zero excess ``m``) is realised as ``Hc / (1 + s/c)^m`` followed by
-    ``(2 z/(z + 1))^m``, the image of ``(1 + s/c)^m``. Use it when
-    :func:`discretize` reports that the TransferFunction's coefficients lost
-    accuracy.
+    ``(2 z/(z + 1))^m``, the image of ``(1 + s/c)^m``. It is the
+    default of :func:`discretize` (method ``"tustin_ss"``).
+
+    Without `band`, the result is accurate over the *accuracy band*
+    ``(omega_low, min(omega_high, 0.1 pi/dt))`` of the default ``"approx.band"``
+    ``(omega_low, omega_high)``: the continuous approximation uses that band
+    widened by a factor 100 on both sides (Oustaloup's error concentrates within
+    about a decade of its band edges) and, without `order`, ``order = ceil(D)``
+    for ``D`` decades (about two pole/zero pairs per decade; the ripple is then
+    below 1 %). The Tustin warp costs at most 0.8 % in frequency at the top of the
+    accuracy band. The error achieved over the accuracy band, against the exact
+    ``G(j omega)``, is measured and returned in ``.fotf_info``; with the default
+    band and order, an error above ``"discretize.band_rtol"`` (2 %) raises
+    ``ValueError`` instead.
 
     Parameters
     ----------
@@ -500,20 +645,29 @@ def discretize_ss(
     dt : float
         Sampling period (s), ``> 0``.
     order : int, optional
-        Order of the continuous approximation (default from ``fotf.config``).
+        Order of the continuous approximation (default: see above with the default
+        band, else ``"approx.order"``).
     prewarp_frequency : float, optional
         Frequency (rad/s, below Nyquist) matched exactly.
     approx_method : str, optional
         Continuous approximation method (default ``"approx.method"``).
     band : (float, float), optional
-        Continuous approximation band (default ``"approx.band"``).
+        Continuous approximation band; default: the widened accuracy band above.
+        A given band is also the band of the reported error (no accuracy check).
     pade_order : int, optional
         Pade order for a delay that is not a whole number of samples.
 
     Returns
     -------
     control.StateSpace
-        Discrete-time system with sampling time `dt`.
+        Discrete-time system with sampling time `dt`; ``.fotf_info`` is a
+        :class:`DiscretizationInfo` with the achieved error.
+
+    Raises
+    ------
+    ValueError
+        For invalid arguments, and if with the default band and order the error
+        over the accuracy band exceeds ``"discretize.band_rtol"``.
 
     Examples
     --------
@@ -525,7 +679,15 @@ def discretize_ss(
     """
     G = _as_fotf(G)
     dt = _check_positive(dt, "dt")
-    _, _, zc, shift = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
+    default_band, default_order = band is None, order is None
+    if default_band:
+        accuracy = _accuracy_band(dt)
+        band = (accuracy[0] / _BAND_MARGIN, accuracy[1] * _BAND_MARGIN)
+        if order is None:
+            order = math.ceil(math.log10(band[1] / band[0]))
+    _, bnd, zc, shift = _tustin(G, dt, order, prewarp_frequency, approx_method, band, pade_order)
+    if not default_band:
+        accuracy = (bnd[0], min(bnd[1], 0.999 * math.pi / dt))
     c = _tustin_constant(dt, prewarp_frequency)
     excess = zc.zeros.size - zc.poles.size
     if excess > 0:  # realise zc / (1 + s/c)^m (proper); (1 + s/c) maps to 2z/(z + 1)
@@ -537,4 +699,14 @@ def discretize_ss(
     if shift:
         delay = _zpk_to_ss(_Zpk(np.zeros(0, complex), np.zeros(shift, complex), 1.0))
         Sd = control.series(Sd, control.ss(delay.A, delay.B, delay.C, delay.D, dt))
+    error = _measured_error(Sd, G, accuracy)
+    limit = float(get_default("discretize.band_rtol"))
+    if default_band and default_order and not error <= limit:
+        raise ValueError(
+            f"the default discretisation at dt={dt:g} has a relative error {error:.2g} over "
+            f"its accuracy band {accuracy} rad/s, above discretize.band_rtol={limit:g}; pass "
+            "band= and order= for this system"
+        )
+    used_order = int(order) if order is not None else int(get_default("approx.order"))
+    Sd.fotf_info = DiscretizationInfo("tustin_ss", dt, accuracy, error, bnd, used_order)
     return Sd

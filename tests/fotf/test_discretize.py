@@ -171,7 +171,7 @@ def test_bad_arguments():
         discretize(G, -1.0)
     with pytest.raises(ValueError, match="method must be one of"):
         discretize(G, 0.1, "zoh")
-    with pytest.raises(ValueError, match="applies to method 'tustin' only"):
+    with pytest.raises(ValueError, match="applies to the methods 'tustin' and 'tustin_ss' only"):
         discretize(G, 0.1, "gl", prewarp_frequency=1.0)
     with pytest.raises(ValueError, match="below the Nyquist"):
         discretize(G, 0.1, "tustin", prewarp_frequency=100.0)
@@ -213,11 +213,12 @@ def _al_alaoui(w, dt):
 
 
 @pytest.mark.parametrize("dt", [1e-3, 1e-2])
-def test_default_method_on_paper_fopid_is_the_operator_substitution_up_to_nyquist(dt):
-    # the default returns a discrete TransferFunction whose response is, up to
-    # Nyquist, C(s) evaluated at the Al-Alaoui operator s = w(exp(-j omega T)): the
+def test_al_alaoui_series_on_paper_fopid_is_the_operator_substitution_up_to_nyquist(dt):
+    # "pse_al_alaoui" (the default until the default had to be accurate over a wide
+    # band) returns a discrete TransferFunction whose response is, up to Nyquist,
+    # C(s) evaluated at the Al-Alaoui operator s = w(exp(-j omega T)): the
     # documented operator error is then the whole error (series truncation aside)
-    H = discretize(PAPER_FOPID, dt)
+    H = discretize(PAPER_FOPID, dt, "pse_al_alaoui")
     assert isinstance(H, control.TransferFunction) and H.dt == dt
     wn = math.pi / dt
     w = np.geomspace(0.05 * wn, 0.999 * wn, 200)
@@ -237,7 +238,7 @@ def test_tustin_of_paper_fopid_is_the_warped_continuous_approximation(dt):
     band, order = (1e-3, 1e3), 5
     Hc = fotf.approximate(PAPER_FOPID, "oustaloup", band, order)
     # the TransferFunction form cannot hold 22 poles this close to z = 1 ...
-    with pytest.raises(ArithmeticError, match="discretize_ss.*pse_al_alaoui"):
+    with pytest.raises(ArithmeticError, match="discretize_ss.*tustin_ss.*pse_al_alaoui"):
         discretize(PAPER_FOPID, dt, "tustin", order=order, band=band)
     # ... the StateSpace cascade can: H(exp(j omega T)) = Hc(j (2/T) tan(omega T/2))
     Sd = discretize_ss(PAPER_FOPID, dt, order=order, band=band)
@@ -292,10 +293,66 @@ def test_negative_orders_converge_to_the_operator_power(method, alpha):
     assert errs[1] < 2e-3
 
 
-def test_default_method_keeps_the_integral_action():
+def test_al_alaoui_series_keeps_the_integral_action():
     # C(s) -> inf as s -> 0 (ki s^-0.1): the discrete controller has a pole at z = 1
-    H = discretize(PAPER_FOPID, 0.01)
+    H = discretize(PAPER_FOPID, 0.01, "pse_al_alaoui")
     den = np.asarray(H.den[0][0], float)
     assert abs(np.polyval(den, 1.0)) <= 1e-12 * np.sum(np.abs(den))
     num = np.asarray(H.num[0][0], float)
     assert np.polyval(num, 1.0) > 1e-9 * np.sum(np.abs(num))  # not cancelled, sign of ki
+
+
+# ------------------------------------------ the default: accurate over its band
+DEFAULT_CASES = [
+    fotf.fotf("s^0.5"),
+    fotf.fotf("1/(s^0.5 + 1)"),
+    fotf.fotf("(s^0.7 + 2)/(s^1.3 + 0.5 s^0.4 + 1)"),
+    fotf.fotf("s^-0.9"),
+    PAPER_FOPID,
+]
+
+
+@pytest.mark.parametrize("dt", [1e-1, 1e-3, 1e-5])
+@pytest.mark.parametrize("Gx", DEFAULT_CASES, ids=range(len(DEFAULT_CASES)))
+def test_default_is_accurate_over_its_accuracy_band(Gx, dt):
+    # the example: s^0.5 at dt = 1e-3, 200 taps, was 80 % off at 1 rad/s
+    Sd = discretize(Gx, dt)
+    info = Sd.fotf_info
+    assert isinstance(Sd, control.StateSpace) and Sd.dt == dt
+    assert info.method == "tustin_ss" and info.band == (1e-3, min(1e3, 0.1 * math.pi / dt))
+    # the error against the exact G(j omega), on points the reported error did not use
+    w = np.geomspace(*info.band, 537)
+    Gf = Gx.to_fotf() if hasattr(Gx, "to_fotf") else Gx
+    err = np.max(np.abs(_resp(Sd, w) / Gf(1j * w) - 1))
+    assert err < 0.02  # the documented discretize.band_rtol
+    assert err == pytest.approx(info.error, rel=0.1)  # the report is the achieved error
+    assert abs(_resp(Sd, [1.0])[0] / Gf(1j) - 1) < 0.01
+
+
+def test_default_accuracy_band_needs_room_below_nyquist():
+    with pytest.raises(ValueError, match="dt=1000 puts 0.1 x Nyquist"):
+        discretize(SQRT, 1000.0)
+
+
+def test_every_method_reports_its_error():
+    w_band = (1e-3, 0.1 * math.pi / 1e-3)
+    for method in ("pse_al_alaoui", "cfe_tustin", "gl"):
+        H = discretize(SQRT, 1e-3, method)
+        assert H.fotf_info.method == method and H.fotf_info.band == w_band
+        w = np.geomspace(*w_band, 200)
+        assert H.fotf_info.error == pytest.approx(
+            np.max(np.abs(_resp(H, w) / SQRT(1j * w) - 1)), rel=1e-9
+        )
+    assert discretize(SQRT, 1e-3, "pse_al_alaoui").fotf_info.error > 0.5  # why it is no default
+    H = discretize(SQRT, 0.01, "tustin", order=2, band=(1.0, 10.0))
+    info = H.fotf_info
+    assert info.band == (1.0, 10.0) and info.order == 2
+    w = np.geomspace(1.0, 10.0, 200)  # the band edges of Oustaloup: honestly reported
+    assert info.error == pytest.approx(np.max(np.abs(_resp(H, w) / SQRT(1j * w) - 1)))
+
+
+def test_tustin_gain_of_a_wide_band_does_not_overflow():
+    # prod(c - zeros) alone overflowed (nan gain) for bands of ten decades and more
+    Sd = discretize_ss(SQRT, 1e-3, band=(1e-8, 1e6), order=14)
+    w = np.geomspace(1e-2, 100, 50)
+    assert np.max(np.abs(_resp(Sd, w) / SQRT(1j * w) - 1)) < 0.01
