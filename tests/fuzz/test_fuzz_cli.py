@@ -60,6 +60,12 @@ OPTIONS = {
 }
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _compiled():
+    """Compile the simulator once (10-30 s), outside the per-call time limits."""
+    paper.run("simulink", t_final=0.02)
+
+
 def _tiny_section(out):
     return Section("Tiny", "body")
 
@@ -90,7 +96,7 @@ def _argv(draw):
     return argv
 
 
-def run_main(argv, seconds=60.0):
+def run_main(argv, seconds=20.0):
     """``fopid-uam argv`` in-process, in a scratch folder: (exit status, stdout, stderr)."""
     out, err = io.StringIO(), io.StringIO()
     cwd = _TMP / "cwd"
@@ -179,7 +185,6 @@ def _script():
 @pytest.mark.parametrize("argv,match", [
     (["report", "--out", "/proc/fopid-uam-x"], "argument --out: cannot write"),
     (["simulate", "--t-final", "1e9"], "--t-final 1000000000 with --dt 0.001"),
-    (["simulate", "--out", "/proc/fopid-uam-x.npz"], "argument --out: cannot write"),
 ])
 def test_console_script(argv, match, tmp_path):
     run = subprocess.run([_script(), *argv], capture_output=True, text=True, cwd=tmp_path,

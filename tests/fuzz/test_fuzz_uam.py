@@ -8,7 +8,7 @@ up) naming the argument, within a time limit. Hand-picked cases first (each clas
 failure found so far), then Hypothesis over the argument space.
 
 Simulations are few and short (``t_final`` <= 0.05 s): the compiled kernel costs
-~10 s per process once, a step microseconds.
+10-30 s per process once (compiled before the timed calls), a step microseconds.
 """
 
 from __future__ import annotations
@@ -49,6 +49,12 @@ ANY_SCALAR = st.one_of(ANY_FLOAT, st.integers(-10, 10), st.booleans(), st.none()
 
 def _vectors(n):
     return hnp.arrays(np.float64, n, elements=ANY_FLOAT)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _compiled():
+    """Compile the simulator once (10-30 s), outside the per-call time limits."""
+    uam.simulate(MODEL, paper.pid_controller("exact"), TRAJ, 0.02, 0.01)
 
 
 # --- hand-picked: each class of failure found, and the refusals they sit beside -----
@@ -214,7 +220,7 @@ def _run(controller, **options):
     ("saturation", -1.0), ("velocity_lag", np.zeros(6)), ("joint_limits", "x"),
 ])
 def test_simulate_refuses_bad_options(option, value):
-    out = assert_clean(_run, paper.pid_controller("exact"), names=(option,), seconds=60,
+    out = assert_clean(_run, paper.pid_controller("exact"), names=(option,), seconds=20,
                        **{option: value})
     assert out.raised
 
@@ -229,7 +235,7 @@ def test_simulate_short_runs(gains, fractional, solver, offset):
     make = paper.fopid_controller if fractional else paper.pid_controller
     q0 = paper.start_configuration(MODEL, offset)
     out = assert_clean(_run, make("exact", gains), solver=solver, q0=q0, t_final=0.05,
-                       dt=0.01, seconds=60, accept=SIM, names=("diverged", "failed"))
+                       dt=0.01, seconds=20, accept=SIM, names=("diverged", "failed"))
     if not out.raised:
         res = out.value
         assert res.t[-1] == pytest.approx(0.05) and res.q.shape == (res.t.size, 7)
@@ -241,7 +247,7 @@ def test_simulate_short_runs(gains, fractional, solver, offset):
 def test_paper_figures_refuse_bad_options(option, value, tmp_path):
     result = _run(paper.pid_controller("exact"))
     out = assert_clean(plots.save_paper_figures, {"PID": result}, tmp_path, names=(option,),
-                       seconds=60, **{option: value})
+                       seconds=20, **{option: value})
     assert out.raised and list(tmp_path.iterdir()) == []
 
 
@@ -262,7 +268,7 @@ def test_simulate_refuses_grids_beyond_memory(t_final, dt):
 def test_simulate_names_a_state_overflow(make, change):
     # needs w8-9: today "J J^T + damping^2 I is not positive definite"
     out = assert_clean(_run, make("exact", change), accept=SIM, names=("overflow",),
-                       seconds=60)
+                       seconds=20)
     assert out.raised
 
 
@@ -270,5 +276,5 @@ def test_simulate_names_a_state_overflow_from_link_lengths():
     # needs w8-9: l1 = 1e300 ends like kp = 1e300
     model = uam.UAM(uam.UAMParams(l1=1e300))
     out = assert_clean(uam.simulate, model, paper.pid_controller("exact"), TRAJ, 0.02, 0.01,
-                       accept=SIM, names=("overflow",), seconds=60)
+                       accept=SIM, names=("overflow",), seconds=20)
     assert out.raised
