@@ -32,8 +32,45 @@ _LOG_EPSILON = math.log(1e-15)
 _LOG_EPS = math.log(np.finfo(float).eps)
 #: the power series is used for |z| below this
 _SERIES_RADIUS = 0.5
+#: ... and below this for alpha < 1/2
+_SERIES_RADIUS_SMALL_ALPHA = 0.9
 #: a contour with more than this many nodes per half is rejected for a looser tolerance
 _MAX_NODES = 200
+
+
+#: the supported region (see mittag_leffler, Notes): accurate to _ACCURACY there
+_ALPHA_MAX = 2.5
+_BETA_MAX = 5.0
+_GAMMA_MAX = 3.0
+#: lowest beta by range of gamma: (gamma_upto, beta_min); s^(alpha gamma - beta) grows
+#: along the contour for negative beta, and poles of higher order cancel more digits
+_BETA_MIN = ((1.0, -2.5), (2.0, -1.0), (3.0, 0.5))
+
+
+def _beta_min(gamma: float) -> float:
+    return next(low for upto, low in _BETA_MIN if gamma <= upto)
+
+
+def _check_region(alpha: float, beta: float, gamma: float, what: str = "") -> None:
+    """Refuse parameters outside the region where the accuracy was verified."""
+    where = f" ({what})" if what else ""
+    if alpha > _ALPHA_MAX:
+        raise ValueError(
+            f"alpha must be in (0, {_ALPHA_MAX}] (the verified region of mittag_leffler), got "
+            f"{alpha}{where}"
+        )
+    if gamma > _GAMMA_MAX:
+        raise ValueError(
+            f"gamma must be in (0, {_GAMMA_MAX}] (the verified region of mittag_leffler: "
+            f"beyond it the Laplace inversion loses its accuracy), got gamma={gamma}{where}"
+        )
+    low = _beta_min(gamma)
+    if not low <= beta <= _BETA_MAX:
+        raise ValueError(
+            f"beta must be in [{low}, {_BETA_MAX}] for gamma={gamma} (the verified region "
+            f"of mittag_leffler: beta >= -2.5, -1, 0.5 for gamma <= 1, 2, 3 and beta <= "
+            f"{_BETA_MAX}), got beta={beta}{where}"
+        )
 
 
 def _check_real(value: Any, name: str, positive: bool) -> float:
@@ -81,11 +118,12 @@ def mittag_leffler(
     z : array_like of float or complex
         Arguments; must be finite.
     alpha : float
-        Order ``alpha > 0``.
+        Order, ``0 < alpha <= 2.5``.
     beta : float, optional
-        Real second parameter (default 1).
+        Real second parameter (default 1), ``beta <= 5`` and ``beta >= -2.5``,
+        ``-1``, ``0.5`` for ``gamma <= 1``, ``<= 2``, ``<= 3``.
     gamma : float, optional
-        Real third parameter ``gamma > 0`` (default 1).
+        Real third parameter, ``0 < gamma <= 3`` (default 1).
 
     Returns
     -------
@@ -98,19 +136,32 @@ def mittag_leffler(
     Raises
     ------
     ValueError
-        If `alpha` or `gamma` is not positive, any argument is not finite, the value
-        overflows, or ``gamma != 1`` and `z` is outside the supported region (see
-        Notes).
+        If `alpha`, `beta` or `gamma` is outside the supported region (the message
+        names the parameter and the range), any argument is not finite, the value
+        overflows, or ``gamma != 1`` and `z` is where no accurate contour exists
+        (see Notes).
 
     Notes
     -----
-    The accuracy is about :math:`10^{-14}` relative to the size of the value (absolute,
-    about :math:`10^{-16}`, where the value is exponentially small, e.g.
-    :math:`E_1(-30)`). For ``beta < -1`` the integrand :math:`s^{\alpha\gamma-\beta}`
-    grows along the contour and cancels digits: about :math:`10^{-11}` relative for
-    ``beta = -2.5`` (the recurrence
-    :math:`E_{\alpha,\beta} = 1/\Gamma(\beta) + z E_{\alpha,\alpha+\beta}`
-    cancels about as much). For integer ``gamma > 1`` the singularities
+    **Supported region and accuracy.** ``0 < alpha <= 2.5``, ``0 < gamma <= 3``,
+    ``beta <= 5`` and ``beta >= -2.5`` (``gamma <= 1``), ``-1`` (``gamma <= 2``),
+    ``0.5`` (``gamma <= 3``), any finite `z`. There every returned value is within
+    :math:`5 \cdot 10^{-11} \max(1, |E|)` of the exact one (verified against mpmath
+    on a grid of parameters including the region's edges, with :math:`|z|` up to 200
+    and :math:`|z|^{1/\alpha}` up to 250, plus the larger arguments of the test
+    suite; the worst cases are at the edges: the lowest beta, ``beta = 5`` with small
+    ``gamma``, ``gamma`` near 3); typically the
+    error is about :math:`10^{-14}` relative to the value (absolute, about
+    :math:`10^{-16}`, where the value is exponentially small, e.g. :math:`E_1(-30)`).
+    Outside the region ``ValueError`` is raised instead of returning a value: large
+    ``gamma`` makes the poles of the Laplace transform of high order and the contour
+    integral cancel catastrophically (``E^{21}_{0.7,15}(0.5)`` came out as -8.3, not
+    5.7e-11), large ``beta`` makes the value tiny against the integrand
+    (``1/Gamma(beta)``), and negative ``beta`` cancels digits (the integrand
+    :math:`s^{\alpha\gamma-\beta}` grows along the contour: :math:`10^{-11}` relative
+    for ``beta = -2.5``, ``gamma = 1``). Where the Taylor series is used
+    (:math:`|z| < 1/2`, or :math:`|z| < 0.9` for ``alpha < 1/2``) it is summed until
+    its tail is provably negligible. For integer ``gamma > 1`` the singularities
     :math:`s^\alpha = z` are poles of order ``gamma``, whose residues are computed by
     the trapezoidal rule on small circles (accuracy about :math:`10^{-12}`). For
     non-integer ``gamma`` they are branch points, which cannot be passed by residues:
@@ -139,11 +190,15 @@ def mittag_leffler(
     alpha = _check_real(alpha, "alpha", positive=True)
     beta = _check_real(beta, "beta", positive=False)
     gamma = _check_real(gamma, "gamma", positive=True)
+    _check_region(alpha, beta, gamma)
     arr = _as_z(z)
     real_input = arr.dtype.kind != "c"
     flat = arr.astype(complex).ravel()
     out = np.empty(flat.shape, dtype=complex)
-    small = np.abs(flat) < _SERIES_RADIUS
+    # for alpha < 1/2 the contour is worst near the origin (the singularities
+    # z^(1/alpha) crowd it) while the series still converges fast: use it further out
+    radius = _SERIES_RADIUS if alpha >= 0.5 else _SERIES_RADIUS_SMALL_ALPHA
+    small = np.abs(flat) < radius
     if np.any(small):
         out[small] = _series(flat[small], alpha, beta, gamma)
     for idx in np.flatnonzero(~small):
@@ -185,7 +240,10 @@ def mittag_leffler_derivative(
     gamma : float, optional
         Third parameter ``gamma > 0`` (default 1).
     order : int, optional
-        Order ``k >= 0`` of the derivative (default 1).
+        Order ``k >= 0`` of the derivative (default 1). The function
+        ``E^{gamma+k}_{alpha, beta+k alpha}`` must lie in the supported region of
+        :func:`mittag_leffler` (``gamma + k <= 3``, ``beta + k alpha <= 5``), else
+        ``ValueError``: for ``E_alpha`` (``gamma = 1``) derivatives up to order 2.
 
     Returns
     -------
@@ -204,6 +262,11 @@ def mittag_leffler_derivative(
     alpha = _check_real(alpha, "alpha", positive=True)
     beta = _check_real(beta, "beta", positive=False)
     gamma = _check_real(gamma, "gamma", positive=True)
+    _check_region(
+        alpha, beta + order * alpha, gamma + order,
+        f"order={order} needs E^(gamma + order)_(alpha, beta + order*alpha) = "
+        f"E^{gamma + order:g}_({alpha:g}, {beta + order * alpha:g})",
+    )
     factor = 1.0
     for j in range(order):
         factor *= gamma + j
@@ -217,12 +280,18 @@ def _series(z: np.ndarray, alpha: float, beta: float, gamma: float) -> np.ndarra
     power = np.ones(z.shape, dtype=complex)
     coef = 1.0  # (gamma)_k / k!
     zmax = float(np.max(np.abs(z)))
-    for k in range(2000):
+    for k in range(4000):
         term_scale = abs(coef) * zmax**k * abs(float(rgamma(alpha * k + beta)))
         total += coef * float(rgamma(alpha * k + beta)) * power
-        # rgamma is bounded by ~1.13 on the real line, and (gamma)_k/k! grows at most
-        # polynomially, so stopping on a negligible bound of the term is safe
-        if k > 5 and term_scale < 1e-17 * max(1.0, float(np.max(np.abs(total)))):
+        # once alpha k + beta > 2, 1/Gamma decreases and (gamma)_k/k! grows at most
+        # polynomially, so a negligible term bounds the tail; before that a term can
+        # vanish at a pole of Gamma (alpha k + beta = 0, -1, ...) without the tail
+        # being small
+        if (
+            k > 5
+            and alpha * k + beta > 2.0
+            and term_scale < 1e-17 * max(1.0, float(np.max(np.abs(total))))
+        ):
             break
         power = power * z
         coef *= (gamma + k) / (k + 1)

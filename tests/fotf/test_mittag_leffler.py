@@ -120,7 +120,7 @@ def test_derivative_against_finite_difference_of_reference():
         fd = (ml_series(z + h, a, b) - ml_series(z - h, a, b)) / (2 * h)
         assert abs(mittag_leffler_derivative(z, a, b) - fd.real) < 1e-8
     x = np.array([-2.0, -0.3, 0.0, 0.2, 1.0, 4.0])
-    assert np.allclose(mittag_leffler_derivative(x, 1.0, order=3), np.exp(x), rtol=1e-11)
+    assert np.allclose(mittag_leffler_derivative(x, 1.0, order=2), np.exp(x), rtol=1e-11)
     # d/dz E_0.8(z) at z = 3, where the pole s = 3^(1/0.8) is on the principal sheet
     h = 1e-6
     fd = (ml_series(3 + h, 0.8) - ml_series(3 - h, 0.8)).real / (2 * h)
@@ -170,3 +170,94 @@ def test_negative_beta_below_minus_one_to_the_documented_accuracy(z, alpha, beta
     # the Notes promise about 1e-11 relative for beta < -1 (digits lost on the contour)
     assert abs(mittag_leffler(z, alpha, beta) - ml_series(z, alpha, beta)) <= 2e-11 * abs(
         ml_series(z, alpha, beta))
+
+
+# ------------------------------------------------ the supported region (issue #11)
+def _series_derivative(z, alpha, beta, gamma, k):
+    """Reference: the k-th derivative of the series, term by term, in mpmath."""
+    zc = complex(z)
+    big = abs(zc) ** (1 / alpha)
+    with mp.workdps(int(big / 2.3) + 50):
+        zz = mp.mpc(zc.real, zc.imag)
+        a, b, g = mp.mpf(alpha), mp.mpf(beta), mp.mpf(gamma)
+        total, n = mp.mpf(0), k
+        tiny = mp.mpf(10) ** (-40)
+        while True:
+            coef = mp.rf(g, n) / mp.factorial(n) * mp.ff(n, k)
+            term = coef * zz ** (n - k) * mp.rgamma(a * n + b)
+            total += term
+            if n > max(30, 3 * big / alpha + 2 * gamma) and abs(term) < tiny:
+                return complex(total)
+            n += 1
+
+
+# (beta, gamma) on and inside the edges of the region: beta <= 5, and beta >= -2.5,
+# -1, 0.5 for gamma <= 1, 2, 3
+REGION_BG = [(-2.5, 0.3), (-2.5, 1.0), (-1.0, 2.0), (5.0, 0.5), (5.0, 3.0), (0.5, 3.0),
+             (1.0, 1.0), (2.5, 2.5), (0.0, 1.5)]
+REGION_Z = [0.45, -0.7 + 0.2j, 0.89, 3.0, -8.0, 6j, -3 - 4j, 25.0]
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.5, 1.0, 1.7, 2.5])
+def test_supported_region_meets_the_documented_accuracy(alpha):
+    returned = 0
+    for beta, gamma in REGION_BG:
+        for z in REGION_Z:
+            if abs(z) ** (1 / alpha) > 60:
+                continue
+            try:
+                value = complex(mittag_leffler(complex(z), alpha, beta, gamma))
+            except ValueError as err:  # only the documented refusal far out
+                assert not float(gamma).is_integer() and "non-integer gamma" in str(err) \
+                    or "no accurate contour" in str(err)
+                continue
+            ref = ml_series(z, alpha, beta, gamma)
+            assert relerr(value, ref) <= 5e-11, (z, alpha, beta, gamma)
+            returned += 1
+    assert returned >= 15
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [({"alpha": 2.5001}, r"alpha must be in \(0, 2.5\]"),
+     ({"alpha": 0.5, "gamma": 3.0001}, r"gamma must be in \(0, 3.0\]"),
+     ({"alpha": 0.5, "beta": -2.5001}, r"beta must be in \[-2.5, 5.0\]"),
+     ({"alpha": 0.5, "beta": -1.0001, "gamma": 1.5}, r"beta must be in \[-1.0, 5.0\]"),
+     ({"alpha": 0.5, "beta": 5.0001}, r"beta must be in \[-2.5, 5.0\]"),
+     ({"alpha": 0.5, "beta": 0.4999, "gamma": 2.5}, r"beta must be in \[0.5, 5.0\]"),
+     ({"alpha": 0.7, "beta": 15, "gamma": 21}, "gamma must be"),   # was -8.32, not 5.7e-11
+     ({"alpha": 0.7, "beta": 1, "gamma": 20}, "gamma must be"),    # was off by 7e-7
+     ({"alpha": 0.7, "beta": 1e6}, "beta must be")],               # was OverflowError
+)
+def test_outside_the_region_is_refused_by_name(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        mittag_leffler(0.5, **kwargs)
+
+
+def test_region_edges_are_accepted():
+    for kwargs in ({"alpha": 2.5}, {"alpha": 0.5, "gamma": 3.0, "beta": 0.5},
+                   {"alpha": 0.5, "beta": -2.5}, {"alpha": 0.5, "beta": 5.0, "gamma": 2.0},
+                   {"alpha": 0.5, "beta": -1.0, "gamma": 2.0}):
+        value = complex(mittag_leffler(0.3 + 0j, **kwargs))
+        ref = ml_series(0.3, kwargs["alpha"], kwargs.get("beta", 1.0), kwargs.get("gamma", 1.0))
+        assert relerr(value, ref) <= 1e-14
+
+
+@pytest.mark.parametrize("order", [10, 20, 3])
+def test_high_derivatives_are_refused(order):
+    # k = 10 was off by 6e-5, k = 20 returned -2.0e19 (true 1.39e8)
+    with pytest.raises(ValueError, match=rf"gamma must be .*order={order} needs"):
+        mittag_leffler_derivative(0.5, 0.7, order=order)
+
+
+@pytest.mark.parametrize(("z", "alpha", "beta"), [(0.5, 0.7, 1.0), (-3.0, 1.3, 0.5),
+                                                  (2j, 0.5, 1.0), (-20.0, 1.9, 1.0)])
+def test_second_derivative_against_the_differentiated_series(z, alpha, beta):
+    value = complex(mittag_leffler_derivative(complex(z), alpha, beta, order=2))
+    assert relerr(value, _series_derivative(z, alpha, beta, 1.0, 2)) <= 2e-11
+
+
+def test_series_does_not_stop_at_a_pole_of_gamma():
+    # alpha k + beta = 0 at k = 10 made a term vanish and the sum stop (error 1e-3)
+    value = mittag_leffler(0.49, 0.1, -1.0, 1.0)
+    assert relerr(value, ml_series(0.49, 0.1, -1.0, 1.0)) <= 1e-14
