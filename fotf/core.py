@@ -215,7 +215,9 @@ def _exact_quotient(top: _Terms, bottom: _Terms) -> _Terms | None:
             return None
         quo_c.append(qc)
         quo_o.append(qo)
-        rem_c, rem_o = _add_terms(rem_c, rem_o, -qc * bc, bo + qo)
+        with np.errstate(over="ignore", under="ignore"):  # inf is caught by _add_terms
+            step = -qc * bc
+        rem_c, rem_o = _add_terms(rem_c, rem_o, step, bo + qo)
         small = np.abs(rem_c) <= EQUALITY_RTOL * scale
         rem_c, rem_o = rem_c[~small], rem_o[~small]
     else:
@@ -714,8 +716,9 @@ class FOTF:
                 f"{self.num.size} numerator and {self.den.size} denominator terms, and "
                 "a power of a sum of powers of s is not a fractional transfer function"
             )
-        c = self.num[0] / self.den[0]
-        if c < 0:
+        with np.errstate(over="ignore", under="ignore"):  # the gain is checked in logs
+            c = self.num[0] / self.den[0]
+        if (self.num[0] < 0) != (self.den[0] < 0):
             raise ValueError(
                 f"a non-integer power (exponent={alpha}) of a monomial with negative "
                 f"coefficient {c} is not real"
@@ -725,7 +728,7 @@ class FOTF:
                 f"a negative power (exponent={alpha}) of a system with delay={self.delay} "
                 "would need a negative delay"
             )
-        log_gain = alpha * math.log(c)
+        log_gain = alpha * (math.log(abs(self.num[0])) - math.log(abs(self.den[0])))
         if not math.log(_TINY) <= log_gain <= math.log(np.finfo(float).max):
             raise ValueError(
                 f"the power G**{alpha} has gain {c:g}**{alpha} = "
