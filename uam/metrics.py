@@ -334,7 +334,13 @@ def compute_metrics(
             d0 = dev[0, i]
             if d0 != 0.0:
                 opposite = -np.sign(d0) * dev[:, i]
-                overshoot[i] = max(0.0, float(np.max(opposite))) / abs(d0)
+                with np.errstate(over="ignore"):  # refused just below
+                    overshoot[i] = max(0.0, float(np.max(opposite))) / abs(d0)
+                if not math.isfinite(overshoot[i]):
+                    raise ValueError(
+                        f"e: the overshoot of axis {i} relative to its initial deviation "
+                        f"{abs(d0):.3g} overflows a float (peak {float(np.max(opposite)):.3g})"
+                    )
     return Metrics(
         ise, iae, itae, itse, settling, overshoot, float(np.sum(per_input)), per_input,
         (float(t0), float(t1)), (float(tev), float(tstop)),

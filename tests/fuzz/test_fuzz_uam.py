@@ -72,6 +72,9 @@ CASES = [
     ("metrics-t-nan", compute_metrics, (), dict(t=np.full(11, np.nan), e=E11), ("t",)),
     ("metrics-ise-overflow", compute_metrics, (), dict(t=T11, e=np.full((11, 3), 1e200)),
      ("e",)),
+    ("metrics-overshoot-overflow", compute_metrics, (),
+     dict(t=np.linspace(0, 1, 4), e=np.array([[0, 0, 0], [0, 0, 1.8e8], [0, 0, 0],
+                                               [0, 0, 1e-300]])), ("e",)),
     ("metrics-effort-overflow", compute_metrics, (),
      dict(t=T11, e=E11, U=np.full((11, 7), 1e200)), ("U",)),
     ("fkine-overflow", MODEL.fkine, (np.full(7, 9e307),), {}, ("q",)),
@@ -196,7 +199,9 @@ def test_resolve(J, v, method):
     if not out.raised and out.value.sigma_min > 1e-3 * np.max(np.abs(J)):
         # a well-conditioned J is resolved: J U = v to round-off of the largest term
         scale = np.max(np.abs(J)) * np.max(np.abs(out.value.u)) + np.max(np.abs(v))
-        assert np.max(np.abs(J @ out.value.u - v)) <= 1e-9 * scale + out.value.damping * scale
+        # (plus 1e-300: products of entries near the bottom of the double range underflow)
+        tol = 1e-9 * scale + out.value.damping * scale + 1e-300
+        assert np.max(np.abs(J @ out.value.u - v)) <= tol
 
 
 @settings(max_examples=40)
