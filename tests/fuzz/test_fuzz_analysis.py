@@ -17,7 +17,6 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
 
 import fotf
 from analysis import (
@@ -32,13 +31,7 @@ from analysis import (
 from analysis.loop import fmt_angle, fmt_value, markdown_table, pseudo_polynomial
 from fotf.parse import FOTFParseError
 from tests.fuzz.harness import assert_clean
-
-ANY_FLOAT = st.one_of(
-    st.floats(allow_nan=True, allow_infinity=True),
-    st.sampled_from([0.0, -0.0, 1e-300, 1e300, -1e300, 1.7e308, 5e-324]),
-)
-ANY_SCALAR = st.one_of(ANY_FLOAT, st.integers(-10, 10), st.booleans(), st.none(),
-                       st.text(max_size=3), st.just(1j))
+from tests.fuzz.strategies import ANY_SCALAR, vectors
 
 
 def _clean_report(L, name="L"):
@@ -164,7 +157,7 @@ def test_loop_report(num, den):
 
 
 @settings(max_examples=40)
-@given(st.one_of(hnp.arrays(np.float64, st.integers(0, 5), elements=ANY_FLOAT),
+@given(st.one_of(vectors(st.integers(0, 5)),
                  ANY_SCALAR, st.lists(ANY_SCALAR, max_size=3)))
 def test_frequency_responses(omega):
     out = assert_clean(exact_frequency_responses, "1/(s^0.5 + 1)", omega, names=("omega",))

@@ -21,6 +21,8 @@ from hypothesis.extra import numpy as hnp
 
 import uam
 from tests.fuzz.harness import assert_clean
+from tests.fuzz.strategies import ANY_FLOAT, ANY_SCALAR
+from tests.fuzz.strategies import vectors as _vectors
 from uam import ik, paper, plots
 from uam.metrics import compute_metrics
 
@@ -36,19 +38,6 @@ T11 = np.linspace(0.0, 1.0, 11)
 E11 = np.zeros((11, 3))
 J_HOME = MODEL.jacobian(MODEL.qh)
 SIM = (ValueError, TypeError, uam.SimulationDivergedError)
-
-#: floats of every kind: NaN, +-inf, subnormal, huge, negative zero
-ANY_FLOAT = st.one_of(
-    st.floats(allow_nan=True, allow_infinity=True),
-    st.sampled_from([0.0, -0.0, 1e-300, 1e300, -1e300, 1.7e308, 5e-324]),
-)
-#: what a user may pass where a number is wanted
-ANY_SCALAR = st.one_of(ANY_FLOAT, st.integers(-10, 10), st.booleans(), st.none(),
-                       st.text(max_size=3), st.just([1.0, 2.0]), st.just(1j))
-
-
-def _vectors(n):
-    return hnp.arrays(np.float64, n, elements=ANY_FLOAT)
 
 
 @pytest.fixture(scope="module", autouse=True)
