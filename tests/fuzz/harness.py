@@ -103,7 +103,14 @@ def time_limit(seconds: float) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def check_finite(value: Any, *, allow_inf: bool = False, _path: str = "result", _depth: int = 0):
+def check_finite(
+    value: Any,
+    *,
+    allow_inf: bool = False,
+    allow_nan: bool = False,
+    _path: str = "result",
+    _depth: int = 0,
+):
     """Return ``None`` if every number reachable in `value` is finite, else a description.
 
     Walks numbers, numpy arrays, sequences, dicts, dataclasses and the public numeric
@@ -115,14 +122,14 @@ def check_finite(value: Any, *, allow_inf: bool = False, _path: str = "result", 
     if isinstance(value, numbers.Number):
         z = complex(value)
         parts = (z.real, z.imag)
-        if any(math.isnan(p) for p in parts):
+        if not allow_nan and any(math.isnan(p) for p in parts):
             return f"{_path} is NaN ({value!r})"
         if not allow_inf and any(math.isinf(p) for p in parts):
             return f"{_path} is infinite ({value!r})"
         return None
     if isinstance(value, np.ndarray):
         if value.dtype.kind in "fc":
-            if np.isnan(value).any():
+            if not allow_nan and np.isnan(value).any():
                 return f"{_path} holds NaN"
             if not allow_inf and np.isinf(value).any():
                 return f"{_path} holds inf"
@@ -143,7 +150,11 @@ def check_finite(value: Any, *, allow_inf: bool = False, _path: str = "result", 
         return None
     for key, item in items:
         problem = check_finite(
-            item, allow_inf=allow_inf, _path=f"{_path}[{key!r}]", _depth=_depth + 1
+            item,
+            allow_inf=allow_inf,
+            allow_nan=allow_nan,
+            _path=f"{_path}[{key!r}]",
+            _depth=_depth + 1,
         )
         if problem:
             return problem
@@ -168,6 +179,7 @@ def assert_clean(
     seconds: float = 5.0,
     accept: tuple[type[BaseException], ...] = ACCEPTED,
     allow_inf: bool = False,
+    allow_nan: bool = False,
     check: Callable[[Any], Any] | None = None,
     **kwargs: Any,
 ) -> Outcome:
@@ -188,6 +200,9 @@ def assert_clean(
         Exceptions counted as a clean refusal (default ``(ValueError, TypeError)``).
     allow_inf : bool
         Whether an infinite number in the result is legitimate (default ``False``).
+    allow_nan : bool
+        Whether NaN is a documented sentinel in the result (python-control's "no
+        crossover frequency"); default ``False``. Validate its use with `check`.
     check : callable, optional
         Called with the returned value; may assert more (shape, type, ...).
 
@@ -241,7 +256,7 @@ def assert_clean(
             "numerical trouble must be detected and raised, not only warned about"
         )
     if not outcome.raised:
-        problem = check_finite(outcome.value, allow_inf=allow_inf)
+        problem = check_finite(outcome.value, allow_inf=allow_inf, allow_nan=allow_nan)
         if problem:
             raise AssertionError(f"{where} returned a non-finite value: {problem}")
         if check is not None:
