@@ -69,7 +69,7 @@ from numpy.typing import NDArray
 from scipy import integrate, optimize
 
 from .config import get_default, register_default
-from .core import FOTF, _undelayed
+from .core import _TINY, FOTF, _undelayed
 from .parse import _to_fotf
 
 __all__ = [
@@ -84,6 +84,8 @@ register_default("margins.points_per_decade", 100)
 register_default("margins.dominance_eps", 1e-3)
 register_default("margins.delay_gain_floor", 1e-3)
 register_default("margins.max_points", 2_000_000)
+#: most delay phase crossovers refined one by one (each costs a root search)
+register_default("margins.max_crossings", 2000)
 
 #: refinement thresholds of the adaptive grid
 _MAX_DPHI = math.pi / 8
@@ -92,8 +94,25 @@ _MAX_DLOGMAG = 0.25
 
 # ----------------------------------------------------------------- conversion
 def _as_fotf(sys: Any, name: str = "L") -> FOTF:
-    """Return `sys` as an :class:`FOTF` (as :func:`fotf.fotf`), errors naming `name`."""
-    return _to_fotf(sys, name)
+    """`sys` as an :class:`FOTF` (as :func:`fotf.fotf`) scaled to ``max|den| = 1``.
+
+    The same system; the scaling keeps the magnitudes that the margin searches form
+    (sums of ``|c_k| w^o_k``, products in the slope bounds) inside double range for
+    coefficients such as ``1e200/1e300``. A gain that leaves double range after the
+    scaling is refused by name.
+    """
+    G = _to_fotf(sys, name)
+    scale = float(np.max(np.abs(G.den)))
+    if G.is_zero() or scale == 1.0:
+        return G
+    with np.errstate(over="ignore", under="ignore"):
+        num = G.num / scale
+    if not (np.all(np.isfinite(num)) and np.all(np.abs(num) >= _TINY)):
+        raise ValueError(
+            f"{name} = {G!r}: its gain is not representable in double precision once the "
+            "denominator is scaled to max|coefficient| = 1; rescale the system"
+        )
+    return FOTF(num, G.num_orders, G.den / scale, G.den_orders, G.delay)
 
 
 # ---------------------------------------------------------------- asymptotics
@@ -245,7 +264,7 @@ def _adaptive_grid(G: FOTF, lo: float, hi: float) -> tuple[NDArray, NDArray]:
         w = np.exp(x)
         L = G(1j * w)
         rational = L * np.exp(1j * tau * w) if tau else L
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             dphi = np.abs(np.angle(rational[1:] / rational[:-1])) + tau * np.diff(w)
             dmag = np.abs(np.diff(np.log(np.abs(rational))))
         need = np.maximum(dphi / _MAX_DPHI, dmag / _MAX_DLOGMAG)
@@ -346,7 +365,7 @@ def _gain_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
     a, b = _trusted_brackets(g, _value_noise(G, w))
 
     def logmag(om: float) -> float:
-        return math.log(abs(complex(G(1j * om))))
+        return _log_abs(G, math.log(om))  # log domain: no log(0) for s^-300
 
     roots = [_brent_log(logmag, w[i], w[j]) for i, j in zip(a, b, strict=True)]
     return np.sort(np.array(roots, dtype=float))
@@ -545,6 +564,15 @@ def stability_margins(
             resp = np.zeros(2, dtype=complex)
         else:
             w, resp = _adaptive_grid(G, lo, hi)
+    if G.delay:
+        crossings = G.delay * hi / (2 * math.pi)
+        limit = int(get_default("margins.max_crossings"))
+        if crossings > limit:
+            raise ValueError(
+                f"the delay {G.delay:g} s of L makes about {crossings:.3g} phase crossovers "
+                f"below {hi:.3g} rad/s, more than margins.max_crossings={limit} "
+                "(fotf.config) to refine; pass narrower omega_limits"
+            )
     if G.delay and omega_limits is None and G.relative_order() <= 0:
         warnings.warn(
             "phase crossovers of a loop with delay that is not strictly proper "
@@ -691,7 +719,7 @@ def bandwidth(G: Any, dbdrop: float = -3) -> float:
     i = int(below[0])
     if i == 0:
         raise ValueError(
-            "the gain is already below the bandwidth level at the lowest grid frequency "
+            "G: the gain is already below the bandwidth level at the lowest grid frequency "
             f"{w[0]:g} rad/s; the DC asymptote was not reached"
         )
     return _brent_log(lambda om: abs(complex(sys(1j * om))) - level, w[i - 1], w[i])

@@ -591,3 +591,20 @@ def test_static_and_negative_gains_match_python_control_limit(k):
     theirs = ct.stability_margins(L)
     for a, b in zip(ours, theirs, strict=True):
         assert (math.isnan(a) and math.isnan(b)) or a == pytest.approx(b, rel=1e-9, abs=1e-9)
+
+
+def test_many_delay_crossovers_are_refused_not_ground_through():
+    # exp(-2 s): ~3e3 phase crossovers below the search limit took 30 s one by one
+    with pytest.raises(ValueError, match="margins.max_crossings=2000"):
+        stability_margins(fotf.fotf("exp(-2*s)"))
+    gm, pm, *_ = stability_margins(fotf.fotf("exp(-2*s)"), omega_limits=(0.1, 10.0))
+    assert gm == pytest.approx(1.0, rel=1e-12)
+
+
+def test_extreme_coefficients_are_scaled_or_refused():
+    # 1e200/(1e300 s + 1e300) is 1e-100/(s + 1): the same margins as its scaled form
+    big = FOTF([1e200], [0.0], [1e300, 1e300], [1.0, 0.0])
+    tame = FOTF([1e-100], [0.0], [1.0, 1.0], [1.0, 0.0])
+    assert stability_margins(big) == stability_margins(tame)
+    with pytest.raises(ValueError, match="L = .*not representable"):
+        stability_margins(FOTF([1e-300], [-1.0], [1e200], [0.0]))  # gain 1e-500
