@@ -14,7 +14,8 @@ from hypothesis import HealthCheck, settings  # noqa: E402
 import fotf.config  # noqa: E402
 
 # Every run (make test, CI, a plain pytest) draws the same examples: derandomised, no
-# example database (.hypothesis/ is neither read nor written), and no timing-based
+# example database (no failure is replayed from .hypothesis/, which then holds only
+# Hypothesis' caches of constants and Unicode data), and no timing-based
 # failures (deadline, too_slow) that a busy machine would turn on and off. To explore
 # new examples on purpose: HYPOTHESIS_PROFILE=random (see README, "Tests").
 _REPRODUCIBLE = dict(

@@ -28,7 +28,7 @@ def _drawn(profile: settings | None = None) -> list:
 def test_default_profile_is_derandomised_without_database():
     current = settings()
     assert current.derandomize is True
-    assert current.database is None  # no .hypothesis/ read or written
+    assert current.database is None  # no example replayed from .hypothesis/
     assert current.deadline is None  # no timing-dependent failures
 
 
