@@ -52,6 +52,7 @@ from .approx import (
     _zpk_to_ss,
 )
 from .config import get_default, register_default
+from .core import _undelayed
 from .weights import _binomial_series
 
 __all__ = ["DiscretizationInfo", "discretize", "discretize_ss"]
@@ -602,6 +603,16 @@ def _bilinear_ss(S: control.StateSpace, c: float, dt: float) -> control.StateSpa
     return control.ss(Ad, Bd, Cd, Dd, dt)
 
 
+def _shift_register(m: int, dt: float) -> control.StateSpace:
+    """``z^-m`` as a chain of ``m`` unit delays (built directly: no root finding)."""
+    A = np.eye(m, k=-1)
+    B = np.zeros((m, 1))
+    B[0, 0] = 1.0
+    C = np.zeros((1, m))
+    C[0, -1] = 1.0
+    return control.ss(A, B, C, np.zeros((1, 1)), dt)
+
+
 def discretize_ss(
     G: Any,
     dt: float,
@@ -696,10 +707,11 @@ def discretize_ss(
     if excess > 0:
         lift = _zpk_to_ss(_Zpk(np.zeros(excess, complex), -np.ones(excess, complex), 2.0**excess))
         Sd = control.series(Sd, control.ss(lift.A, lift.B, lift.C, lift.D, dt))
+    # the whole-sample delay z^-m is exact: measure the error without it (cheaper
+    # than the response of m more states)
+    error = _measured_error(Sd, G if not shift else _undelayed(G), accuracy)
     if shift:
-        delay = _zpk_to_ss(_Zpk(np.zeros(0, complex), np.zeros(shift, complex), 1.0))
-        Sd = control.series(Sd, control.ss(delay.A, delay.B, delay.C, delay.D, dt))
-    error = _measured_error(Sd, G, accuracy)
+        Sd = control.series(Sd, _shift_register(shift, dt))
     limit = float(get_default("discretize.band_rtol"))
     if default_band and default_order and not error <= limit:
         raise ValueError(
