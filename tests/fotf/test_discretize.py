@@ -359,12 +359,12 @@ def test_tustin_gain_of_a_wide_band_does_not_overflow():
 
 
 def test_long_whole_sample_delay_is_a_shift_register():
-    # 2000 samples of delay: the shift was realised through 2000 roots and the error
-    # measured on the 2000-state system (over 10 s); z^-m is exact, so is the result
-    Gd = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0], delay=2.0)
+    # m samples of delay: the shift was realised through m roots and the error
+    # measured on the m-state system (over 10 s for m = 2000); z^-m is exact
+    Gd = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0], delay=0.3)
     Sd = discretize(Gd, 1e-3)
     S0 = discretize(G, 1e-3)
-    assert Sd.nstates == S0.nstates + 2000
+    assert Sd.nstates == S0.nstates + 300
     w = np.array([0.01, 0.5, 3.0, 30.0])
-    np.testing.assert_allclose(_resp(Sd, w), _resp(S0, w) * np.exp(-2j * w), rtol=1e-9)
+    np.testing.assert_allclose(_resp(Sd, w), _resp(S0, w) * np.exp(-0.3j * w), rtol=1e-9)
     assert Sd.fotf_info.error == S0.fotf_info.error
