@@ -103,7 +103,10 @@ def _as_fotf(sys: Any, name: str = "L") -> FOTF:
     """
     G = _to_fotf(sys, name)
     scale = float(np.max(np.abs(G.den)))
-    if G.is_zero() or scale == 1.0:
+    if G.is_zero():
+        return G
+    if scale == 1.0:
+        _check_asymptotes(G, name)
         return G
     with np.errstate(over="ignore", under="ignore"):
         num = G.num / scale
@@ -112,7 +115,21 @@ def _as_fotf(sys: Any, name: str = "L") -> FOTF:
             f"{name} = {G!r}: its gain is not representable in double precision once the "
             "denominator is scaled to max|coefficient| = 1; rescale the system"
         )
-    return FOTF(num, G.num_orders, G.den / scale, G.den_orders, G.delay)
+    G = FOTF(num, G.num_orders, G.den / scale, G.den_orders, G.delay)
+    _check_asymptotes(G, name)
+    return G
+
+
+def _check_asymptotes(G: FOTF, name: str) -> None:
+    """Refuse a loop whose low/high-frequency asymptote gain leaves double range."""
+    for where, k in (("high", 0), ("low", -1)):
+        with np.errstate(over="ignore", under="ignore"):
+            ratio = G.num[k] / G.den[k]
+        if not (np.isfinite(ratio) and abs(ratio) >= _TINY):
+            raise ValueError(
+                f"{name} = {G!r}: its {where}-frequency asymptote has the gain "
+                f"{G.num[k]:g}/{G.den[k]:g}, which is not representable in double precision"
+            )
 
 
 # ---------------------------------------------------------------- asymptotics

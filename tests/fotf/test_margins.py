@@ -608,3 +608,13 @@ def test_extreme_coefficients_are_scaled_or_refused():
     assert stability_margins(big) == stability_margins(tame)
     with pytest.raises(ValueError, match="L = .*not representable"):
         stability_margins(FOTF([1e-300], [-1.0], [1e200], [0.0]))  # gain 1e-500
+
+
+@pytest.mark.parametrize(
+    "L", [FOTF([1e200], [1.0], [1.0, 1e-300], [0.5, 0.0]),   # low-frequency gain 1e500
+          FOTF([1e200], [0.0], [1e-300, 1.0], [1.0, 0.0])],  # math domain error / overflow
+)
+def test_asymptotes_beyond_double_range_are_refused(L):
+    for call in (stability_margins, fotf.hinf_norm):
+        with pytest.raises(ValueError, match="asymptote has the gain"):
+            call(L)
