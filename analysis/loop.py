@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 
 import fotf
 from fotf import FOTF, StabilityResult
+from fotf.parse import _to_fotf
 
 __all__ = [
     "Margins",
@@ -193,6 +194,8 @@ def fmt_value(x: float) -> str:
     >>> fmt_value(0.123456), fmt_value(float("inf"))
     ('0.1235', '∞')
     """
+    if not isinstance(x, numbers.Real) or isinstance(x, bool):
+        raise TypeError(f"x must be a real number, got {x!r}")
     if math.isnan(x):
         return "none"
     if math.isinf(x):
@@ -219,6 +222,8 @@ def fmt_angle(x: float) -> str:
     >>> fmt_angle(131.77186)
     '131.77'
     """
+    if not isinstance(x, numbers.Real) or isinstance(x, bool):
+        raise TypeError(f"x must be a real number, got {x!r}")
     if math.isnan(x) or math.isinf(x):
         return fmt_value(x)
     return f"{x:.2f}"
@@ -340,8 +345,10 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
 
     Raises
     ------
+    TypeError
+        If `L` is not something :func:`fotf.fotf` accepts or `name` is not a string.
     ValueError
-        If `L` has a delay.
+        If `L` has a delay, is zero, or ``1 + L`` is identically zero.
 
     Examples
     --------
@@ -350,14 +357,19 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
     >>> rep.closed_loop.stable, rep.ms, rep.w_ms       # Ms = 1/(1 + kd) as omega -> inf
     (True, 0.5, inf)
     """
-    L = fotf.fotf(L)
+    L = _to_fotf(L, "L")
     if not isinstance(name, str):
         raise TypeError(f"name must be a string, got {name!r}")
     if L.delay:
         raise ValueError(f"L must not have a delay for the closed-loop test, got {L.delay}")
+    if not np.any(L.num):
+        raise ValueError("L must not be the zero system (there is no loop to analyse)")
+    try:
+        T = L.feedback(1)
+        S = FOTF([1.0], [0.0], [1.0], [0.0]).feedback(L)
+    except ValueError as err:  # 1 + L identically zero, e.g. L = -1
+        raise ValueError(f"L = {L!r} has no closed loop: {err}") from err
     margins = Margins(*(float(v) for v in fotf.stability_margins(L)))
-    T = L.feedback(1)
-    S = FOTF([1.0], [0.0], [1.0], [0.0]).feedback(L)
     ms, w_ms = fotf.hinf_norm(S)
     mt, w_mt = fotf.hinf_norm(T)
     low = float(L.num_orders[-1])
@@ -393,6 +405,11 @@ def markdown_table(reports: Sequence[LoopReport]) -> str:
     str
         Header, separator and one row per report.
 
+    Raises
+    ------
+    TypeError
+        If `reports` is not a sequence of :class:`LoopReport`.
+
     Examples
     --------
     >>> from analysis.loop import axis_loop, loop_report, markdown_table
@@ -400,6 +417,11 @@ def markdown_table(reports: Sequence[LoopReport]) -> str:
     >>> table.count("\\n")
     2
     """
+    if isinstance(reports, str) or not isinstance(reports, Sequence):
+        raise TypeError(f"reports must be a sequence of LoopReport, got {reports!r}")
+    for i, r in enumerate(reports):
+        if not isinstance(r, LoopReport):
+            raise TypeError(f"reports[{i}] must be a LoopReport, got {type(r).__name__}")
     return "\n".join([_HEADER] + [r.to_markdown_row() for r in reports])
 
 
@@ -416,6 +438,11 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
     str
         E.g. ``"s^1.1 + s^0.9 + 3 s^0.1 + 0.1"``.
 
+    Raises
+    ------
+    TypeError, ValueError
+        If `coef` and `orders` are not 1-D real arrays of one length.
+
     Examples
     --------
     >>> import numpy as np
@@ -423,6 +450,15 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
     >>> pseudo_polynomial(np.array([2.0, 3.0, 0.1]), np.array([2.0, 0.10000000000000009, 0]))
     '2 s^2 + 3 s^0.1 + 0.1'
     """
+    try:
+        coef, orders = np.asarray(coef, dtype=float), np.asarray(orders, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"coef and orders must be arrays of real numbers: {err}") from err
+    if coef.ndim != 1 or coef.shape != orders.shape:
+        raise ValueError(
+            f"coef and orders must be 1-D of one length, got shapes {coef.shape} and "
+            f"{orders.shape}"
+        )
     parts = []
     for c, o in zip(coef, orders, strict=True):
         o = round(float(o), 10)

@@ -24,7 +24,7 @@ import datetime as _dt
 import html as _html
 import re
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -283,6 +283,25 @@ def _package_version() -> str:
         return "(not installed)"
 
 
+def _checked_outdir(outdir: Any) -> Path:
+    from .output_paths import check_output_path
+
+    try:
+        return check_output_path(outdir, "folder")
+    except (TypeError, ValueError) as err:
+        raise type(err)(f"outdir: {err}") from err
+
+
+def _checked_builders(builders: Any) -> list[Callable[[Path], Section]]:
+    if isinstance(builders, str) or not isinstance(builders, Iterable):
+        raise TypeError(f"builders must be a sequence of callables, got {builders!r}")
+    builders = list(builders)
+    for i, build in enumerate(builders):
+        if not callable(build):
+            raise TypeError(f"builders[{i}] must be callable (outdir -> Section), got {build!r}")
+    return builders
+
+
 def write_report(
     outdir: str | Path,
     builders: Sequence[Callable[[Path], Section]],
@@ -319,9 +338,15 @@ def write_report(
     Raises
     ------
     TypeError
-        If a builder does not return a :class:`Section`.
+        If `builders` is not a sequence of callables, a builder does not return a
+        :class:`Section`, or `title` is not a string.
     ValueError
-        If two sections have the same anchor.
+        If `outdir` cannot be a folder that is written (an empty name, an existing
+        file, a place where nothing can be created); checked before any section
+        is built (:func:`analysis.output_paths.check_output_path`). Also if two
+        sections have the same anchor.
+    FileNotFoundError
+        If a section refers to a figure that is not in `outdir`.
 
     Examples
     --------
@@ -335,7 +360,10 @@ def write_report(
     import markdown as md
 
     t_start = time.perf_counter()
-    out = Path(outdir)
+    out = _checked_outdir(outdir)
+    builders = _checked_builders(builders)
+    if not isinstance(title, str):
+        raise TypeError(f"title must be a string, got {title!r}")
     out.mkdir(parents=True, exist_ok=True)
     sections: list[Section] = []
     stages: list[tuple[str, float]] = []
