@@ -374,7 +374,8 @@ def write_report(
         sec = build(out)
         if not isinstance(sec, Section):
             raise TypeError(
-                f"report builder {_builder_name(build)} must return a Section, got {sec!r}"
+                f"builders[{i - 1}] ({_builder_name(build)}) must return a Section, "
+                f"got {sec!r}"
             )
         stages.append((sec.title, time.perf_counter() - t0))
         if progress is not None:

@@ -106,7 +106,7 @@ class FOPIDAudit:
         '| step | claim | holds? | reason | counterexample |'
         """
         def cell(x: str) -> str:
-            return x.replace("|", "\\|")
+            return x.replace("|", "\\|").replace("*", "\\*")  # sympy's * is not emphasis
 
         rows = ["| step | claim | holds? | reason | counterexample |", "|---|---|---|---|---|"]
         for s in self.steps:

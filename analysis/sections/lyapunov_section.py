@@ -24,7 +24,7 @@ from analysis.lyapunov import (
     pid_lyapunov_values,
     pseudo_state_response,
 )
-from analysis.report import Section
+from analysis.report import Section, save_figure
 from uam.paper import GAINS, T_FINAL
 
 __all__ = ["build", "TITLE"]
@@ -126,8 +126,7 @@ def _figure(outdir: Path, t_pid, v_pid, fopid_cert) -> tuple[Path, list[float]]:
     ax2.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     path = outdir / "lyapunov.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return path, peaks
 
 

@@ -89,19 +89,21 @@ def test_report_refuses_an_unwritable_out_before_building(out, match, tmp_path, 
 def test_runtime_failure_is_one_line_and_exit_1(capsys, monkeypatch):
     monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_failing_section",))
     assert cli.main(["report", "--out", "unused"]) == 1
-    captured = capsys.readouterr()
-    assert captured.err.count("\n") == 1 and "Traceback" not in captured.err
-    assert captured.err == (
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    # the report's per-stage progress lines ("[i/n] ...") precede the one error line
+    lines = [line for line in err.splitlines() if not line.startswith("[")]
+    assert lines == [
         "fopid-uam report: error: RuntimeError: the section could not be built | second line "
-        "of detail (--debug shows the traceback)\n"
-    )
+        "of detail (--debug shows the traceback)"
+    ]
     monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_oom_section",))
     assert cli.main(["report", "--out", "unused"]) == 1
     assert "error: out of memory: Unable to allocate 7.00 TiB" in capsys.readouterr().err
     monkeypatch.setattr(cli, "REPORT_SECTIONS",
                         ("tests.analysis.test_cli:_interrupted_section",))
     assert cli.main(["report", "--out", "unused"]) == 130
-    assert capsys.readouterr().err == "fopid-uam report: interrupted\n"
+    assert capsys.readouterr().err.splitlines()[-1] == "fopid-uam report: interrupted"
 
 
 @pytest.mark.parametrize("argv", [
@@ -118,8 +120,8 @@ def test_every_subcommand_accepts_debug():
     parser = cli.build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     for name in sub.choices:
-        args = parser.parse_args([name, "--debug"] if name != "report" else
-                                 ["report", "--debug"])
+        required = {"margins": ["1/(s+1)"]}.get(name, [])  # positional arguments
+        args = parser.parse_args([name, *required, "--debug"])
         assert args.debug is True and args.command == name
     assert parser.parse_args(["table1"]).debug is False
 

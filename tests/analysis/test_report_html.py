@@ -88,7 +88,7 @@ def _parse(path: Path) -> _Page:
 def _plain(cell: str) -> str:
     """Markdown cell -> the text a browser shows (links, code, emphasis removed)."""
     cell = re.sub(r"\[([^\]]*)\]\([^)]*\)", r"\1", cell)
-    cell = cell.replace("`", "").replace("**", "")
+    cell = cell.replace("`", "").replace("**", "").replace("\\*", "*")
     return " ".join(cell.split())
 
 
@@ -96,7 +96,8 @@ def _markdown_tables(text: str) -> list[list[list[str]]]:
     tables, current = [], None
     for line in text.splitlines():
         if line.startswith("|"):
-            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            row = line.strip()[1:-1]  # split on the unescaped pipes only
+            cells = [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", row)]
             if all(re.fullmatch(r"-+", c) for c in cells):
                 continue
             if current is None:
