@@ -6,7 +6,10 @@ objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 
 from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from .loop import LoopReport, Margins, axis_loop, loop_report
+from .objective import Scenario, objective
 from .report import ReportResult, Section, write_report
+from .sweep import SweepError, sweep
+from .tuning import TuneResult, tune
 
 __all__ = [
     "LoopReport",
@@ -19,4 +22,10 @@ __all__ = [
     "exact_nyquist_plot",
     "loop_report",
     "write_report",
+    "Scenario",
+    "SweepError",
+    "TuneResult",
+    "objective",
+    "sweep",
+    "tune",
 ]
