@@ -28,9 +28,15 @@ The loop objective has two methods:
 ``"parseval"`` (ISE only; the default for ``"ise"``)
     :math:`\int_0^\infty e^2\,dt = \frac{2A^2}{\pi}\int_0^\infty |G(j\omega)|^2
     (1 - \cos(\omega (t_2 - t_1)))\,d\omega` (Parseval's theorem for
-    :math:`E(s) = A G(s)(e^{-t_1 s} - e^{-t_2 s})`), by QUADPACK's QAGI and, for
-    the cosine term, QAWF (R. Piessens et al., *QUADPACK*, Springer 1983). Under a
-    millisecond per point. It is the error energy over :math:`[0, \infty)`: the
+    :math:`E(s) = A G(s)(e^{-t_1 s} - e^{-t_2 s})`), vectorised: the energy by the
+    trapezoid in :math:`\ln\omega` on ``[1e-9, 1e9]`` (exponentially convergent
+    for this analytic integrand; the half-step sum estimates the error, refused
+    above ``1e-9`` relative), the cosine term by Gauss–Legendre on half-period
+    panels up to 400 periods with the integration-by-parts tail. A few
+    milliseconds per point; QUADPACK's QAGI/QAWF (R. Piessens et al., *QUADPACK*,
+    Springer 1983) agree to ``1e-7`` relative at the paper's loops and to
+    ``4e-5`` at slow, resonant corners of the PID box (``tests/analysis/
+    test_objective.py``). It is the error energy over :math:`[0, \infty)`: the
     overlap of the two steps is exact, the energy after the horizon is included.
     For the paper's gains it differs from the 60 s value by less than ``1e-3``
     relative over the whole ``(lam, mu)`` unit square (``tests/analysis/
@@ -383,11 +389,11 @@ def _is_stable(G: FOTF) -> bool:
     for n in (1201, 12001, 120001):
         w = np.geomspace(1e-9, 1e9, n)
         powers = w[:, None] ** orders[None, :]
-        P = powers @ rot
-        if np.min(np.abs(P) / (powers @ np.abs(coef))) <= 1e-12:  # a zero on the axis
+        P = (powers * rot).sum(axis=1)
+        if np.min(np.abs(P) / (powers * np.abs(coef)).sum(axis=1)) <= 1e-12:  # zero on the axis
             return False
         phase = np.unwrap(np.angle(P))
-        if np.max(np.abs(np.diff(phase))) < np.pi / 8:  # fine enough to trust the unwrap
+        if np.max(np.abs(np.diff(phase))) < np.pi / 3:  # fine enough to trust the unwrap
             break
     rise = phase[-1] - phase[0]
     return bool(abs(rise - orders[0] * np.pi / 2) < np.pi / 4)
@@ -413,7 +419,8 @@ def _quad(f: Callable[[float], float], **kw: Any) -> float:
     return value
 
 
-def _parseval_ise(sysm: AxisSystem, scenario: Scenario) -> float:
+def _quadpack_ise(sysm: AxisSystem, scenario: Scenario) -> float:
+    """Parseval by QUADPACK (QAGI, QAWF): the reference for :func:`_parseval_ise`."""
     Gjw = _scalar_evaluator(sysm.G)
 
     def power(w: float) -> float:
@@ -422,6 +429,70 @@ def _parseval_ise(sysm: AxisSystem, scenario: Scenario) -> float:
     gap = scenario.step_times[1] - scenario.step_times[0]
     total = _quad(power)
     cross = _quad(power, weight="cos", wvar=gap, limlst=200)
+    return float(2 * scenario.amplitude**2 / math.pi * (total - cross))
+
+
+def _power_evaluator(G: FOTF) -> Callable[[NDArray], NDArray]:
+    """``w -> |G(jw)|^2`` on arrays: one real power per term and frequency."""
+    shift = float(min(np.min(G.den_orders), np.min(G.num_orders)))
+    rows = []
+    for coef, orders in ((G.num, G.num_orders), (G.den, G.den_orders)):
+        t = _terms(coef, orders, shift)
+        rows.append((np.array([c for c, _ in t]), np.array([o for _, o in t])))
+    (cn, on), (cd, od) = rows
+
+    def power(w: NDArray) -> NDArray:
+        # elementwise sums, not a matrix product: BLAS threads cost more than they save
+        lw = np.log(w)[:, None]
+        num = (np.exp(lw * on) * cn).sum(axis=1)
+        den = (np.exp(lw * od) * cd).sum(axis=1)
+        return np.abs(num / den) ** 2
+
+    return power
+
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+
+
+def _gl(edges: NDArray) -> tuple[NDArray, NDArray]:
+    a, b = edges[:-1], edges[1:]
+    x = ((b - a)[:, None] * (_GL_X + 1) / 2 + a[:, None]).ravel()
+    return x, ((b - a)[:, None] * _GL_W / 2).ravel()
+
+
+def _parseval_ise(sysm: AxisSystem, scenario: Scenario) -> float:
+    """Parseval, vectorised: trapezoid in ``ln w`` for the energy, Gauss–Legendre
+    half-period panels for the cosine term, asymptotic tails; the trapezoid's
+    error is estimated from the half-step sum and refused above ``1e-9``."""
+    power = _power_evaluator(sysm.G)
+    gap = scenario.step_times[1] - scenario.step_times[0]
+    lo, hi = math.log(1e-9), math.log(1e9)
+    for n in (2049, 8193, 32769):
+        u = np.linspace(lo, hi, n)
+        f = power(np.exp(u)) * np.exp(u)
+        h = u[1] - u[0]
+        total = h * (f.sum() - 0.5 * (f[0] + f[-1]))
+        half = 2 * h * (f[::2].sum() - 0.5 * (f[0] + f[-1]))
+        if abs(total - half) <= 1e-9 * abs(total) + 1e-14:
+            break
+    else:
+        raise FloatingPointError(
+            f"the Parseval integral of {sysm.params} did not converge (trapezoid in ln w "
+            f"with {n} points: {total} vs {half} at half the points)"
+        )
+    total += f[-1]  # tail beyond 1e9 for |G|^2 ~ c / w^2
+    # cosine term: low band [0, w_c] graded in ln w (cos barely turns), then half periods
+    wc = 0.25 * math.pi / gap
+    lowx, loww = _gl(np.r_[0.0, np.geomspace(1e-12, wc, 60)])
+    W = 400.0 / gap * math.pi
+    highx, highw = _gl(np.linspace(wc, wc + W, int(round(W / (math.pi / gap))) + 1))
+    x = np.r_[lowx, highx]
+    w = np.r_[loww, highw]
+    fx = power(np.maximum(x, 1e-300))
+    cross = float(w @ (fx * np.cos(gap * x)))
+    end = wc + W
+    fe = power(np.array([end]))[0]
+    cross += -fe * math.sin(gap * end) / gap  # integration by parts, next term O(f/(w a^2))
     return float(2 * scenario.amplitude**2 / math.pi * (total - cross))
 
 
@@ -566,6 +637,11 @@ def loop_response(
 
 
 # ------------------------------------------------------------------ simulation
+def _loop_variant_for(variant: str) -> str:
+    """The loop variant of a simulation variant: a discrete-time one's continuous limit."""
+    return variant if variant in LOOP_VARIANTS else "simulink"
+
+
 def _simulate(kind: str, p: dict[str, float], variant: str, sc: Scenario, **options: Any):
     from uam import UAM, simulate
 

@@ -43,6 +43,7 @@ from .objective import (
     Scenario,
     UnstableLoopError,
     _choice,
+    _loop_variant_for,
     _simulate,
     axis_system,
     check_params,
@@ -57,11 +58,6 @@ DEFAULT_BOUNDS = {"kp": (0.1, 10.0), "ki": (0.0, 2.0), "kd": (0.0, 5.0),
                   "lam": (0.01, 1.0), "mu": (0.01, 1.0)}
 #: FOPID tuning strategies
 STRATEGIES = ("sequential", "joint")
-
-
-def _loop_variant(variant: str) -> str:
-    # constraints of a discrete-time variant are those of its continuous-time limit
-    return variant if variant in LOOP_VARIANTS else "simulink"
 
 
 @dataclass(frozen=True)
@@ -87,7 +83,7 @@ class _Evaluator:
         rec: dict[str, Any] = dict(p)
         limits = dict(self.limits)
         try:
-            sysm = axis_system(self.kind, p, _loop_variant(self.variant))
+            sysm = axis_system(self.kind, p, _loop_variant_for(self.variant))
             umax = None
             if self.evaluate == "simulation":
                 from uam import SimulationDivergedError

@@ -1,0 +1,497 @@
+"""Three ready-made studies of the paper's FOPID, each a sweep with a figure.
+
+:func:`lambda_mu_study`
+    the ISE over the ``(lam, mu)`` plane at the paper's gains, on the exact
+    decoupled loop (Parseval; 1000 points in a few seconds), with the paper's
+    choice and the grid optimum; :func:`lambda_mu_plot` draws the heat map.
+:func:`lag_study`
+    the paper assumes perfect velocity tracking (``U = U_cmd``). A first-order
+    lag ``tau`` on every input: the ISE of the full nonlinear simulation and the
+    phase margin of the loop ``C(s) / (s (tau s + 1))`` as ``tau`` grows;
+    :func:`lag_plot`.
+:func:`monte_carlo_study`
+    link lengths and gains drawn at random around the nominal ones; the ISE
+    distribution and the share of unstable (diverged) runs;
+    :func:`monte_carlo_plot`.
+
+The studies compute; the ``*_plot`` functions draw on an ``ax`` and return it.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+import fotf
+from fotf import FOTF
+from uam import paper
+
+from .objective import (
+    PAPER_SCENARIO,
+    UnstableLoopError,
+    _loop_variant_for,
+    _simulate,
+    axis_system,
+    check_params,
+    objective,
+)
+from .sweep import sweep
+
+__all__ = [
+    "LambdaMuStudy",
+    "LagStudy",
+    "MonteCarloStudy",
+    "lambda_mu_study",
+    "lambda_mu_plot",
+    "lag_study",
+    "lag_plot",
+    "monte_carlo_study",
+    "monte_carlo_plot",
+]
+
+#: default grid of the (lam, mu) study: 40 x 25 = 1000 points
+LAM_GRID = tuple(np.round(np.linspace(0.025, 1.0, 40), 6))
+MU_GRID = tuple(np.round(np.linspace(0.04, 1.0, 25), 6))
+
+
+# ------------------------------------------------------------------ (lam, mu)
+def _ise_point(lam: float, mu: float, kp: float, ki: float, kd: float, variant: str) -> dict:
+    try:
+        value = float(objective("fopid", dict(kp=kp, ki=ki, kd=kd, lam=lam, mu=mu),
+                                variant=variant))
+        return {"ise": value, "stable": True}
+    except UnstableLoopError:
+        return {"ise": math.nan, "stable": False}
+
+
+@dataclass
+class LambdaMuStudy:
+    """ISE over the ``(lam, mu)`` plane (see :func:`lambda_mu_study`).
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per grid point: ``lam, mu, ise, stable``.
+    lam, mu : numpy.ndarray
+        The grid axes.
+    ise : numpy.ndarray
+        ``(len(lam), len(mu))``, ``nan`` where the loop is unstable.
+    best : dict
+        ``lam, mu, ise`` of the grid minimum.
+    paper : dict
+        ``lam, mu, ise`` at the paper's orders.
+    gains : dict
+        ``kp, ki, kd`` used.
+    variant : str
+        Loop variant.
+
+    Examples
+    --------
+    >>> from analysis.studies import lambda_mu_study
+    >>> st = lambda_mu_study(lam=[0.1, 0.5], mu=[0.8], progress=False)
+    >>> st.ise.shape, round(st.paper["ise"], 4)
+    ((2, 1), 0.691)
+    """
+
+    table: Any
+    lam: NDArray[np.float64]
+    mu: NDArray[np.float64]
+    ise: NDArray[np.float64]
+    best: dict[str, float]
+    paper: dict[str, float]
+    gains: dict[str, float]
+    variant: str
+
+
+def lambda_mu_study(
+    lam: Any = None,
+    mu: Any = None,
+    gains: dict[str, float] | None = None,
+    variant: str = "exact",
+    executor: Executor | None = None,
+    progress: bool = True,
+) -> LambdaMuStudy:
+    """ISE of the FOPID loop over a ``(lam, mu)`` grid at fixed gains.
+
+    Parameters
+    ----------
+    lam, mu : sequence of float, optional
+        Grid axes (default 40 x 25 points covering ``(0, 1]``).
+    gains : dict, optional
+        ``kp, ki, kd`` (default the paper's 3, 0.1, 1).
+    variant : {"exact", "oustaloup", "simulink"}, default "exact"
+        Loop variant (:func:`analysis.objective.objective`, Parseval).
+    executor : concurrent.futures.Executor, optional
+        Passed to :func:`analysis.sweep.sweep`.
+    progress : bool, default True
+        Progress bar.
+
+    Returns
+    -------
+    LambdaMuStudy
+        The table, the ISE matrix, the grid optimum and the paper's point.
+
+    Examples
+    --------
+    >>> from analysis.studies import lambda_mu_study
+    >>> st = lambda_mu_study(lam=[0.05, 0.1], mu=[0.8, 1.0], progress=False)
+    >>> st.best["mu"]
+    1.0
+    """
+    g = check_params("pid", gains)
+    lam = np.asarray(LAM_GRID if lam is None else lam, dtype=float)
+    mu = np.asarray(MU_GRID if mu is None else mu, dtype=float)
+    func = functools.partial(_ise_point, variant=variant, **g)
+    table = sweep(func, {"lam": lam.tolist(), "mu": mu.tolist()}, executor, progress)
+    ise = table["ise"].to_numpy().reshape(lam.size, mu.size)
+    k = int(np.nanargmin(ise))
+    i, j = np.unravel_index(k, ise.shape)
+    best = {"lam": float(lam[i]), "mu": float(mu[j]), "ise": float(ise[i, j])}
+    p = {"lam": paper.GAINS["lam"], "mu": paper.GAINS["mu"]}
+    p["ise"] = _ise_point(p["lam"], p["mu"], variant=variant, **g)["ise"]
+    return LambdaMuStudy(table, lam, mu, ise, best, p, g, variant)
+
+
+def lambda_mu_plot(study: LambdaMuStudy, ax: Any = None) -> Any:
+    """Heat map of :func:`lambda_mu_study` with the paper's point and the optimum.
+
+    Parameters
+    ----------
+    study : LambdaMuStudy
+        The study.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from analysis.studies import lambda_mu_plot, lambda_mu_study
+    >>> ax = lambda_mu_plot(lambda_mu_study(lam=[0.1, 0.5], mu=[0.5, 0.8], progress=False))
+    >>> ax.get_xlabel()
+    'λ (order of the integral)'
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.8))
+    mesh = ax.pcolormesh(study.lam, study.mu, study.ise.T, shading="nearest", cmap="viridis")
+    ax.figure.colorbar(mesh, ax=ax, label="ISE per axis")
+    ax.plot(study.paper["lam"], study.paper["mu"], "w*", ms=14, mec="k",
+            label=f"paper (λ = {study.paper['lam']:g}, μ = {study.paper['mu']:g}): "
+                  f"{study.paper['ise']:.4f}")
+    ax.plot(study.best["lam"], study.best["mu"], "ro", ms=9, mec="k",
+            label=f"grid optimum (λ = {study.best['lam']:.3g}, μ = {study.best['mu']:.3g}): "
+                  f"{study.best['ise']:.4f}")
+    ax.set_xlabel("λ (order of the integral)")
+    ax.set_ylabel("μ (order of the derivative)")
+    g = study.gains
+    ax.set_title(f"ISE of the FOPID loop ({study.variant}), kp = {g['kp']:g}, "
+                 f"ki = {g['ki']:g}, kd = {g['kd']:g}")
+    ax.legend(loc="lower left", fontsize=8)
+    return ax
+
+
+# ------------------------------------------------------------------ lag
+def _lag_point(tau: float, kind: str, variant: str) -> dict:
+    from uam import SimulationDivergedError
+
+    p = check_params(kind, None)
+    sysm = axis_system(kind, p, _loop_variant_for(variant))
+    L = sysm.L
+    if tau > 0:
+        L = L * FOTF([1.0], [0.0], [tau, 1.0], [1.0, 0.0])
+    pm = float(fotf.stability_margins(L)[1])
+    stable = bool(L.feedback(1).stability().stable)
+    try:
+        res = _simulate(kind, p, variant, PAPER_SCENARIO,
+                        velocity_lag=tau if tau > 0 else None)
+        ise = float(np.mean(res.metrics().ise))
+    except SimulationDivergedError:
+        ise = math.nan
+    return {"ise": ise, "pm": pm, "loop_stable": stable}
+
+
+@dataclass
+class LagStudy:
+    """ISE and phase margin against the velocity-tracking lag (:func:`lag_study`).
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        ``tau, kind, ise, pm, loop_stable`` per point.
+    variant : str
+        Simulation variant.
+    onset : dict
+        Per controller, the smallest ``tau`` whose ISE exceeds the ``tau = 0``
+        value by 10% (``nan`` if none on the grid).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from analysis.studies import LagStudy
+    >>> LagStudy(pd.DataFrame(), "exact", {}).variant
+    'exact'
+    """
+
+    table: Any
+    variant: str
+    onset: dict[str, float]
+
+
+def lag_study(
+    taus: Any = (0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5),
+    variant: str = "simulink",
+    kinds: Any = ("pid", "fopid"),
+    executor: Executor | None = None,
+    progress: bool = True,
+) -> LagStudy:
+    """ISE (simulation) and phase margin (loop) against the lag ``tau``.
+
+    Parameters
+    ----------
+    taus : sequence of float, default (0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5)
+        Time constants of the lag on all seven inputs, seconds (0: none).
+    variant : str, default "simulink"
+        Simulation variant (:data:`uam.paper.VARIANTS`); the loop uses its
+        continuous-time counterpart.
+    kinds : sequence of {"pid", "fopid"}, default both
+        Controllers (the paper's parameters).
+    executor : concurrent.futures.Executor, optional
+        Passed to :func:`analysis.sweep.sweep`.
+    progress : bool, default True
+        Progress bar.
+
+    Returns
+    -------
+    LagStudy
+        Table and onset of degradation.
+
+    Examples
+    --------
+    >>> from analysis.studies import lag_study
+    >>> st = lag_study(taus=[0.0, 0.2], kinds=["pid"], progress=False)
+    >>> bool(st.table["pm"].iloc[1] < 180)
+    True
+    """
+    taus = [float(t) for t in taus]
+    if any(t < 0 or not math.isfinite(t) for t in taus):
+        raise ValueError(f"taus must be finite and >= 0, got {taus}")
+    table = sweep(functools.partial(_lag_point, variant=variant),
+                  {"kind": list(kinds), "tau": taus}, executor, progress)
+    onset = {}
+    for kind, part in table.groupby("kind", sort=False):
+        part = part.sort_values("tau")
+        base = float(part["ise"].iloc[0])
+        worse = part[(part["ise"] > 1.1 * base) | part["ise"].isna()]
+        onset[str(kind)] = float(worse["tau"].iloc[0]) if len(worse) else math.nan
+    return LagStudy(table, variant, onset)
+
+
+def lag_plot(study: LagStudy, ax: Any = None) -> Any:
+    """ISE and phase margin against ``tau`` (two panels).
+
+    Parameters
+    ----------
+    study : LagStudy
+        The study.
+    ax : sequence of two matplotlib Axes, optional
+        Where to draw (default a new figure).
+
+    Returns
+    -------
+    sequence of matplotlib.axes.Axes
+        The two axes.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> from analysis.studies import LagStudy, lag_plot
+    >>> t = pd.DataFrame({"kind": ["pid"] * 2, "tau": [0, 0.1], "ise": [1.0, 1.2],
+    ...                   "pm": [90, 60], "loop_stable": [True, True]})
+    >>> len(lag_plot(LagStudy(t, "simulink", {"pid": 0.1})))
+    2
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    for kind, part in study.table.groupby("kind", sort=False):
+        part = part.sort_values("tau")
+        ax[0].plot(part["tau"], part["ise"], "o-", label=str(kind).upper())
+        ax[1].plot(part["tau"], part["pm"], "o-", label=str(kind).upper())
+    ax[0].set_xlabel("velocity lag τ (s)")
+    ax[0].set_ylabel(f"ISE per axis (simulation, {study.variant})")
+    ax[1].set_xlabel("velocity lag τ (s)")
+    ax[1].set_ylabel("phase margin of C/(s(τs+1)) (deg)")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend()
+    return ax
+
+
+# ------------------------------------------------------------------ Monte Carlo
+def _mc_point(l1: float, l2: float, l3: float, kp: float, ki: float, kd: float,
+              lam: float, mu: float, kind: str, variant: str) -> dict:
+    from uam import UAM, SimulationDivergedError, UAMParams
+
+    model = UAM(UAMParams(l1=l1, l2=l2, l3=l3))
+    p = dict(kp=kp, ki=ki, kd=kd) | ({"lam": lam, "mu": mu} if kind == "fopid" else {})
+    try:
+        res = _simulate(kind, check_params(kind, p), variant, PAPER_SCENARIO, model=model)
+        ise = np.asarray(res.metrics().ise, dtype=float)
+        return {"ise": float(np.mean(ise)), "stable": True}
+    except SimulationDivergedError:
+        return {"ise": math.nan, "stable": False}
+
+
+@dataclass
+class MonteCarloStudy:
+    """ISE under random link lengths and gains (:func:`monte_carlo_study`).
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        The samples (``l1, l2, l3, kp, ki, kd, lam, mu``) and ``ise, stable``.
+    kind, variant : str
+        Controller and simulation variant.
+    unstable_share : float
+        Fraction of diverged runs.
+    link_spread, gain_spread : float
+        Relative half-widths of the uniform distributions.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from analysis.studies import MonteCarloStudy
+    >>> MonteCarloStudy(pd.DataFrame(), "fopid", "simulink", 0.0, 0.2, 0.3).unstable_share
+    0.0
+    """
+
+    table: Any
+    kind: str
+    variant: str
+    unstable_share: float
+    link_spread: float
+    gain_spread: float
+
+
+def monte_carlo_study(
+    n: int = 100,
+    link_spread: float = 0.2,
+    gain_spread: float = 0.3,
+    kind: str = "fopid",
+    variant: str = "simulink",
+    seed: int = 0,
+    executor: Executor | None = None,
+    progress: bool = True,
+) -> MonteCarloStudy:
+    """Monte Carlo over link lengths and gains: ISE and share of unstable runs.
+
+    Each sample draws every link length ``l1, l2, l3`` and every gain
+    ``kp, ki, kd`` independently and uniformly within ``(1 +- spread)`` times its
+    nominal value (:class:`uam.UAMParams` defaults, :data:`uam.paper.GAINS`);
+    the orders ``lam, mu`` stay the paper's. The controller is built on the
+    drawn model, as a controller that knows its Jacobian.
+
+    Parameters
+    ----------
+    n : int, default 100
+        Samples.
+    link_spread, gain_spread : float, default 0.2 and 0.3
+        Relative half-widths, in ``[0, 1)``.
+    kind : {"pid", "fopid"}, default "fopid"
+        Controller.
+    variant : str, default "simulink"
+        Simulation variant.
+    seed : int, default 0
+        Seed of :func:`numpy.random.default_rng`.
+    executor : concurrent.futures.Executor, optional
+        Passed to :func:`analysis.sweep.sweep`.
+    progress : bool, default True
+        Progress bar.
+
+    Returns
+    -------
+    MonteCarloStudy
+        The samples with their ISE and the share of diverged runs.
+
+    Examples
+    --------
+    >>> from analysis.studies import monte_carlo_study
+    >>> st = monte_carlo_study(n=2, kind="pid", progress=False)
+    >>> len(st.table), st.unstable_share
+    (2, 0.0)
+    """
+    from uam import UAMParams
+
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+        raise ValueError(f"n must be an integer >= 1, got {n!r}")
+    for name, value in (("link_spread", link_spread), ("gain_spread", gain_spread)):
+        if not 0 <= value < 1:
+            raise ValueError(f"{name} must be in [0, 1), got {value!r}")
+    rng = np.random.default_rng(seed)
+    nominal = UAMParams()
+    g = paper.GAINS
+    points = []
+    for _ in range(n):
+        link = nominal.l1, nominal.l2, nominal.l3
+        ls = [float(v * (1 + link_spread * rng.uniform(-1, 1))) for v in link]
+        gs = [float(g[k] * (1 + gain_spread * rng.uniform(-1, 1))) for k in ("kp", "ki", "kd")]
+        points.append(dict(l1=ls[0], l2=ls[1], l3=ls[2], kp=gs[0], ki=gs[1], kd=gs[2],
+                           lam=g["lam"], mu=g["mu"]))
+    table = sweep(functools.partial(_mc_point, kind=kind, variant=variant), points, executor,
+                  progress)
+    share = float(1.0 - table["stable"].mean())
+    return MonteCarloStudy(table, kind, variant, share, float(link_spread), float(gain_spread))
+
+
+def monte_carlo_plot(study: MonteCarloStudy, ax: Any = None) -> Any:
+    """Histogram of the Monte Carlo ISE.
+
+    Parameters
+    ----------
+    study : MonteCarloStudy
+        The study.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> from analysis.studies import MonteCarloStudy, monte_carlo_plot
+    >>> t = pd.DataFrame({"ise": [0.6, 0.7, 0.8], "stable": [True] * 3})
+    >>> monte_carlo_plot(MonteCarloStudy(t, "fopid", "simulink", 0.0, 0.2, 0.3)).get_ylabel()
+    'runs'
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.0))
+    ise = study.table["ise"].dropna().to_numpy()
+    ax.hist(ise, bins=max(5, min(30, ise.size // 4)), color="tab:blue", alpha=0.8)
+    ax.set_xlabel(f"ISE per axis ({study.kind.upper()}, {study.variant})")
+    ax.set_ylabel("runs")
+    ax.set_title(f"{len(study.table)} runs, links ±{100 * study.link_spread:g}%, gains "
+                 f"±{100 * study.gain_spread:g}%: {100 * study.unstable_share:.1f}% unstable")
+    return ax
