@@ -31,10 +31,15 @@ def _load(spec: str) -> Callable:
     return getattr(importlib.import_module(module), func)
 
 
+#: sections added by ``fopid-uam report --studies``
+STUDY_SECTIONS: tuple[str, ...] = ("analysis.sections.studies_section:build",)
+
+
 def _run_report(args: argparse.Namespace) -> int:
     from .report import write_report
 
-    builders = [_load(spec) for spec in REPORT_SECTIONS]
+    specs = REPORT_SECTIONS + (STUDY_SECTIONS if getattr(args, "studies", False) else ())
+    builders = [_load(spec) for spec in specs]
     result = write_report(Path(args.out), builders)
     print(f"wrote {result.html} and {result.markdown}")
     return 0
@@ -65,6 +70,12 @@ def build_parser() -> argparse.ArgumentParser:
     from uam.cli import add_subcommands
 
     add_subcommands(sub)
+    # tuning, sweeps and the studies (issue #12)
+    rep.add_argument("--studies", action="store_true",
+                     help="add the tuning and robustness studies (slower)")
+    from .tuning_cli import add_subcommands as add_tuning_subcommands
+
+    add_tuning_subcommands(sub)
     return parser
 
 

@@ -395,6 +395,10 @@ def _is_stable(G: FOTF) -> bool:
         phase = np.unwrap(np.angle(P))
         if np.max(np.abs(np.diff(phase))) < np.pi / 3:  # fine enough to trust the unwrap
             break
+    else:
+        # the phase still jumps between neighbours 1e-4 decades apart: a zero on (or
+        # within rounding of) the imaginary axis, at best marginally stable
+        return False
     rise = phase[-1] - phase[0]
     return bool(abs(rise - orders[0] * np.pi / 2) < np.pi / 4)
 
@@ -526,6 +530,10 @@ def _impulse(G: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
         den[(den.size - 1 - (G.den_orders - shift)).astype(int)] = G.den
         sys = control.ss(control.tf(num, den))
         A, B, Cm = np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C)
+        lam, V = np.linalg.eig(A)
+        if np.linalg.cond(V) < 1e6:  # well-conditioned modes: sum of exponentials
+            modes = (Cm @ V)[0] * np.linalg.solve(V, B[:, 0])
+            return (np.exp(np.outer(t, lam)) * modes).sum(axis=1).real
         from scipy.linalg import expm
 
         cache: dict[float, NDArray] = {}

@@ -53,6 +53,8 @@ __all__ = [
     "lag_plot",
     "monte_carlo_study",
     "monte_carlo_plot",
+    "PaperTuningStudy",
+    "paper_tuning_study",
 ]
 
 #: default grid of the (lam, mu) study: 40 x 25 = 1000 points
@@ -495,3 +497,148 @@ def monte_carlo_plot(study: MonteCarloStudy, ax: Any = None) -> Any:
     ax.set_title(f"{len(study.table)} runs, links ±{100 * study.link_spread:g}%, gains "
                  f"±{100 * study.gain_spread:g}%: {100 * study.unstable_share:.1f}% unstable")
     return ax
+
+
+# ------------------------------------------------------------------ the paper's tuning
+#: the cases of :func:`paper_tuning_study`: label, tune() keyword arguments
+PAPER_TUNING_CASES: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("PID gains, exact loop, no constraint",
+     dict(kind="pid", variant="exact")),
+    ("PID gains, exact loop, umax <= 3 m/s (the paper's PID peak)",
+     dict(kind="pid", variant="exact", constraints={"umax": 3.0}, maxiter=40, popsize=10)),
+    ("PID gains, simulink loop (filtered derivative), no constraint",
+     dict(kind="pid", variant="simulink")),
+    ("FOPID orders at the paper's gains, exact loop",
+     dict(kind="fopid", variant="exact", fixed_gains=True)),
+    ("FOPID orders at the paper's gains, simulink loop",
+     dict(kind="fopid", variant="simulink", fixed_gains=True)),
+    ("FOPID orders at the paper's gains, simulink simulation",
+     dict(kind="fopid", variant="simulink", evaluate="simulation", fixed_gains=True,
+          maxiter=8, popsize=5)),
+    ("FOPID sequential (PID, then orders), exact loop, no constraint",
+     dict(kind="fopid", variant="exact")),
+)
+
+
+@dataclass
+class PaperTuningStudy:
+    """Does ISE minimisation give the paper's parameters? (:func:`paper_tuning_study`).
+
+    Attributes
+    ----------
+    rows : list of dict
+        Per case: ``case``, ``result`` (:class:`analysis.tuning.TuneResult`),
+        ``at_bounds`` (names of tuned parameters on a bound of the search box).
+
+    Examples
+    --------
+    >>> from analysis.studies import PaperTuningStudy
+    >>> PaperTuningStudy([]).to_markdown().splitlines()[0][:12]
+    '| case | kp '
+    """
+
+    rows: list[dict[str, Any]]
+
+    _NAMES = ("kp", "ki", "kd", "lam", "mu")
+
+    def _cells(self) -> list[list[str]]:
+        out = [["paper (§4)", "3", "0.1", "1", "0.1", "0.8", "", "", ""]]
+        for row in self.rows:
+            r = row["result"]
+            cells = [row["case"]]
+            for n in self._NAMES:
+                v = r.params.get(n)
+                mark = "*" if n in row["at_bounds"] else ""
+                cells.append("" if v is None else f"{v:.4g}{mark}")
+            ise = r.value / (3 if r.evaluate == "simulation" else 1)
+            paper_ise = r.paper_value / (3 if r.evaluate == "simulation" else 1)
+            cells += [f"{ise:.4f}", f"{paper_ise:.4f}", f"{100 * (1 - ise / paper_ise):.1f}%"]
+            out.append(cells)
+        return out
+
+    _HEAD = ("case", "kp", "ki", "kd", "λ", "μ", "ISE tuned", "ISE paper's", "gain")
+
+    def to_markdown(self) -> str:
+        """The cases as a Markdown table (``*``: on a bound of the box).
+
+        Returns
+        -------
+        str
+            A pipe table.
+
+        Examples
+        --------
+        >>> from analysis.studies import PaperTuningStudy
+        >>> PaperTuningStudy([]).to_markdown().count("\\n")
+        2
+        """
+        lines = ["| " + " | ".join(self._HEAD) + " |", "|" + "---|" * len(self._HEAD)]
+        lines += ["| " + " | ".join(c) + " |" for c in self._cells()]
+        return "\n".join(lines)
+
+    def to_rst(self) -> str:
+        """The cases as an RST list-table.
+
+        Returns
+        -------
+        str
+            A ``list-table`` directive.
+
+        Examples
+        --------
+        >>> from analysis.studies import PaperTuningStudy
+        >>> PaperTuningStudy([]).to_rst().splitlines()[0]
+        '.. list-table::'
+        """
+        lines = [".. list-table::", "   :header-rows: 1", ""]
+        for row in [list(self._HEAD)] + self._cells():
+            lines.append(f"   * - {row[0]}")
+            lines += [f"     - {c}" for c in row[1:]]
+        return "\n".join(lines) + "\n"
+
+
+def paper_tuning_study(
+    cases: Any = PAPER_TUNING_CASES, seed: int = 0, progress: bool = True
+) -> PaperTuningStudy:
+    """Tune the paper's controllers for ISE in several set-ups, beside the paper.
+
+    Parameters
+    ----------
+    cases : sequence of (label, dict), default :data:`PAPER_TUNING_CASES`
+        Keyword arguments of :func:`analysis.tuning.tune`; ``fixed_gains=True``
+        fixes ``kp, ki, kd`` at the paper's values (the second stage of the
+        paper's sequential tuning alone).
+    seed : int, default 0
+        Seed of every tuning.
+    progress : bool, default True
+        Progress bars.
+
+    Returns
+    -------
+    PaperTuningStudy
+        One row per case.
+
+    Examples
+    --------
+    >>> from analysis.studies import paper_tuning_study
+    >>> st = paper_tuning_study([("kp only", dict(kind="pid", maxiter=3, popsize=4,
+    ...     bounds={"kp": (1, 3), "ki": (0.1, 0.1), "kd": (1, 1)}))], progress=False)
+    >>> st.rows[0]["result"].params["kp"], st.rows[0]["at_bounds"]
+    (3.0, ['kp'])
+    """
+    from .tuning import DEFAULT_BOUNDS, tune
+
+    rows = []
+    for label, kw in cases:
+        kw = dict(kw)
+        bounds = dict(kw.pop("bounds", {}))
+        if kw.pop("fixed_gains", False):
+            bounds |= {k: (paper.GAINS[k], paper.GAINS[k]) for k in ("kp", "ki", "kd")}
+        kw = {"maxiter": 15, "popsize": 8} | kw
+        res = tune(seed=seed, progress=progress, bounds=bounds, **kw)
+        box = DEFAULT_BOUNDS | bounds
+        at = [n for n, v in res.params.items() if box[n][0] < box[n][1]
+              and (math.isclose(v, box[n][0], abs_tol=1e-3) or math.isclose(v, box[n][1],
+                                                                          abs_tol=1e-3))]
+        rows.append({"case": label, "result": res, "at_bounds": at})
+    return PaperTuningStudy(rows)

@@ -102,7 +102,9 @@ class _Evaluator:
             bad = violations(cons, limits)
         except (UnstableLoopError, FloatingPointError) as exc:
             value, cons, bad = math.inf, {k: math.nan for k in limits}, [str(exc)]
-        rec.update({"value": value, "feasible": not bad, "reason": "; ".join(bad)})
+        # an infeasible candidate is worth +inf to the search: it can never be chosen
+        rec.update({"value": value if not bad else math.inf, "objective": value,
+                    "feasible": not bad, "reason": "; ".join(bad)})
         rec.update({f"c_{k}": v for k, v in cons.items()})
         return rec
 
@@ -120,9 +122,10 @@ class TuneResult:
     kind, objective, evaluate, variant, strategy : str
         The problem.
     history : pandas.DataFrame
-        Every evaluated point, in order: its parameters, ``value`` (``inf`` if
-        infeasible), ``feasible``, ``reason``, ``c_<name>`` constraint values
-        and ``stage``.
+        Every evaluated point, in order: its parameters, ``value`` (what the
+        search saw: ``inf`` if infeasible), ``objective`` (the index itself,
+        ``inf`` for an unstable loop), ``feasible``, ``reason``, ``c_<name>``
+        constraint values and ``stage``.
     constraints : dict
         Constraint values at `params` (those that were imposed).
     run : LoopResponse or uam.SimulationResult

@@ -1,0 +1,157 @@
+"""Report section "Tuning and robustness studies" (``fopid-uam report --studies``).
+
+Runs :func:`analysis.studies.paper_tuning_study` (does ISE minimisation give the
+paper's parameters?), the ``(lam, mu)`` heat map, the velocity-lag study and the
+Monte Carlo study, saves their figures (``study_lambda_mu.png``,
+``study_lag.png``, ``study_monte_carlo.png``) and returns their tables. Every
+number in the text is formatted from the results.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from analysis import studies
+from analysis.report import Section
+
+__all__ = ["build", "TITLE"]
+
+#: section heading
+TITLE = "Tuning and robustness studies"
+
+
+def _tuning_text(st: studies.PaperTuningStudy) -> str:
+    rows = {r["case"]: r for r in st.rows}
+    cases = [c for c, _ in studies.PAPER_TUNING_CASES]
+    free_pid = rows[cases[0]]["result"]
+    umax = rows[cases[1]]["result"]
+    orders = rows[cases[3]]["result"]
+    sim = rows[cases[5]]["result"]
+    return (
+        "**Does ISE minimisation give the paper's kp = 3, ki = 0.1, kd = 1 and λ = 0.1, "
+        "μ = 0.8?** No, under none of our variants. Without a constraint the ISE of the "
+        "decoupled loop falls monotonically with the loop's speed, so every gain goes to a "
+        f"bound of the search box (exact loop: kp = {free_pid.params['kp']:g}, ki = "
+        f"{free_pid.params['ki']:g}, kd = {free_pid.params['kd']:g}, ISE "
+        f"{free_pid.value:.4f} against {free_pid.paper_value:.4f}). A limit on the peak "
+        "velocity command is what gives ISE minimisation an interior answer: with the "
+        f"paper's own peak (umax ≤ {umax.constraints.get('umax', math.nan):.3g} m/s) the "
+        f"best PID has ISE {umax.value:.4f}, {100 * (1 - umax.value / umax.paper_value):.1f}% "
+        f"below the paper's gains ({umax.paper_value:.4f}), at kp = {umax.params['kp']:.3g}, "
+        f"ki = {umax.params['ki']:.3g}, kd = {umax.params['kd']:.3g}: the paper's gains lie "
+        "on a nearly flat ridge of the constrained problem (kp/(1 + kd) = umax/2 for the "
+        "ideal PID, whose command peaks at kp A/(1 + kd) right after a step). With the "
+        "paper's gains fixed, the ISE-optimal orders are λ at the lower bound and μ near 1 "
+        f"(exact loop: λ = {orders.params['lam']:.3g}, μ = {orders.params['mu']:.3g}, ISE "
+        f"{orders.value:.4f} against {orders.paper_value:.4f}; the simulink simulation: "
+        f"λ = {sim.params['lam']:.3g}, μ = {sim.params['mu']:.3g}). λ = 0.1, μ = 0.8 is not an "
+        "ISE optimum; the paper says these orders were chosen heuristically, which is "
+        "consistent. `*` marks a parameter on a bound of the box."
+    )
+
+
+def build(outdir: Path) -> Section:
+    """Run the studies, save their figures into `outdir`, return the section.
+
+    Parameters
+    ----------
+    outdir : pathlib.Path
+        Folder for the PNG files.
+
+    Returns
+    -------
+    Section
+        Title, Markdown and figure paths.
+
+    Examples
+    --------
+    >>> from analysis.sections import studies_section
+    >>> studies_section.TITLE
+    'Tuning and robustness studies'
+    """
+    outdir = Path(outdir)
+    figures = []
+    tuning = studies.paper_tuning_study(progress=False)
+
+    lm = studies.lambda_mu_study(progress=False)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    studies.lambda_mu_plot(lm, ax=ax)
+    path = outdir / "study_lambda_mu.png"
+    fig.savefig(path, dpi=110, bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+    figures.append(path)
+
+    lag = studies.lag_study(progress=False)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    studies.lag_plot(lag, ax=axes)
+    path = outdir / "study_lag.png"
+    fig.savefig(path, dpi=110, bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+    figures.append(path)
+
+    mc = studies.monte_carlo_study(progress=False)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    studies.monte_carlo_plot(mc, ax=ax)
+    path = outdir / "study_monte_carlo.png"
+    fig.savefig(path, dpi=110, bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+    figures.append(path)
+
+    lag_rows = ["| τ (s) | controller | ISE per axis | phase margin (deg) |", "|---|---|---|---|"]
+    for _, r in lag.table.sort_values(["kind", "tau"]).iterrows():
+        lag_rows.append(f"| {r['tau']:g} | {str(r['kind']).upper()} | {r['ise']:.4f} | "
+                        f"{r['pm']:.1f} |")
+    onset = ", ".join(f"{k.upper()} {v:g} s" for k, v in lag.onset.items())
+    ise = mc.table["ise"].dropna().to_numpy()
+    corr = {n: float(np.corrcoef(mc.table[n], mc.table["ise"])[0, 1])
+            for n in ("l1", "l2", "l3", "kp", "ki", "kd")} if ise.size > 2 else {}
+    q = np.percentile(ise, [5, 50, 95]) if ise.size else [math.nan] * 3
+    n_gm = lm.table["stable"].sum()
+    md = f"""
+### Does ISE minimisation give the paper's parameters?
+
+Each case runs `analysis.tune` (differential evolution, then Nelder–Mead, seed 0)
+on the objective named in its label; "ISE paper's" is the same objective at the paper's
+parameters, per axis.
+
+{tuning.to_markdown()}
+
+{_tuning_text(tuning)}
+
+### ISE over the (λ, μ) plane at the paper's gains
+
+{lm.ise.size} points of the exact decoupled loop (Parseval), {n_gm} stable. The grid
+optimum is λ = {lm.best['lam']:.3g}, μ = {lm.best['mu']:.3g} (ISE {lm.best['ise']:.4f});
+the paper's λ = {lm.paper['lam']:g}, μ = {lm.paper['mu']:g} gives {lm.paper['ise']:.4f}.
+
+![ISE over lambda and mu](study_lambda_mu.png)
+
+### Velocity-tracking lag
+
+A first-order lag τ on all seven inputs (the paper assumes τ = 0): ISE of the full
+nonlinear simulation ({lag.variant} variant) and phase margin of C(s)/(s(τs + 1)). The ISE
+is 10% above its τ = 0 value from τ = {onset} on: the perfect-tracking assumption holds
+for velocity loops much faster than that.
+
+{chr(10).join(lag_rows)}
+
+![ISE and phase margin against tau](study_lag.png)
+
+### Monte Carlo over link lengths and gains
+
+{len(mc.table)} simulations ({mc.variant} variant, {mc.kind.upper()}): link lengths within
+±{100 * mc.link_spread:g}% and kp, ki, kd within ±{100 * mc.gain_spread:g}% of nominal
+(uniform). Unstable (diverged) runs: {100 * mc.unstable_share:.1f}%. ISE per axis: median
+{q[1]:.4f}, 5-95% range {q[0]:.4f} to {q[2]:.4f}. Correlation of the ISE with each draw:
+{", ".join(f"{k} {v:+.2f}" for k, v in corr.items())} (sampling noise of {len(mc.table)}
+draws: about ±{2 / math.sqrt(len(mc.table)):.2f}). The controller uses the same Jacobian as the
+plant, so J J# = I whatever the lengths and they cannot change the error loop; the spread
+comes from the gains.
+
+![Monte Carlo ISE](study_monte_carlo.png)
+"""
+    return Section(TITLE, md.strip(), figures)
