@@ -149,8 +149,9 @@ for velocity loops much faster than that.
 {q[1]:.4f}, 5-95% range {q[0]:.4f} to {q[2]:.4f}. Correlation of the ISE with each draw:
 {", ".join(f"{k} {v:+.2f}" for k, v in corr.items())} (sampling noise of {len(mc.table)}
 draws: about ±{2 / math.sqrt(len(mc.table)):.2f}). The controller uses the same Jacobian as the
-plant, so J J# = I whatever the lengths and they cannot change the error loop; the spread
-comes from the gains.
+plant, so J J# = I whatever the lengths: they cannot change the continuous-time error loop,
+and in the discrete {mc.variant} variant they enter only through the solver's error on the
+nonlinear kinematics (under 1%); the spread comes from the gains.
 
 ![Monte Carlo ISE](study_monte_carlo.png)
 """

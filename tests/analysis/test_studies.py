@@ -1,0 +1,64 @@
+"""analysis.studies and the report section's pieces (small grids, short runs)."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from analysis import objective  # noqa: E402
+from analysis.studies import (  # noqa: E402
+    PaperTuningStudy,
+    lag_plot,
+    lag_study,
+    lambda_mu_plot,
+    lambda_mu_study,
+    monte_carlo_plot,
+    monte_carlo_study,
+    paper_tuning_study,
+)
+
+
+def test_lambda_mu_study_is_the_objective_on_the_grid():
+    st = lambda_mu_study(lam=[0.1, 0.5, 0.9], mu=[0.3, 1.0], progress=False)
+    assert st.ise.shape == (3, 2)
+    assert st.ise[2, 0] == pytest.approx(objective("fopid", {"lam": 0.9, "mu": 0.3}))
+    i, j = np.unravel_index(np.nanargmin(st.ise), st.ise.shape)
+    assert st.best == {"lam": st.lam[i], "mu": st.mu[j], "ise": st.ise[i, j]}
+    ax = lambda_mu_plot(st)
+    # the paper's point and the optimum are drawn where they are
+    xs = [tuple(line.get_xydata()[0]) for line in ax.get_lines()]
+    assert (0.1, 0.8) in xs and (st.best["lam"], st.best["mu"]) in xs
+
+
+def test_lag_study_and_monte_carlo():
+    lag = lag_study(taus=[0.0, 0.3], kinds=["pid"], progress=False)
+    ise = lag.table["ise"].to_numpy()
+    pm = lag.table["pm"].to_numpy()
+    assert ise[1] > ise[0] and pm[1] < pm[0]  # a lag costs accuracy and margin
+    assert lag.onset["pid"] == 0.3
+    assert len(lag_plot(lag)) == 2
+    mc = monte_carlo_study(n=3, kind="pid", link_spread=0.3, gain_spread=0.0,
+                           progress=False)
+    # the controller knows its Jacobian: link lengths alone leave the error loop
+    # unchanged; in the discrete simulink variant they enter through the solver's error
+    # on the nonlinear kinematics only (the per-axis spread of docs/reproducibility.rst)
+    assert np.ptp(mc.table["l2"]) > 0.01
+    assert 0 < np.ptp(mc.table["ise"]) < 1e-2 * mc.table["ise"].mean()
+    assert mc.unstable_share == 0.0
+    assert monte_carlo_plot(mc).get_ylabel() == "runs"
+    with pytest.raises(ValueError, match="link_spread must be in"):
+        monte_carlo_study(n=1, link_spread=1.5)
+
+
+def test_paper_tuning_study_table():
+    st = paper_tuning_study(
+        [("orders", dict(kind="fopid", maxiter=3, popsize=4,
+                         bounds={"kp": (3, 3), "ki": (0.1, 0.1), "kd": (1, 1)}))],
+        progress=False)
+    res = st.rows[0]["result"]
+    assert res.value <= res.paper_value
+    md = st.to_markdown()
+    assert md.count("\n") == 3 and f"{res.value:.4f}" in md
+    assert PaperTuningStudy([]).to_rst().startswith(".. list-table::")
