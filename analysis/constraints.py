@@ -102,6 +102,8 @@ def _phase_slope(L: FOTF, wgc: float) -> float:
 
 
 def _umax(sysm: AxisSystem, scenario: Scenario) -> float:
+    if sysm.V.relative_order() <= 0:  # an impulse in the command (d/dt of a jump)
+        return math.inf
     t1, t2 = scenario.step_times
     nodes, _ = _graded_nodes(scenario.t_final - t1)
     t = np.r_[0.0, nodes]

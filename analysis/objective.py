@@ -60,12 +60,16 @@ in :math:`\mathrm{Re}\,s \ge 0` of the principal sheet iff
 Automatica 42, 2006); unlike Matignon's test it does not need commensurate
 orders.
 
-Loop variants: ``"exact"`` (exact operators, ideal PID derivative),
-``"oustaloup"`` (Oustaloup filters for ``s^-lam`` and ``s^mu``, ideal PID
-derivative) and ``"simulink"`` (the continuous-time limit of that variant: the
-PID block's derivative ``kd N s/(s + N)``, the FOMCON structure
-``ki Oust(s^-lam) + kd s Oust(s^(mu-1))``). ``"simulink-derivative"`` exists only
-in discrete time and is refused with ``evaluate="loop"``.
+Loop variants (the continuous-time counterparts of :data:`uam.paper.VARIANTS`):
+``"exact"`` (exact operators, ideal PID derivative of eq. 9), ``"oustaloup"``
+(Oustaloup filters for ``s^-lam`` and ``s^mu``, ideal PID derivative),
+``"simulink-filtered"`` (the PID block's derivative ``kd N s/(s + N)``, the FOMCON
+structure ``ki Oust(s^-lam) + kd s Oust(s^(mu-1))``) and ``"simulink"`` (the
+continuous-time limit of its Derivative blocks: ``d/dt``, which for the PID sees
+the jump). The ``"simulink"`` *simulation* at ``dt = 0.01`` is far from that limit
+(a Derivative block turns a 2 m jump into a one-step pulse of 200 m/s), so the loop
+and the simulation agree only for the other variants; ``"simulink-held"`` has no
+continuous-time counterpart and is refused with ``evaluate="loop"``.
 """
 
 from __future__ import annotations
@@ -103,7 +107,9 @@ __all__ = [
 #: the integral indices, as :func:`uam.compute_metrics` defines them
 OBJECTIVES = ("ise", "iae", "itae", "itse")
 #: the variants :func:`objective` can evaluate with ``evaluate="loop"``
-LOOP_VARIANTS = ("exact", "oustaloup", "simulink")
+LOOP_VARIANTS = ("exact", "oustaloup", "simulink-filtered", "simulink")
+#: loop variants whose PID derivative is eq. (9)'s, blind to the reference jump
+_BLIND = ("exact", "oustaloup")
 _EVALUATE = ("loop", "simulation")
 _METHODS = ("auto", "parseval", "time")
 _KINDS = ("pid", "fopid")
@@ -282,7 +288,7 @@ class AxisSystem:
         ``C G`` when the controller sees the jump; ``(kp + ki/s) G/(1 + kd)`` for
         the ideal PID of eq. (9), whose derivative is ``-(kp e + ki z)/(1 + kd)``.
         """
-        if self.kind == "pid" and self.variant != "simulink":
+        if self.kind == "pid" and self.variant in _BLIND:
             p = self.params
             kd1 = 1.0 + p["kd"]
             return FOTF([p["kp"] / kd1, p["ki"] / kd1], [0.0, -1.0], [1.0], [0.0]) * self.G
@@ -304,7 +310,7 @@ def axis_system(
         Controller.
     params : mapping, optional
         Parameters (:func:`check_params`; missing ones are the paper's).
-    variant : {"exact", "oustaloup", "simulink"}, default "exact"
+    variant : {"exact", "oustaloup", "simulink-filtered", "simulink"}, default "exact"
         Loop variant (see the module docstring).
 
     Returns
@@ -332,7 +338,7 @@ def axis_system(
     kp, ki, kd = p["kp"], p["ki"], p["kd"]
     s = control.tf("s")
     if kind == "pid":
-        if variant == "simulink":
+        if variant == "simulink-filtered":
             C = fotf.fotf(kp + ki / s + kd * v.N * s / (s + v.N))
         else:
             C = FOTF([kd, kp, ki], [1.0, 0.0, -1.0], [1.0], [0.0])
@@ -343,9 +349,11 @@ def axis_system(
         lam, mu = p["lam"], p["mu"]
         der = _oust(mu, v) if variant == "oustaloup" else s * _oust(mu - 1.0, v)
         C = fotf.fotf(control.minreal(kp + ki * _oust(-lam, v) + kd * der, verbose=False))
-    if kind == "pid" and variant != "simulink":
+    if kind == "pid" and variant in _BLIND:
         # ideal derivative of eq. (9): computed from the smooth hd', blind to the jump
         G = FOTF([1.0 + kd], [1.0], [1.0 + kd, kp, ki], [2.0, 1.0, 0.0])
+    elif kind == "pid" and variant == "simulink":  # d/dt of the error: sees the jump
+        G = FOTF([1.0], [1.0], [1.0 + kd, kp, ki], [2.0, 1.0, 0.0])
     elif variant == "exact":  # 1/(s + C) times s^lam / s^lam
         G = FOTF([1.0], [lam], [1.0, kd, kp, ki], [1.0 + lam, mu + lam, lam, 0.0])
     else:
@@ -597,7 +605,7 @@ def loop_response(
         Controller.
     params : mapping, optional
         Parameters (missing ones are the paper's).
-    variant : {"exact", "oustaloup", "simulink"}, default "exact"
+    variant : {"exact", "oustaloup", "simulink-filtered", "simulink"}, default "exact"
         Loop variant.
     scenario : Scenario, optional
         Default the paper's.
@@ -647,7 +655,7 @@ def loop_response(
 # ------------------------------------------------------------------ simulation
 def _loop_variant_for(variant: str) -> str:
     """The loop variant of a simulation variant: a discrete-time one's continuous limit."""
-    return variant if variant in LOOP_VARIANTS else "simulink"
+    return variant if variant in LOOP_VARIANTS else "simulink"  # "simulink-held"
 
 
 def _simulate(kind: str, p: dict[str, float], variant: str, sc: Scenario, **options: Any):

@@ -127,7 +127,7 @@ def lambda_mu_study(
         Grid axes (default 40 x 25 points covering ``(0, 1]``).
     gains : dict, optional
         ``kp, ki, kd`` (default the paper's 3, 0.1, 1).
-    variant : {"exact", "oustaloup", "simulink"}, default "exact"
+    variant : {"exact", "oustaloup", "simulink-filtered", "simulink"}, default "exact"
         Loop variant (:func:`analysis.objective.objective`, Parseval).
     executor : concurrent.futures.Executor, optional
         Passed to :func:`analysis.sweep.sweep`.
@@ -506,12 +506,14 @@ PAPER_TUNING_CASES: tuple[tuple[str, dict[str, Any]], ...] = (
      dict(kind="pid", variant="exact")),
     ("PID gains, exact loop, umax <= 3 m/s (the paper's PID peak)",
      dict(kind="pid", variant="exact", constraints={"umax": 3.0}, maxiter=40, popsize=10)),
-    ("PID gains, simulink loop (filtered derivative), no constraint",
-     dict(kind="pid", variant="simulink")),
+    ("PID gains, simulink-filtered loop (PID block, N = 100), no constraint",
+     dict(kind="pid", variant="simulink-filtered")),
+    ("PID gains, simulink simulation (Derivative block), no constraint",
+     dict(kind="pid", variant="simulink", evaluate="simulation", maxiter=6, popsize=5)),
     ("FOPID orders at the paper's gains, exact loop",
      dict(kind="fopid", variant="exact", fixed_gains=True)),
-    ("FOPID orders at the paper's gains, simulink loop",
-     dict(kind="fopid", variant="simulink", fixed_gains=True)),
+    ("FOPID orders at the paper's gains, simulink-filtered loop",
+     dict(kind="fopid", variant="simulink-filtered", fixed_gains=True)),
     ("FOPID orders at the paper's gains, simulink simulation",
      dict(kind="fopid", variant="simulink", evaluate="simulation", fixed_gains=True,
           maxiter=8, popsize=5)),

@@ -260,7 +260,7 @@ def _stage(
             lambda x: evaluate_all([np.clip(x, lo, hi)])[0], x0, method="Nelder-Mead",
             bounds=list(zip(lo, hi, strict=True)),
             options={"initial_simplex": np.array(simplex), "xatol": 1e-5, "fatol": 1e-10,
-                     "maxfev": 200 * len(free)},
+                     "maxfev": 60 * len(free)},
         )
         if nm.fun < de.fun:
             x0 = np.clip(nm.x, lo, hi)

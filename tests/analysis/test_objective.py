@@ -63,6 +63,7 @@ def test_parseval_and_exact_horizon_agree_over_the_unit_square(lam, mu):
     ("kind", "params", "variant"),
     [("fopid", None, "exact"), ("fopid", {"lam": 0.37, "mu": 0.53}, "exact"),
      ("fopid", None, "oustaloup"), ("fopid", None, "simulink"), ("pid", None, "simulink"),
+     ("pid", None, "simulink-filtered"), ("fopid", None, "simulink-filtered"),
      ("pid", {"kp": 0.5, "ki": 0.1, "kd": 5.0}, "exact")],
 )
 def test_vectorised_parseval_matches_quadpack(kind, params, variant):
@@ -119,7 +120,7 @@ def test_bad_input():
     with pytest.raises(ValueError, match="evaluate must be one of"):
         objective("pid", None, evaluate="sim")
     with pytest.raises(ValueError, match="exist only in discrete time"):
-        objective("pid", None, variant="simulink-derivative")
+        objective("pid", None, variant="simulink-held")
     with pytest.raises(ValueError, match="ISE only"):
         objective("pid", None, objective="iae", method="parseval")
     with pytest.raises(ValueError, match=r"params\['kp'\] must be a finite gain >= 0"):
@@ -144,3 +145,10 @@ def test_simulation_agrees_with_the_loop():
     sim_pid = objective("pid", None, evaluate="simulation", variant="exact", scenario=sc)
     assert np.allclose(sim_pid, objective("pid", None, method="time", scenario=sc), rtol=1e-4)
     assert math.isfinite(float(sim_pid[0]))
+
+
+def test_filtered_pid_simulation_agrees_with_its_loop():
+    """simulink-filtered PID: ode3 at dt = 0.01 against the continuous loop, 1%."""
+    sim = objective("pid", None, evaluate="simulation", variant="simulink-filtered")
+    loop = objective("pid", None, variant="simulink-filtered", method="time")
+    assert np.allclose(sim, loop, rtol=1e-2)
