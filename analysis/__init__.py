@@ -6,9 +6,9 @@ objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 
 from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from .loop import LoopReport, Margins, axis_loop, loop_report
-from .objective import Scenario, objective
+from .objectives import Scenario, objective
 from .report import ReportResult, Section, write_report
-from .sweep import SweepError, sweep
+from .sweeps import SweepError, sweep
 from .tuning import TuneResult, tune
 
 __all__ = [

@@ -1,7 +1,7 @@
 r"""Design constraints of a tuning: margins, sensitivity, command peak, iso-damping.
 
 Each constraint is a value of the per-axis loop :math:`L = C/s`
-(:func:`analysis.objective.axis_system`) compared with a limit:
+(:func:`analysis.objectives.axis_system`) compared with a limit:
 
 =============== ===== ==========================================================
 name            kind  value
@@ -41,7 +41,7 @@ import numpy as np
 import fotf
 from fotf import FOTF
 
-from .objective import AxisSystem, Scenario, _graded_nodes, _impulse
+from .objectives import AxisSystem, Scenario, _graded_nodes, _impulse
 
 __all__ = ["CONSTRAINTS", "check_constraints", "constraint_values", "violations"]
 
@@ -124,7 +124,7 @@ def constraint_values(
     Parameters
     ----------
     sysm : AxisSystem
-        The loop (:func:`analysis.objective.axis_system`).
+        The loop (:func:`analysis.objectives.axis_system`).
     names : iterable of str
         Names of :data:`CONSTRAINTS`.
     scenario : Scenario
@@ -140,7 +140,7 @@ def constraint_values(
     Examples
     --------
     >>> from analysis.constraints import constraint_values
-    >>> from analysis.objective import PAPER_SCENARIO, axis_system
+    >>> from analysis.objectives import PAPER_SCENARIO, axis_system
     >>> vals = constraint_values(axis_system("pid", None), ["umax", "ms"], PAPER_SCENARIO)
     >>> round(vals["umax"], 6), vals["ms"]       # kp A / (1 + kd) = 3; |S| -> 1/(1 + kd)
     (3.0, 0.5)

@@ -32,7 +32,7 @@ import fotf
 from fotf import FOTF
 from uam import paper
 
-from .objective import (
+from .objectives import (
     PAPER_SCENARIO,
     UnstableLoopError,
     _loop_variant_for,
@@ -41,7 +41,7 @@ from .objective import (
     check_params,
     objective,
 )
-from .sweep import sweep
+from .sweeps import sweep
 
 __all__ = [
     "LambdaMuStudy",
@@ -128,9 +128,9 @@ def lambda_mu_study(
     gains : dict, optional
         ``kp, ki, kd`` (default the paper's 3, 0.1, 1).
     variant : {"exact", "oustaloup", "simulink-filtered", "simulink"}, default "exact"
-        Loop variant (:func:`analysis.objective.objective`, Parseval).
+        Loop variant (:func:`analysis.objectives.objective`, Parseval).
     executor : concurrent.futures.Executor, optional
-        Passed to :func:`analysis.sweep.sweep`.
+        Passed to :func:`analysis.sweeps.sweep`.
     progress : bool, default True
         Progress bar.
 
@@ -271,7 +271,7 @@ def lag_study(
     kinds : sequence of {"pid", "fopid"}, default both
         Controllers (the paper's parameters).
     executor : concurrent.futures.Executor, optional
-        Passed to :func:`analysis.sweep.sweep`.
+        Passed to :func:`analysis.sweeps.sweep`.
     progress : bool, default True
         Progress bar.
 
@@ -422,7 +422,7 @@ def monte_carlo_study(
     seed : int, default 0
         Seed of :func:`numpy.random.default_rng`.
     executor : concurrent.futures.Executor, optional
-        Passed to :func:`analysis.sweep.sweep`.
+        Passed to :func:`analysis.sweeps.sweep`.
     progress : bool, default True
         Progress bar.
 
@@ -509,14 +509,14 @@ PAPER_TUNING_CASES: tuple[tuple[str, dict[str, Any]], ...] = (
     ("PID gains, simulink-filtered loop (PID block, N = 100), no constraint",
      dict(kind="pid", variant="simulink-filtered")),
     ("PID gains, simulink simulation (Derivative block), no constraint",
-     dict(kind="pid", variant="simulink", evaluate="simulation", maxiter=6, popsize=5)),
+     dict(kind="pid", variant="simulink", evaluate="simulation", maxiter=5, popsize=4)),
     ("FOPID orders at the paper's gains, exact loop",
      dict(kind="fopid", variant="exact", fixed_gains=True)),
     ("FOPID orders at the paper's gains, simulink-filtered loop",
      dict(kind="fopid", variant="simulink-filtered", fixed_gains=True)),
     ("FOPID orders at the paper's gains, simulink simulation",
      dict(kind="fopid", variant="simulink", evaluate="simulation", fixed_gains=True,
-          maxiter=8, popsize=5)),
+          maxiter=6, popsize=5)),
     ("FOPID sequential (PID, then orders), exact loop, no constraint",
      dict(kind="fopid", variant="exact")),
 )

@@ -1,6 +1,6 @@
 r"""Tuning of the paper's PID and FOPID: global search, then local refinement.
 
-:func:`tune` minimises an :func:`analysis.objective.objective` over box bounds
+:func:`tune` minimises an :func:`analysis.objectives.objective` over box bounds
 under :mod:`analysis.constraints`. The global stage is differential evolution
 (R. Storn and K. Price, "Differential evolution - a simple and efficient
 heuristic for global optimization over continuous spaces", J. Global Optim. 11,
@@ -36,7 +36,7 @@ from scipy import optimize
 from uam import paper
 
 from .constraints import check_constraints, constraint_values, violations
-from .objective import (
+from .objectives import (
     LOOP_VARIANTS,
     OBJECTIVES,
     PAPER_SCENARIO,
@@ -58,6 +58,7 @@ DEFAULT_BOUNDS = {"kp": (0.1, 10.0), "ki": (0.0, 2.0), "kd": (0.0, 5.0),
                   "lam": (0.01, 1.0), "mu": (0.01, 1.0)}
 #: FOPID tuning strategies
 STRATEGIES = ("sequential", "joint")
+_ORDER = ("kp", "ki", "kd", "lam", "mu")
 
 
 @dataclass(frozen=True)
@@ -76,7 +77,7 @@ class _Evaluator:
     def params(self, x: Any) -> dict[str, float]:
         p = dict(self.fixed)
         p.update({n: float(v) for n, v in zip(self.names, x, strict=True)})
-        return p
+        return {n: p[n] for n in _ORDER if n in p}
 
     def __call__(self, x: Any) -> dict[str, Any]:
         p = self.params(x)
@@ -260,7 +261,7 @@ def _stage(
             lambda x: evaluate_all([np.clip(x, lo, hi)])[0], x0, method="Nelder-Mead",
             bounds=list(zip(lo, hi, strict=True)),
             options={"initial_simplex": np.array(simplex), "xatol": 1e-5, "fatol": 1e-10,
-                     "maxfev": 60 * len(free)},
+                     "maxfev": 40 * len(free)},
         )
         if nm.fun < de.fun:
             x0 = np.clip(nm.x, lo, hi)
@@ -300,7 +301,7 @@ def tune(
     kind : {"pid", "fopid"}, default "fopid"
         Controller to tune.
     objective : {"ise", "iae", "itae", "itse"}, default "ise"
-        Index to minimise (:func:`analysis.objective.objective`).
+        Index to minimise (:func:`analysis.objectives.objective`).
     evaluate : {"loop", "simulation"}, default "loop"
         Decoupled loop (exact, milliseconds) or full nonlinear simulation.
     variant : str, default "exact"

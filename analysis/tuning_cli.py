@@ -27,8 +27,8 @@ import numpy as np
 from uam import paper
 
 from .constraints import CONSTRAINTS
-from .objective import OBJECTIVES, UnstableLoopError, check_params, objective
-from .sweep import SweepError, sweep, write_table
+from .objectives import OBJECTIVES, UnstableLoopError, check_params, objective
+from .sweeps import SweepError, sweep, write_table
 from .tuning import STRATEGIES, tune
 
 __all__ = ["add_subcommands", "objective_point", "run_sweep", "run_tune"]
@@ -156,7 +156,7 @@ def objective_point(kind: str, objective_name: str, evaluate: str, variant: str,
     Parameters
     ----------
     kind, objective_name, evaluate, variant : str
-        As for :func:`analysis.objective.objective`.
+        As for :func:`analysis.objectives.objective`.
     **params : float
         Controller parameters.
 
@@ -252,11 +252,11 @@ def run_sweep(args: argparse.Namespace) -> int:
     Examples
     --------
     >>> from analysis.cli import main
-    >>> main(["sweep", "--grid", "lam=0.1,0.5", "--no-progress"])  # doctest: +ELLIPSIS
-           lam      ise  stable
-    index...
-    0      0.1  0.69100    True
-    1      0.5  0.74...    True
+    >>> main(["sweep", "--grid", "lam=0.1,0.5", "--no-progress"])
+              lam     ise  stable
+    index
+    0     0.10000 0.69100    True
+    1     0.50000 0.69722    True
     0
     """
     if not args.grid:

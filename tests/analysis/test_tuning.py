@@ -10,7 +10,7 @@ import pytest
 from analysis import objective, tune
 from analysis.constraints import _phase_slope, check_constraints, constraint_values, violations
 from analysis.loop import axis_loop, loop_report
-from analysis.objective import PAPER_SCENARIO, axis_system
+from analysis.objectives import PAPER_SCENARIO, axis_system
 from fotf import FOTF
 
 FIXED = {"ki": (0.1, 0.1), "kd": (1.0, 1.0)}

@@ -1,4 +1,4 @@
-"""analysis.sweep: grid order, executors, failures, files."""
+"""analysis.sweeps: grid order, executors, failures, files."""
 
 import sys
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from analysis import SweepError, sweep
-from analysis.sweep import grid_points, write_table
+from analysis.sweeps import grid_points, write_table
 from tests.analysis.sweep_tasks import affine, fails_at_three
 
 

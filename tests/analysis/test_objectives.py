@@ -1,4 +1,4 @@
-"""analysis.objective: the loop objective against independent references."""
+"""analysis.objectives: the loop objective against independent references."""
 
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm, solve_continuous_lyapunov
 
-from analysis.objective import (
+from analysis.objectives import (
     PAPER_SCENARIO,
     Scenario,
     UnstableLoopError,

@@ -36,11 +36,11 @@ The loop objective has two methods:
     milliseconds per point; QUADPACK's QAGI/QAWF (R. Piessens et al., *QUADPACK*,
     Springer 1983) agree to ``1e-7`` relative at the paper's loops and to
     ``4e-5`` at slow, resonant corners of the PID box (``tests/analysis/
-    test_objective.py``). It is the error energy over :math:`[0, \infty)`: the
+    test_objectives.py``). It is the error energy over :math:`[0, \infty)`: the
     overlap of the two steps is exact, the energy after the horizon is included.
     For the paper's gains it differs from the 60 s value by less than ``1e-3``
     relative over the whole ``(lam, mu)`` unit square (``tests/analysis/
-    test_objective.py`` checks corners and interior points against ``"time"``).
+    test_objectives.py`` checks corners and interior points against ``"time"``).
 ``"time"`` (every objective)
     the exact horizon: ``g`` at composite Gauss–Legendre nodes (8 per panel,
     panels graded geometrically towards each step, where ``g`` has its
@@ -129,7 +129,7 @@ class UnstableLoopError(ValueError):
 
     Examples
     --------
-    >>> from analysis.objective import UnstableLoopError
+    >>> from analysis.objectives import UnstableLoopError
     >>> UnstableLoopError("unstable", {"kp": -1.0}).params
     {'kp': -1.0}
     """
@@ -154,7 +154,7 @@ class Scenario:
 
     Examples
     --------
-    >>> from analysis.objective import Scenario
+    >>> from analysis.objectives import Scenario
     >>> Scenario().step_times
     (20.0, 40.0)
     >>> Scenario(t_final=30.0)
@@ -215,7 +215,7 @@ def check_params(kind: str, params: Mapping[str, float] | None) -> dict[str, flo
 
     Examples
     --------
-    >>> from analysis.objective import check_params
+    >>> from analysis.objectives import check_params
     >>> check_params("pid", {"kp": 2})
     {'kp': 2.0, 'ki': 0.1, 'kd': 1.0}
     >>> check_params("pid", {"lam": 0.5})
@@ -263,7 +263,7 @@ class AxisSystem:
 
     Examples
     --------
-    >>> from analysis.objective import axis_system
+    >>> from analysis.objectives import axis_system
     >>> print(axis_system("pid", None).G)
        2 s
     -----------------
@@ -325,11 +325,11 @@ def axis_system(
 
     Examples
     --------
-    >>> from analysis.objective import axis_system
+    >>> from analysis.objectives import axis_system
     >>> sysm = axis_system("fopid", None)
     >>> print(sysm.G)
-                   s^0.1
-    ---------------------------------
+                s^0.1
+    -----------------------------
     s^1.1 + s^0.9 + 3 s^0.1 + 0.1
     """
     p = check_params(kind, params)
@@ -578,7 +578,7 @@ class LoopResponse:
 
     Examples
     --------
-    >>> from analysis.objective import loop_response
+    >>> from analysis.objectives import loop_response
     >>> r = loop_response("fopid", None)
     >>> round(r.values["ise"], 4)
     0.691
@@ -622,7 +622,7 @@ def loop_response(
 
     Examples
     --------
-    >>> from analysis.objective import loop_response
+    >>> from analysis.objectives import loop_response
     >>> r = loop_response("pid", None)
     >>> round(r.values["ise"], 4)            # docs/reproducibility.rst: 2.6967
     2.6967
@@ -733,7 +733,7 @@ def objective(
     method = _choice(method, "method", _METHODS)
     sc = PAPER_SCENARIO if scenario is None else scenario
     if not isinstance(sc, Scenario):
-        raise TypeError(f"scenario must be an analysis.objective.Scenario, got {sc!r}")
+        raise TypeError(f"scenario must be an analysis.objectives.Scenario, got {sc!r}")
     if evaluate == "simulation":
         p = check_params(kind, params)
         _choice(variant, "variant", tuple(paper.VARIANTS))

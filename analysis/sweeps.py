@@ -47,7 +47,7 @@ class SweepError(RuntimeError):
     Examples
     --------
     >>> import pandas as pd
-    >>> from analysis.sweep import SweepError
+    >>> from analysis.sweeps import SweepError
     >>> SweepError("failed", {"a": 1}, 3, pd.DataFrame()).index
     3
     """
@@ -83,7 +83,7 @@ def grid_points(grid: Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any]])
 
     Examples
     --------
-    >>> from analysis.sweep import grid_points
+    >>> from analysis.sweeps import grid_points
     >>> grid_points({"a": [1, 2], "b": [0.5]})
     [{'a': 1, 'b': 0.5}, {'a': 2, 'b': 0.5}]
     >>> grid_points({})
@@ -299,7 +299,7 @@ def write_table(df: Any, path: str | Path) -> Path:
     Examples
     --------
     >>> import tempfile, pandas as pd
-    >>> from analysis.sweep import write_table
+    >>> from analysis.sweeps import write_table
     >>> with tempfile.TemporaryDirectory() as d:
     ...     p = write_table(pd.DataFrame({"a": [1.5]}), f"{d}/t.csv")
     ...     p.read_text().splitlines()
