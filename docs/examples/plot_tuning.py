@@ -1,0 +1,41 @@
+"""
+ISE tuning of the FOPID's orders at the paper's gains
+=====================================================
+
+The paper fixes the PID gains ``kp = 3``, ``ki = 0.1``, ``kd = 1`` and then picks the
+fractional orders ``lam = 0.1``, ``mu = 0.8``. Here we sweep the ISE of the exact
+per-axis loop over a ``(lam, mu)`` grid (Parseval, a few milliseconds per point),
+then let :func:`analysis.tune` find the ISE-optimal orders with the gains fixed.
+"""
+
+# %%
+# A coarse (lam, mu) map
+# ----------------------
+# :func:`analysis.studies.lambda_mu_study` sweeps :func:`analysis.objective` over the
+# grid with :func:`analysis.sweep` and returns the table and the ISE matrix.
+import matplotlib.pyplot as plt
+import numpy as np
+
+from analysis import tune
+from analysis.studies import lambda_mu_plot, lambda_mu_study
+
+study = lambda_mu_study(lam=np.linspace(0.05, 1.0, 12), mu=np.linspace(0.1, 1.0, 10),
+                        progress=False)
+print(study.table.head())
+
+# %%
+# The orders that minimise the ISE
+# --------------------------------
+# The gains are fixed by equal bounds; only ``lam`` and ``mu`` are searched.
+res = tune("fopid", bounds={"kp": (3, 3), "ki": (0.1, 0.1), "kd": (1, 1)},
+           maxiter=10, popsize=6, seed=0, progress=False)
+print(res)
+
+# %%
+# The map, the paper's choice (star), the grid optimum (dot) and the tuned orders
+fig, ax = plt.subplots(figsize=(7, 5))
+lambda_mu_plot(study, ax=ax)
+ax.plot(res.params["lam"], res.params["mu"], "wX", ms=11, mec="k",
+        label=f"tuned: ISE {res.value:.4f}")
+ax.legend(loc="lower left", fontsize=8)
+plt.show()
