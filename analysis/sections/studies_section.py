@@ -74,32 +74,22 @@ def build(outdir: Path) -> Section:
     'Tuning and robustness studies'
     """
     outdir = Path(outdir)
-    figures = []
     tuning = studies.paper_tuning_study(progress=False)
-
     lm = studies.lambda_mu_study(progress=False)
-    fig, ax = plt.subplots(figsize=(7, 5))
-    studies.lambda_mu_plot(lm, ax=ax)
-    path = outdir / "study_lambda_mu.png"
-    fig.savefig(path, dpi=110, bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    figures.append(path)
-
     lag = studies.lag_study(progress=False)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    studies.lag_plot(lag, ax=axes)
-    path = outdir / "study_lag.png"
-    fig.savefig(path, dpi=110, bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    figures.append(path)
-
     mc = studies.monte_carlo_study(progress=False)
-    fig, ax = plt.subplots(figsize=(7, 4))
-    studies.monte_carlo_plot(mc, ax=ax)
-    path = outdir / "study_monte_carlo.png"
-    fig.savefig(path, dpi=110, bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    figures.append(path)
+    figures = []
+    for name, size, draw in (
+        ("study_lambda_mu.png", (7, 5), lambda ax: studies.lambda_mu_plot(lm, ax=ax)),
+        ("study_lag.png", (11, 4), lambda ax: studies.lag_plot(lag, ax=ax)),
+        ("study_monte_carlo.png", (7, 4), lambda ax: studies.monte_carlo_plot(mc, ax=ax)),
+    ):
+        fig, ax = plt.subplots(1, 2 if name == "study_lag.png" else 1, figsize=size)
+        draw(ax)
+        path = outdir / name
+        fig.savefig(path, dpi=110, bbox_inches="tight", metadata={"Software": None})
+        plt.close(fig)
+        figures.append(path)
 
     lag_rows = ["| τ (s) | controller | ISE per axis | phase margin (deg) |", "|---|---|---|---|"]
     for _, r in lag.table.sort_values(["kind", "tau"]).iterrows():
