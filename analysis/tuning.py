@@ -101,7 +101,9 @@ class _Evaluator:
                 )
             cons = constraint_values(sysm, limits, self.scenario, umax) if limits else {}
             bad = violations(cons, limits)
-        except (UnstableLoopError, FloatingPointError) as exc:
+        except (UnstableLoopError, FloatingPointError, ValueError) as exc:
+            # unstable, numerically refused, or outside what a realisation accepts (the
+            # simulator's FOPID takes mu < 1): infeasible, with the reason on record
             value, cons, bad = math.inf, {k: math.nan for k in limits}, [str(exc)]
         # an infeasible candidate is worth +inf to the search: it can never be chosen
         rec.update({"value": value if not bad else math.inf, "objective": value,
@@ -309,8 +311,9 @@ def tune(
     strategy : {"sequential", "joint"}, default "sequential"
         FOPID only: the paper's PID-then-orders, or all five together.
     bounds : mapping, optional
-        ``name -> (lower, upper)``; default :data:`DEFAULT_BOUNDS`. Equal bounds
-        fix a parameter.
+        ``name -> (lower, upper)``; default :data:`DEFAULT_BOUNDS` (with
+        ``mu <= 0.99`` for a simulation: the simulator's FOPID takes ``mu < 1``).
+        Equal bounds fix a parameter.
     constraints : mapping, optional
         ``name -> limit`` of :data:`analysis.constraints.CONSTRAINTS`.
     method : {"de"}, default "de"
@@ -363,6 +366,8 @@ def tune(
     sc = PAPER_SCENARIO if scenario is None else scenario
     limits = check_constraints(constraints)
     names5 = ("kp", "ki", "kd", "lam", "mu")
+    if evaluate == "simulation" and kind == "fopid" and "mu" not in (bounds or {}):
+        bounds = dict(bounds or {}) | {"mu": (DEFAULT_BOUNDS["mu"][0], 0.99)}  # mu < 1 there
     box = _bounds(names5 if kind == "fopid" else names5[:3], bounds)
     common = dict(objective=objective, evaluate=evaluate, variant=variant, scenario=sc,
                   limits=tuple(limits.items()))

@@ -24,10 +24,11 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from analysis import objective, sweep
-from analysis.studies import LAM_GRID, MU_GRID, _ise_point
+from analysis.studies import LAM_GRID, _ise_point
 from uam import UAM, paper, simulate
 
-GRID = {"lam": list(LAM_GRID), "mu": list(MU_GRID)}
+# mu < 1: the simulator's FOPID realisations take mu in [0, 1)
+GRID = {"lam": list(LAM_GRID), "mu": [float(v) for v in np.round(np.linspace(0.04, 0.96, 25), 6)]}
 
 
 def _simulation_point(lam: float, mu: float) -> dict:
