@@ -24,26 +24,10 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from analysis import objective, sweep
-from analysis.studies import LAM_GRID, _ise_point
-from uam import UAM, paper, simulate
+from analysis.studies import LAM_GRID, _ise_point, _orders_point, _warm_simulator
 
 # mu < 1: the simulator's FOPID realisations take mu in [0, 1)
 GRID = {"lam": list(LAM_GRID), "mu": [float(v) for v in np.round(np.linspace(0.04, 0.96, 25), 6)]}
-
-
-def _simulation_point(lam: float, mu: float) -> dict:
-    v = paper.VARIANTS["simulink"]
-    model = UAM()
-    res = simulate(model, paper.fopid_controller("simulink", {"lam": lam, "mu": mu}),
-                   paper.trajectory(), paper.T_FINAL, v.dt, solver=v.solver,
-                   q0=paper.start_configuration(model), hold_steps_in_stages=True)
-    return {"ise": float(np.mean(res.metrics().ise))}
-
-
-def _warm() -> None:
-    v = paper.VARIANTS["simulink"]
-    simulate(UAM(), paper.fopid_controller("simulink"), paper.trajectory(), 0.5, v.dt,
-             solver=v.solver, hold_steps_in_stages=True)
 
 
 def _timed(fun):
@@ -67,11 +51,11 @@ def run() -> list[tuple]:
                  t_serial / t_par, diff, "seconds <= 5, error <= 0"))
 
     n_cpu = os.cpu_count() or 1
-    _warm()
-    t_serial, serial = _timed(lambda: sweep(_simulation_point, GRID, progress=False))
-    with ProcessPoolExecutor(2, initializer=_warm) as pool:
-        t_warm, _ = _timed(lambda: list(pool.map(abs, [1, 2])))
-        t_par, par = _timed(lambda: sweep(_simulation_point, GRID, pool, progress=False))
+    _warm_simulator()
+    t_serial, serial = _timed(lambda: sweep(_orders_point, GRID, progress=False))
+    with ProcessPoolExecutor(2, initializer=_warm_simulator) as pool:
+        t_warm, _ = _timed(lambda: list(pool.map(time.sleep, [0.2, 0.2])))
+        t_par, par = _timed(lambda: sweep(_orders_point, GRID, pool, progress=False))
     diff = float(np.max(np.abs(serial["ise"].to_numpy() - par["ise"].to_numpy())))
     rows.append(("2 workers' warm-up (numba compile or cache load)", t_warm, None, None,
                  None, ""))
