@@ -37,49 +37,25 @@ from numpy.typing import ArrayLike, NDArray
 
 from fotf.config import get_default, register_default
 
+from . import realisations
+from .realisations.lti import Filter
+
 __all__ = ["FOPIDController", "PIDController"]
 
 register_default("uam.control.dls_damping", 0.05)
 register_default("uam.control.filter_N", 100.0)
 
-PID_DERIVATIVES = ("ideal", "filtered", "simulink", "held-quotient")
-FOPID_REALISATIONS = ("exact", "oustaloup", "simulink", "held-quotient")
+PID_DERIVATIVES = tuple(realisations.PID)
+FOPID_REALISATIONS = tuple(realisations.FOPID)
 IK_METHODS = ("pinv", "dls")
 FEEDFORWARDS = ("smooth", "impulsive")
 
-#: channel kinds understood by the simulation kernel: a linear filter, the filter
-#: followed by a Simulink Derivative block (stage-exact), the exact operator, the
-#: filter followed by a difference quotient held through the stages
-LTI, LTI_SIMDERIV, EXACT, LTI_HELD = 0, 1, 2, 3
-
-
-@dataclass(frozen=True)
-class _Filter:
-    """``x' = A x + B u, y = C x + D u`` (SISO, one copy per axis)."""
-
-    A: NDArray[np.float64]
-    B: NDArray[np.float64]
-    C: NDArray[np.float64]
-    D: float
-
-    @property
-    def nx(self) -> int:
-        return self.A.shape[0]
-
-
-def _ss_filter(sys: Any) -> _Filter:
-    A = np.asarray(sys.A, dtype=float)
-    return _Filter(
-        A.reshape(A.shape[0], A.shape[0]),
-        np.asarray(sys.B, dtype=float).reshape(-1),
-        np.asarray(sys.C, dtype=float).reshape(-1),
-        float(np.asarray(sys.D, dtype=float).reshape(())),
-    )
-
-
-_INTEGRATOR = _Filter(np.zeros((1, 1)), np.ones(1), np.ones(1), 0.0)
-_IDENTITY = _Filter(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 1.0)
-_ZERO = _Filter(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 0.0)
+#: channel kinds understood by the simulation kernel (see :mod:`uam.realisations`): a
+#: linear filter, the filter followed by a Simulink Derivative block (stage-exact), the
+#: exact operator, the filter followed by a difference quotient held through the stages
+LTI, LTI_SIMDERIV, EXACT, LTI_HELD = (realisations.LTI, realisations.DERIVATIVE_BLOCK,
+                                      realisations.EXACT, realisations.HELD_QUOTIENT)
+_Filter = Filter
 
 
 @dataclass(frozen=True)
@@ -187,6 +163,15 @@ def _real(value: Any, name: str, lo: float, hi: float, hi_open: bool = False) ->
         bracket = ")" if hi_open else "]"
         raise ValueError(f"{name} must be in [{lo}, {hi}{bracket}, got {value!r}")
     return v
+
+
+def _filter_bandwidth(N: Any) -> float:
+    N = get_default("uam.control.filter_N", N)
+    if not isinstance(N, numbers.Real) or isinstance(N, bool):
+        raise TypeError(f"N must be a positive real number, got {N!r}")
+    if not (math.isfinite(float(N)) and float(N) > 0):
+        raise ValueError(f"N must be a positive finite number (rad/s), got {N!r}")
+    return float(N)
 
 
 def _choice(value: Any, name: str, options: tuple[str, ...]) -> str:
@@ -368,12 +353,7 @@ class PIDController(_TaskSpaceController):
     ) -> None:
         super().__init__(kp, ki, kd, ik, damping, feedforward, weights, null_gain, null_target)
         self.derivative = _choice(derivative, "derivative", PID_DERIVATIVES)
-        N = get_default("uam.control.filter_N", N)
-        if not isinstance(N, numbers.Real) or isinstance(N, bool):
-            raise TypeError(f"N must be a positive real number, got {N!r}")
-        if not (math.isfinite(float(N)) and float(N) > 0):
-            raise ValueError(f"N must be a positive finite number (rad/s), got {N!r}")
-        self.N = float(N)
+        self.N = _filter_bandwidth(N)
 
     @property
     def realisation(self) -> str:
@@ -388,23 +368,10 @@ class PIDController(_TaskSpaceController):
         )
 
     def _law_spec(self) -> ControllerSpec:
-        if self.derivative == "ideal":
-            scale = 1.0 / (1.0 + self.kd)
-            return ControllerSpec(
-                self.kp * scale, self.ki * scale, np.zeros(3), LTI, LTI,
-                _INTEGRATOR, _ZERO, -1.0, 1.0, self._lam2, self.feedforward == "impulsive",
-                winv=1.0 / self.weights,
-            )
-        if self.derivative == "filtered":
-            n = self.N
-            dfilt = _Filter(np.array([[-n]]), np.array([n]), np.array([-n]), n)
-            kind = LTI
-        else:
-            dfilt, kind = _IDENTITY, LTI_SIMDERIV if self.derivative == "simulink" else LTI_HELD
-        return ControllerSpec(
-            self.kp, self.ki, self.kd, LTI, kind, _INTEGRATOR, dfilt, -1.0, 1.0,
-            self._lam2, self.feedforward == "impulsive", winv=1.0 / self.weights,
-        )
+        parts = dict(kp=self.kp, ki=self.ki, kd=self.kd, i_order=-1.0, d_order=1.0)
+        parts.update(realisations.PID[self.derivative](self))
+        return ControllerSpec(**parts, lam2=self._lam2,
+                              impulsive=self.feedforward == "impulsive", winv=1.0 / self.weights)
 
 
 class FOPIDController(_TaskSpaceController):
@@ -421,7 +388,8 @@ class FOPIDController(_TaskSpaceController):
     mu : float
         Order of the derivative, ``0 < mu < 1`` (``mu = 1`` is the PID; the
         derivative of a reference step, an impulse, has no finite grid value).
-    realisation : {"exact", "oustaloup", "simulink", "held-quotient"}, default "exact"
+    realisation : {"exact", "oustaloup", "simulink", "held-quotient", "filtered-oustaloup"}
+        How the fractional operators are realised (default ``"exact"``):
         ``"exact"``
             the Caputo operators evaluated on the step grid with full memory
             (product integration of the piecewise-linear error with the
@@ -440,6 +408,12 @@ class FOPIDController(_TaskSpaceController):
         ``"held-quotient"``
             as ``"simulink"`` but with the quotient of the major step held
             through the solver stages (not Simulink's rule; for comparison).
+        ``"filtered-oustaloup"``
+            the filtered fractional derivative ``s^mu / (1 + s/N)^mu`` (bounded
+            high-frequency gain ``kd N^mu``, the PID's ``N s/(s + N)`` at
+            ``mu = 1``) by the Oustaloup filter of ``(N s/(s + N))^mu``
+            (:mod:`uam.realisations.filtered_fractional`); ``s^-lam`` as in
+            ``"oustaloup"``.
     band : (float, float), default (1e-2, 1e2)
         Oustaloup band in rad/s.
     order : int, default 5
@@ -464,6 +438,9 @@ class FOPIDController(_TaskSpaceController):
         See :class:`PIDController`.
     null_target : array_like, optional
         See :class:`PIDController`.
+    N : float, optional
+        Filter bandwidth of ``"filtered-oustaloup"`` in rad/s; default
+        ``"uam.control.filter_N"`` (100).
 
     Attributes
     ----------
@@ -495,7 +472,7 @@ class FOPIDController(_TaskSpaceController):
     >>> FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8, realisation="gl")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: realisation must be one of ('exact', 'oustaloup', 'simulink', 'held-quotient'), ...
+    ValueError: realisation must be one of ('exact', 'oustaloup', 'simulink', ...), got 'gl'
     """
 
     name = "FOPID"
@@ -507,7 +484,8 @@ class FOPIDController(_TaskSpaceController):
         kd: ArrayLike,
         lam: float,
         mu: float,
-        realisation: Literal["exact", "oustaloup", "simulink", "held-quotient"] = "exact",
+        realisation: Literal["exact", "oustaloup", "simulink", "held-quotient",
+                             "filtered-oustaloup"] = "exact",
         band: tuple[float, float] = (1e-2, 1e2),
         order: int = 5,
         scheme: Literal["product", "gl", "flmm"] = "product",
@@ -517,8 +495,10 @@ class FOPIDController(_TaskSpaceController):
         weights: ArrayLike | None = None,
         null_gain: float = 0.0,
         null_target: ArrayLike | None = None,
+        N: float | None = None,
     ) -> None:
         super().__init__(kp, ki, kd, ik, damping, feedforward, weights, null_gain, null_target)
+        self.N = _filter_bandwidth(N)
         self.scheme = _choice(scheme, "scheme", ("product", "gl", "flmm"))
         self.lam = _real(lam, "lam", 0.0, 1.0)
         self.mu = _real(mu, "mu", 0.0, 1.0, hi_open=True)
@@ -547,33 +527,13 @@ class FOPIDController(_TaskSpaceController):
             f"realisation={self._realisation!r}"
             + (f", scheme={self.scheme!r}" if self._realisation == "exact"
                else f", band={self.band!r}, order={self.order!r}")
+            + (f", N={self.N!r}" if self._realisation == "filtered-oustaloup" else "")
             + f"{self._repr_options()})"
         )
 
-    def _oustaloup(self, alpha: float) -> _Filter:
-        from fotf import FOTF
-        from fotf.approx import to_ss
-
-        sys = to_ss(FOTF([1.0], [alpha], [1.0], [0.0]), method="oustaloup",
-                    band=self.band, order=self.order)
-        return _ss_filter(sys)
-
     def _law_spec(self) -> ControllerSpec:
-        imp = self.feedforward == "impulsive"
-        if self._realisation == "exact":
-            return ControllerSpec(
-                self.kp, self.ki, self.kd, EXACT, EXACT, _ZERO, _ZERO, -self.lam, self.mu,
-                self._lam2, imp, self.scheme, 1.0 / self.weights,
-            )
-        ifilt = self._oustaloup(-self.lam)
-        if self._realisation == "oustaloup":
-            return ControllerSpec(
-                self.kp, self.ki, self.kd, LTI, LTI, ifilt, self._oustaloup(self.mu),
-                -self.lam, self.mu, self._lam2, imp, winv=1.0 / self.weights,
-            )
-        return ControllerSpec(
-            self.kp, self.ki, self.kd, LTI,
-            LTI_SIMDERIV if self._realisation == "simulink" else LTI_HELD, ifilt,
-            self._oustaloup(self.mu - 1.0), -self.lam, self.mu, self._lam2, imp,
-            winv=1.0 / self.weights,
-        )
+        parts = dict(kp=self.kp, ki=self.ki, kd=self.kd, i_order=-self.lam, d_order=self.mu)
+        parts.update(realisations.FOPID[self._realisation](self))
+        return ControllerSpec(**parts, lam2=self._lam2,
+                              impulsive=self.feedforward == "impulsive", scheme=self.scheme,
+                              winv=1.0 / self.weights)

@@ -217,6 +217,63 @@ def _generated(convention: str, vector: bool) -> tuple[Any, Any, str]:
     return namespace["fkine_kernel"], namespace["jacobian_kernel"], src
 
 
+#: the package module holding the generated kernels (so that numba can cache them)
+_GENERATED_MODULE = "_kinematics_generated.py"
+
+
+def _module_source() -> str:
+    """Source of :mod:`uam._kinematics_generated`, from the sympy expressions.
+
+    For every convention: the vectorised numpy functions ``fkine_<c>_np`` and
+    ``jacobian_<c>_np`` (used by :class:`UAM`) and the scalar numba kernels
+    ``fkine_<c>_nb`` / ``jacobian_<c>_nb`` compiled with ``cache=True``; and
+    ``fkine_nb(conv, q, L, out)`` / ``jacobian_nb(conv, q, L, out)`` that pick
+    the convention by its index in :data:`CONVENTIONS` at run time (one compiled
+    simulation loop serves both). Generated into a file, not ``exec``-ed, because
+    numba caches only functions defined in a module file.
+    """
+    out = [
+        '"""Kinematics kernels generated from the sympy model of :mod:`uam.kinematics`.',
+        "",
+        "Do not edit. Regenerate with",
+        "``python -c 'import uam.kinematics as k; k._write_generated_module()'``;",
+        "``tests/uam/test_kinematics.py`` checks that this file is the generator's output.",
+        '"""',
+        "",
+        "import math",
+        "",
+        "import numba",
+        "import numpy",
+        "",
+    ]
+    for conv in CONVENTIONS:
+        for vector, suffix in ((True, "np"), (False, "nb")):
+            src = _generated(conv, vector)[2]
+            src = src.replace("def fkine_kernel(", f"def fkine_{conv}_{suffix}(")
+            src = src.replace("def jacobian_kernel(", f"def jacobian_{conv}_{suffix}(")
+            if not vector:
+                src = src.replace("def ", "@numba.njit(cache=True)\ndef ")
+            out += ["", src.rstrip("\n").replace("\n\ndef", "\n\n\ndef").replace(
+                "\n\n@numba", "\n\n\n@numba"), ""]
+    for name in ("fkine", "jacobian"):
+        out += ["", "@numba.njit(cache=True)", f"def {name}_nb(conv, q, L, out):",
+                f'    """``{name}`` of convention ``CONVENTIONS[conv]`` with lengths ``L``."""']
+        for k, conv in enumerate(CONVENTIONS):
+            key = "if" if k == 0 else "elif" if k < len(CONVENTIONS) - 1 else "else"
+            cond = f" conv == {k}" if key != "else" else ""
+            out += [f"    {key}{cond}:",
+                    f"        {name}_{conv}_nb(q, L[0], L[1], L[2], L[3], out)"]
+        out.append("")
+    return "\n".join(out).replace("\n\n\n\n", "\n\n\n")
+
+
+def _write_generated_module() -> None:
+    """Rewrite :mod:`uam._kinematics_generated` from the sympy model."""
+    from pathlib import Path
+
+    (Path(__file__).parent / _GENERATED_MODULE).write_text(_module_source(), encoding="utf-8")
+
+
 def _as_config(q: ArrayLike, name: str = "q") -> NDArray[np.float64]:
     """Validate a configuration (7,) or a stack of them (N, 7)."""
     if isinstance(q, str):
@@ -296,7 +353,10 @@ class UAM:
             raise TypeError(f"params must be a UAMParams, got {type(params).__name__}")
         self._params = params
         self._convention = _check_convention(convention)
-        self._fk, self._jac, _ = _generated(self._convention, True)
+        from . import _kinematics_generated as gen
+
+        self._fk = getattr(gen, f"fkine_{self._convention}_np")
+        self._jac = getattr(gen, f"jacobian_{self._convention}_np")
         self._args = tuple(float(v) for v in params.as_array())
 
     n: int = 7
@@ -509,10 +569,10 @@ class UAMKernels:
 
 @functools.cache
 def _generic_nb(convention: str) -> tuple[Any, Any]:
-    import numba
+    """The cached numba kernels of one convention (from :mod:`uam._kinematics_generated`)."""
+    from . import _kinematics_generated as gen
 
-    fk, jac, _ = _generated(convention, False)
-    return numba.njit(fk), numba.njit(jac)
+    return getattr(gen, f"fkine_{convention}_nb"), getattr(gen, f"jacobian_{convention}_nb")
 
 
 @functools.cache
@@ -524,11 +584,12 @@ def _kernels(params: UAMParams, convention: str) -> UAMKernels:
     fk_g, jac_g = _generic_nb(convention)
     l1, l2, l3, lc = (float(v) for v in params.as_array())
 
-    @numba.njit
+    # closures over the lengths; numba keys its cache on the closure's values
+    @numba.njit(cache=True)
     def fkine_nb(q, out):  # pragma: no cover - compiled
         fk_g(q, l1, l2, l3, lc, out)
 
-    @numba.njit
+    @numba.njit(cache=True)
     def jacobian_nb(q, out):  # pragma: no cover - compiled
         jac_g(q, l1, l2, l3, lc, out)
 
@@ -539,7 +600,8 @@ def compiled_kernels(model: UAM) -> UAMKernels:
     """Numba kernels ``fkine``, ``jacobian``, ``pinv``, ``resolve`` of a model.
 
     The forward kinematics and Jacobian are generated from the sympy
-    expressions (``sympy.printing.pycode``) and jitted with ``numba.njit``;
+    expressions (``sympy.printing.pycode``, into ``uam/_kinematics_generated.py``) and
+    jitted with ``numba.njit(cache=True)``;
     they are cached per ``(params, convention)`` (in memory) and compiled on
     first call. See the module docstring for the calling conventions.
 

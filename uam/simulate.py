@@ -2,8 +2,15 @@ r"""Closed-loop simulation of the kinematic UAM under task-space control.
 
 :func:`simulate` integrates ``qdot = T(q) U`` (eq. 1-3) with ``U`` from a
 :class:`uam.PIDController` or :class:`uam.FOPIDController`, on a fixed step
-grid, in a numba loop (the kinematics kernels of :mod:`uam.kinematics` and
-:func:`uam.ik.pinv_nb`). :func:`simulate_batch` runs many gain sets at once.
+grid, in a numba loop. :func:`simulate_batch` runs many gain sets at once.
+
+This module is the driver: it checks the arguments (and refuses a run whose
+histories would exceed ``"uam.simulate.max_bytes"``), builds the grid and the
+typed inputs of the compiled loop, and wraps the histories in a
+:class:`SimulationResult`. The loop itself is :mod:`uam.closed_loop`, the
+solvers :mod:`uam.solvers`, the law at a stage :mod:`uam.control_law`, the plant
+:mod:`uam.plant`, the exact memory :mod:`uam.fractional_memory`, and the
+controllers' channels :mod:`uam.realisations`.
 
 Grid and events
 ---------------
@@ -47,51 +54,38 @@ smooth remainder.
 
 from __future__ import annotations
 
-import functools
 import math
 import numbers
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import control
-import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fotf.config import get_default, register_default
+
+from . import fractional_memory as fm
+from .closed_loop import Record, State, run_block
+from .control_law import Channel, Channels, Law
 from .controllers import EXACT, FOPIDController, PIDController
-from .ik import pinv_nb
-from .kinematics import INPUT_NAMES, Q_NAMES, UAM
+from .fractional_memory import MAXIT, NOCONV
+from .kinematics import CONVENTIONS, INPUT_NAMES, Q_NAMES, UAM
+from .plant import Plant
+from .solvers import OK, OVERFLOW, SINGULAR, SOLVERS, STATE_LIMIT, TABLEAUX, Grid
 from .trajectory import Trajectory
+
+register_default("uam.simulate.max_bytes", 2.0**31)
 
 __all__ = ["SimulationDivergedError", "SimulationResult", "simulate", "simulate_batch"]
 
-SOLVERS = ("euler", "heun", "bogacki-shampine", "rk4")
-
-_TABLEAUX = {
-    "euler": (np.array([0.0]), np.zeros((1, 1)), np.array([1.0])),
-    "heun": (np.array([0.0, 1.0]), np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([0.5, 0.5])),
-    "bogacki-shampine": (
-        np.array([0.0, 0.5, 0.75]),
-        np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.75, 0.0]]),
-        np.array([2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0]),
-    ),
-    "rk4": (
-        np.array([0.0, 0.5, 0.5, 1.0]),
-        np.array([[0.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.0], [0.0, 0.5, 0.0, 0.0],
-                  [0.0, 0.0, 1.0, 0.0]]),
-        np.array([1.0, 2.0, 2.0, 1.0]) / 6.0,
-    ),
-}
-
 #: status codes of the kernel
-_OK, _DIVERGED, _NOCONV, _SINGULAR = 0, 1, 2, 3
-_MAXIT = 100
+_OK, _DIVERGED, _NOCONV, _SINGULAR = OK, OVERFLOW, NOCONV, SINGULAR
 _REASONS = {
-    _DIVERGED: "the state became non-finite or exceeded 1e8 in magnitude",
-    _NOCONV: f"the implicit fractional step did not converge in {_MAXIT} iterations",
+    _DIVERGED: f"the state became non-finite or exceeded {STATE_LIMIT:g} in magnitude",
+    _NOCONV: f"the implicit fractional step did not converge in {MAXIT} iterations",
     _SINGULAR: "J J^T + damping^2 I is not positive definite (pseudoinverse failed)",
 }
-_BLOCK = 256
 
 
 class SimulationDivergedError(RuntimeError):
@@ -124,498 +118,6 @@ class SimulationDivergedError(RuntimeError):
         self.t = t
         self.state = state
         self.batch_index = batch_index
-
-
-# ----------------------------------------------------------------------------- kernel
-def _build(fk: Any, jac: Any) -> Any:
-    """Compile the simulation loop around one convention's kinematics kernels.
-
-    ``fk(q, l1, l2, l3, lc, out)`` and ``jac(...)`` are closed over (not passed
-    as arguments), so numba calls them directly; the link lengths are a run-time
-    argument ``L``, so one compilation serves every :class:`UAMParams`.
-    """
-
-    @numba.njit
-    def _rhs(y, hd, hdd, Fi, Fd, dblk, dstage, ctrl, kinds, opts, work, dy):  # pragma: no cover
-        """Right-hand side; writes ``dy``, the applied input ``U`` and ``e``.
-
-        ``dblk`` holds the Derivative-block memory of each axis: row 0 the
-        output of the last major step, row 1 the block input ``u(T_prev)`` there;
-        ``dstage = 1 / (t - T_prev)`` at this stage (0 at the major step itself).
-        """
-        kp, ki, kd, iA, iB, iC, iD, dA, dB, dC, dD, lam2, k0, qt = ctrl
-        i_kind, d_kind, lag = kinds
-        sat, tau, jlo, jhi = opts
-        h, J, P, winv, U, e, L = work
-        nI = iA.shape[0]
-        nD = dA.shape[0]
-        fk(y[:7], L[0], L[1], L[2], L[3], h)
-        jac(y[:7], L[0], L[1], L[2], L[3], J)
-        if pinv_nb(J, winv, lam2, P) < 0.0:
-            return False
-        v0 = 0.0
-        v1 = 0.0
-        v2 = 0.0
-        for i in range(3):
-            ei = hd[i] - h[i]
-            e[i] = ei
-            vi = hdd[i] + kp[i] * ei
-            # integral channel
-            if i_kind == 2:
-                vi += ki[i] * Fi[i]
-            else:
-                base = 7 + i * nI
-                yi = iD * ei
-                for r in range(nI):
-                    yi += iC[r] * y[base + r]
-                    acc = iB[r] * ei
-                    for c in range(nI):
-                        acc += iA[r, c] * y[base + c]
-                    dy[base + r] = acc
-                vi += ki[i] * yi
-            # derivative channel
-            if d_kind == 2:
-                vi += kd[i] * Fd[i]
-            else:
-                base = 7 + 3 * nI + i * nD
-                yd = dD * ei
-                for r in range(nD):
-                    yd += dC[r] * y[base + r]
-                    acc = dB[r] * ei
-                    for c in range(nD):
-                        acc += dA[r, c] * y[base + c]
-                    dy[base + r] = acc
-                if d_kind == 1 and dstage > 0.0:
-                    # Derivative block at a minor step: (u(t) - u(T_prev)) / (t - T_prev)
-                    vi += kd[i] * (yd - dblk[1, i]) * dstage
-                elif d_kind == 1 or d_kind == 3:
-                    # major step (or the held quotient): the last major step's output
-                    vi += kd[i] * dblk[0, i]
-                else:
-                    vi += kd[i] * yd
-            if i == 0:
-                v0 = vi
-            elif i == 1:
-                v1 = vi
-            else:
-                v2 = vi
-        # null-space home task (uam.ik.home_task): U = U0 + J# (v - J U0),
-        # U0 = k0 (qt - q) on theta1..theta3 (T(q)^-1 is the identity there)
-        n4 = 0.0
-        n5 = 0.0
-        n6 = 0.0
-        if k0 > 0.0:
-            n4 = k0 * (qt[0] - y[4])
-            n5 = k0 * (qt[1] - y[5])
-            n6 = k0 * (qt[2] - y[6])
-            v0 -= J[0, 4] * n4 + J[0, 5] * n5 + J[0, 6] * n6
-            v1 -= J[1, 4] * n4 + J[1, 5] * n5 + J[1, 6] * n6
-            v2 -= J[2, 4] * n4 + J[2, 5] * n5 + J[2, 6] * n6
-        ia = 7 + 3 * nI + 3 * nD
-        for j in range(7):
-            u = P[j, 0] * v0 + P[j, 1] * v1 + P[j, 2] * v2
-            if j == 4:
-                u += n4
-            elif j == 5:
-                u += n5
-            elif j == 6:
-                u += n6
-            if u > sat[j]:
-                u = sat[j]
-            elif u < -sat[j]:
-                u = -sat[j]
-            if lag and tau[j] > 0.0:
-                dy[ia + j] = (u - y[ia + j]) / tau[j]
-                U[j] = y[ia + j]
-            else:
-                dy[ia + j] = 0.0
-                U[j] = u
-        for i in range(3):
-            dy[ia + 7 + i] = e[i] * e[i]  # ISE integrator states
-        for j in range(4, 7):
-            qj = y[j]
-            if (qj >= jhi[j - 4] and U[j] > 0.0) or (qj <= jlo[j - 4] and U[j] < 0.0):
-                U[j] = 0.0
-        c = math.cos(y[3])
-        s = math.sin(y[3])
-        dy[0] = c * U[0] - s * U[1]
-        dy[1] = s * U[0] + c * U[1]
-        for j in range(2, 7):
-            dy[j] = U[j]
-        return True
-
-
-    @numba.njit
-    def _rk_step(y, n, dt, tab, traj, Fi, Fd, dblk, ctrl, kinds, opts, work, U0, e0, K, ytmp,
-                 ynew, hd):  # pragma: no cover - compiled
-        """One explicit RK step from ``t_n``; ``U0``/``e0`` get the first-stage values."""
-        cs, A, bw = tab
-        hs, hds, stepv = traj
-        jlo = opts[2]
-        jhi = opts[3]
-        U = work[4]
-        e = work[5]
-        ns = cs.shape[0]
-        ny = y.shape[0]
-        for s in range(ns):
-            for k in range(ny):
-                acc = y[k]
-                for r in range(s):
-                    acc += dt * A[s, r] * K[r, k]
-                ytmp[k] = acc
-            for i in range(3):
-                hd[i] = hs[s, n, i] + stepv[n, i]
-            dstage = 1.0 / (cs[s] * dt) if cs[s] > 0.0 else 0.0
-            ok = _rhs(ytmp, hd, hds[s, n], Fi, Fd, dblk, dstage, ctrl, kinds, opts, work,
-                      K[s])
-            if not ok:
-                return False
-            if s == 0:
-                for j in range(7):
-                    U0[j] = U[j]
-                for i in range(3):
-                    e0[i] = e[i]
-        for k in range(ny):
-            acc = y[k]
-            for s in range(ns):
-                acc += dt * bw[s] * K[s, k]
-            ynew[k] = acc
-        for j in range(4, 7):
-            if ynew[j] > jhi[j - 4]:
-                ynew[j] = jhi[j - 4]
-            elif ynew[j] < jlo[j - 4]:
-                ynew[j] = jlo[j - 4]
-        return True
-
-
-    @numba.njit
-    def _impulse(y, a, lam2, jlo, jhi, J, P, winv, L):  # pragma: no cover - compiled
-        """Move ``q`` along ``dq/ds = T(q) J#(q) a``, ``s`` in [0, 1] (RK4, 16 substeps)."""
-        m = 16
-        ds = 1.0 / m
-        q = np.empty(7)
-        k = np.empty((4, 7))
-        for _ in range(m):
-            for st in range(4):
-                for j in range(7):
-                    q[j] = y[j]
-                    if st == 1 or st == 2:
-                        q[j] += 0.5 * ds * k[st - 1, j]
-                    elif st == 3:
-                        q[j] += ds * k[2, j]
-                jac(q, L[0], L[1], L[2], L[3], J)
-                if pinv_nb(J, winv, lam2, P) < 0.0:
-                    return False
-                u = np.empty(7)
-                for j in range(7):
-                    u[j] = P[j, 0] * a[0] + P[j, 1] * a[1] + P[j, 2] * a[2]
-                c = math.cos(q[3])
-                s = math.sin(q[3])
-                k[st, 0] = c * u[0] - s * u[1]
-                k[st, 1] = s * u[0] + c * u[1]
-                for j in range(2, 7):
-                    k[st, j] = u[j]
-            for j in range(7):
-                y[j] += ds * (k[0, j] + 2.0 * k[1, j] + 2.0 * k[2, j] + k[3, j]) / 6.0
-        for j in range(4, 7):
-            y[j] = min(max(y[j], jlo[j - 4]), jhi[j - 4])
-        return True
-
-
-    @numba.njit
-    def _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, kp, ki, kd, iA, iB, iC, iD,
-             dA, dB, dC, dD, i_kind, d_kind, lam2, Wi, K0, QT, sat, tau, lag, jlo, jhi, impulsive,
-             dblock, Fbar, wkI, wjI, wkD, wjD, sig, jmpI, jmpD, farI, farD, eprev, Q, Uo, H,
-             E, EM, HD, Fo, IS, status, fail_n, L):  # pragma: no cover - compiled
-        """Integrate grid points ``n0 <= n < n1`` for every batch member."""
-        nb = Y.shape[0]
-        ny = Y.shape[1]
-        ns = cs.shape[0]
-        h = np.empty(3)
-        J = np.empty((3, 7))
-        P = np.empty((7, 3))
-        winv = np.ones(7)
-        U = np.empty(7)
-        U0 = np.empty(7)
-        K = np.empty((ns, ny))
-        ytmp = np.empty(ny)
-        ynew = np.empty(ny)
-        e = np.empty(3)
-        e0 = np.empty(3)
-        Fi = np.zeros(3)
-        Fd = np.zeros(3)
-        histI = np.zeros(3)
-        histD = np.zeros(3)
-        slope = np.zeros(3)
-        res = np.zeros(3)
-        prev_slope = np.zeros(3)
-        prev_res = np.zeros(3)
-        hdv = np.empty(3)
-        exact = i_kind == 2 or d_kind == 2
-        nI = iA.shape[1]
-        nD = dA.shape[1]
-        tab = (cs, A, bw)
-        traj = (hs, hds, stepv)
-        kinds = (i_kind, d_kind, lag)
-        opts = (sat, tau, jlo, jhi)
-        work = (h, J, P, winv, U, e, L)
-        for b in range(nb):
-            if status[b] != 0:
-                continue
-            y = Y[b]
-            ctrl = (kp[b], ki[b], kd[b], iA[b], iB[b], iC[b], iD[b], dA[b], dB[b], dC[b], dD[b],
-                    lam2[b], K0[b], QT[b])
-            for j in range(7):
-                winv[j] = Wi[b, j]  # diagonal of W^-1 of this member (shared by work)
-            for n in range(n0, n1):
-                # --- left limit of the error (reference before the step, h before an impulse)
-                fk(y[:7], L[0], L[1], L[2], L[3], h)
-                for i in range(3):
-                    prev = stepv[n - 1, i] if n > 0 else stepv[0, i]
-                    EM[b, n, i] = pos[n, i] + prev - h[i]
-                # --- events at the grid point: impulsive feed-forward
-                dh0 = 0.0
-                dh1 = 0.0
-                dh2 = 0.0
-                if impulsive and (jump[n, 0] != 0.0 or jump[n, 1] != 0.0 or jump[n, 2] != 0.0):
-                    hb0, hb1, hb2 = h[0], h[1], h[2]
-                    if not _impulse(y, jump[n], lam2[b], jlo, jhi, J, P, winv, L):
-                        status[b] = 3
-                        fail_n[b] = n
-                        break
-                    fk(y[:7], L[0], L[1], L[2], L[3], h)
-                    dh0, dh1, dh2 = h[0] - hb0, h[1] - hb1, h[2] - hb2
-                dh = (dh0, dh1, dh2)
-                # --- record the grid point
-                for i in range(3):
-                    hdn = pos[n, i] + stepv[n, i]
-                    HD[b, n, i] = hdn
-                    H[b, n, i] = h[i]
-                    E[b, n, i] = hdn - h[i]
-                for j in range(7):
-                    Q[b, n, j] = y[j]
-                for i in range(3):
-                    IS[b, n, i] = y[ny - 3 + i]
-                # --- Derivative block at the major step t_n: output (u_n - u_n-1) / dt,
-                # then T_prev = t_n and u(T_prev) = u_n for the stages of this step
-                if d_kind == 1 or d_kind == 3:
-                    for i in range(3):
-                        base = 7 + 3 * nI + i * nD
-                        yd = dD[b] * E[b, n, i]
-                        for r in range(nD):
-                            yd += dC[b, r] * y[base + r]
-                        if n == 0:
-                            dblock[b, 0, i] = 0.0
-                        else:
-                            dblock[b, 0, i] = (yd - dblock[b, 1, i]) / (t[n] - t[n - 1])
-                        dblock[b, 1, i] = yd
-                if n == N:
-                    # final point: input with the last interval's fractional terms
-                    hd = np.empty(3)
-                    for i in range(3):
-                        hd[i] = HD[b, n, i]
-                        Fi[i] = Fbar[b, 0, i]
-                        Fd[i] = Fbar[b, 1, i]
-                        Fo[b, n, 0, i] = Fi[i]
-                        Fo[b, n, 1, i] = Fd[i]
-                    ok = _rhs(y, hd, hds[ns, n - 1], Fi, Fd, dblock[b], 0.0, ctrl, kinds, opts,
-                              work, K[0])
-                    for j in range(7):
-                        Uo[b, n, j] = U[j]
-                    break
-                dt = t[n + 1] - t[n]
-                if not exact:
-                    ok = _rk_step(y, n, dt, tab, traj, Fi, Fd, dblock[b], ctrl, kinds, opts,
-                                  work, U0, e0, K, ytmp, ynew, hdv)
-                    if not ok:
-                        status[b] = 3
-                        fail_n[b] = n
-                        break
-                else:
-                    # jumps of the error at t_n (reference jump minus the h jump of an impulse)
-                    for i in range(3):
-                        a_e = jump[n, i] - dh[i]
-                        if n == 0:
-                            jmpI[b, i, 0] = E[b, 0, i]
-                            jmpD[b, i, 0] = 0.0
-                        else:
-                            jmpI[b, i, n] = a_e
-                            jmpD[b, i, n] = a_e
-                        eprev[b, i] = E[b, n, i]
-                        # near field of the history (this block), far field precomputed
-                        sI = farI[b, i, n]
-                        sD = farD[b, i, n]
-                        for m in range(n0, n):
-                            sI += wkI[b, n - m] * sig[b, i, m]
-                            sD += wkD[b, n - m] * sig[b, i, m]
-                        for m in range(n0, n + 1):
-                            sI += wjI[b, n - m] * jmpI[b, i, m]
-                            sD += wjD[b, n - m] * jmpD[b, i, m]
-                        histI[i] = sI
-                        histD[i] = sD
-                        # predictor: linear extrapolation of the slope (not across a jump)
-                        if n > 1 and jump[n, i] == 0.0 and jump[n - 1, i] == 0.0:
-                            slope[i] = 2.0 * sig[b, i, n - 1] - sig[b, i, n - 2]
-                        elif n > 0:
-                            slope[i] = sig[b, i, n - 1]
-                        else:
-                            slope[i] = 0.0
-                    converged = False
-                    for it in range(_MAXIT):
-                        for i in range(3):
-                            Fi[i] = histI[i] + wkI[b, 0] * slope[i]
-                            Fd[i] = histD[i] + wkD[b, 0] * slope[i]
-                        ok = _rk_step(y, n, dt, tab, traj, Fi, Fd, dblock[b], ctrl, kinds,
-                                      opts, work, U0, e0, K, ytmp, ynew, hdv)
-                        if not ok:
-                            break
-                        fk(ynew[:7], L[0], L[1], L[2], L[3], h)
-                        worst = 0.0
-                        for i in range(3):
-                            e_new = pos[n + 1, i] + stepv[n, i] - h[i]
-                            r = (e_new - eprev[b, i]) / dt - slope[i]
-                            # residual r(slope) has dr/dslope in [-c, -1] (c: the task-space
-                            # dynamics without lag or saturation); secant estimate, clamped
-                            c = 1.0 + (ki[b, i] * wkI[b, 0] + kd[b, i] * wkD[b, 0]) * (
-                                1.0 - 0.5 * kp[b, i] * dt)
-                            drd = -c
-                            if it > 0 and slope[i] != prev_slope[i]:
-                                drd = (r - prev_res[i]) / (slope[i] - prev_slope[i])
-                                drd = min(-1.0, max(-c, drd))
-                            prev_slope[i] = slope[i]
-                            prev_res[i] = r
-                            res[i] = -r / drd
-                            err = abs(r) * dt / (1.0 + abs(e_new))
-                            if err > worst:
-                                worst = err
-                        if worst < 1e-13:
-                            converged = True
-                            break
-                        for i in range(3):
-                            slope[i] += res[i]
-                    if not ok:
-                        status[b] = 3
-                        fail_n[b] = n
-                        break
-                    if not converged:
-                        status[b] = 2
-                        fail_n[b] = n
-                        break
-                    for i in range(3):
-                        sig[b, i, n] = slope[i]
-                        Fbar[b, 0, i] = Fi[i]
-                        Fbar[b, 1, i] = Fd[i]
-                        Fo[b, n, 0, i] = Fi[i]
-                        Fo[b, n, 1, i] = Fd[i]
-                for j in range(7):
-                    Uo[b, n, j] = U0[j]
-                finite = True
-                for k in range(ny):
-                    if not (abs(ynew[k]) < 1e8):
-                        finite = False
-                if not finite:
-                    status[b] = 1
-                    fail_n[b] = n
-                    break
-                for k in range(ny):
-                    y[k] = ynew[k]
-        return 0
-
-    return _run, _rhs, _rk_step
-
-
-@functools.cache
-def _kernel(convention: str) -> Any:
-    """The simulation kernels of one convention (link lengths are arguments)."""
-    from .kinematics import _generic_nb
-
-    fk, jac = _generic_nb(convention)
-    return _build(fk, jac)
-
-
-# ---------------------------------------------------------------------- weights
-def _product_weights(alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]:
-    """Interval-averaged product-integration weights of ``D^alpha``.
-
-    For the error written as slopes ``sigma_j`` on ``[t_j, t_j+1]`` plus jumps
-    ``a_m`` at ``t_m``, the average of ``D^alpha e`` (Caputo, ``alpha < 1``;
-    ``alpha < 0`` the Riemann–Liouville integral) over ``[t_n, t_n+1]`` is
-    ``sum_j sigma_j w_(n-j) + sum_m a_m v_(n-m)``. Returns ``(w, v)``.
-
-    The L1 scheme (Oldham and Spanier, 1974; Lin and Xu, J. Comput. Phys.
-    225, 2007) and the product-trapezoidal rule (Diethelm, Ford and Freed,
-    Nonlinear Dynamics 29, 2002), averaged over the interval.
-    """
-    m = np.arange(n, dtype=float)
-    p2 = 2.0 - alpha
-    w = np.empty(n)
-    w[0] = 1.0
-    mm = m[1:]
-    w[1:] = (mm + 1.0) ** p2 - 2.0 * mm**p2 + (mm - 1.0) ** p2
-    w *= dt ** (1.0 - alpha) / math.gamma(3.0 - alpha)
-    p1 = 1.0 - alpha
-    v = ((m + 1.0) ** p1 - m**p1) * dt ** (-alpha) / math.gamma(2.0 - alpha)
-    return w, v
-
-
-def _sample_weights(scheme: str, alpha: float, n: int, dt: float) -> tuple[NDArray, NDArray]:
-    """Sample-convolution weights in the slope/jump form of :func:`_product_weights`.
-
-    A convolution quadrature on the samples, ``h^-alpha sum_k omega_k z_(n+1-k)``
-    at ``t_n+1``, rewritten for ``z`` given by slopes and jumps: the weights are
-    the partial sums ``C_m`` of ``omega``, ``w_m = h^(1 - alpha) C_m`` and
-    ``v_m = h^-alpha C_(m+1)``. ``omega`` are the Grünwald–Letnikov weights
-    (``scheme="gl"``; Grünwald 1867, Letnikov 1868) or Lubich's fractional BDF2
-    weights (``"flmm"``; Ch. Lubich, "Discretized fractional calculus", SIAM J.
-    Math. Anal. 17(3), 1986), both from :mod:`fotf.weights`, without starting
-    weights (as :class:`fotf.operator.FractionalOperator`).
-    """
-    from fotf.weights import gl_weights, lubich_weights
-
-    omega = gl_weights(alpha, n + 1) if scheme == "gl" else lubich_weights(alpha, n + 1, 2)
-    C = np.cumsum(omega)
-    return C[:n] * dt ** (1.0 - alpha), C[1:] * dt ** (-alpha)
-
-
-class _FarField:
-    """FFT far field of the history sums (Hairer, Lubich and Schlichte).
-
-    E. Hairer, Ch. Lubich, M. Schlichte, "Fast numerical solution of nonlinear
-    Volterra convolution equations", SIAM J. Sci. Stat. Comput. 6(3), 1985: the
-    lower-triangular Toeplitz matrix is tiled with squares of doubling size;
-    after block ``k`` the square of size ``lowbit(k)`` blocks is added by FFT.
-    """
-
-    def __init__(self, weights: dict[str, NDArray], block: int) -> None:
-        self.w = weights  # name -> (B, Lw)
-        self.block = block
-        self._cache: dict[tuple[str, int], NDArray] = {}
-
-    def _wf(self, name: str, L: int) -> NDArray:
-        key = (name, L)
-        if key not in self._cache:
-            self._cache[key] = np.fft.rfft(self.w[name][:, : 2 * L], 2 * L)
-        return self._cache[key]
-
-    def update(self, k: int, sig, jmpI, jmpD, farI, farD) -> None:
-        s = k & -k
-        L = s * self.block
-        a = (k - s) * self.block
-        n_out = farI.shape[2]
-        lo, hi = k * self.block, min(k * self.block + L, n_out)
-        if lo >= hi:
-            return
-        X = np.fft.rfft(sig[:, :, a : a + L], 2 * L)
-        JI = np.fft.rfft(jmpI[:, :, a : a + L], 2 * L)
-        JD = np.fft.rfft(jmpD[:, :, a : a + L], 2 * L)
-        yI = np.fft.irfft(
-            X * self._wf("kI", L)[:, None, :] + JI * self._wf("jI", L)[:, None, :], 2 * L
-        )
-        yD = np.fft.irfft(
-            X * self._wf("kD", L)[:, None, :] + JD * self._wf("jD", L)[:, None, :], 2 * L
-        )
-        farI[:, :, lo:hi] += yI[:, :, L : L + hi - lo]
-        farD[:, :, lo:hi] += yD[:, :, L : L + hi - lo]
 
 
 # ------------------------------------------------------------------------ result
@@ -751,6 +253,84 @@ class SimulationResult:
 
 
 # --------------------------------------------------------------------- validation
+def _sample_reference(trajectory: Trajectory, t: NDArray, solver: str) -> Grid:
+    """The reference on the grid and at the solver's stage times."""
+    cs, A, bw = TABLEAUX[solver]
+    ns = cs.size
+    N = t.size - 1
+    dts = np.diff(t)
+    tst = (t[:-1, None] + cs[None, :] * dts[:, None]).T  # (ns, N)
+    vec = trajectory._call
+    hs = np.empty((ns, N, 3))
+    hds = np.empty((ns + 1, N, 3))
+    for s in range(ns):
+        hs[s] = vec(trajectory._position, "position", tst[s])
+        hds[s] = vec(trajectory._velocity, "velocity", tst[s])
+    pos = vec(trajectory._position, "position", t)
+    hds[ns] = vec(trajectory._velocity, "velocity", t[1:])  # at t_n+1, for the last record
+    stepv = trajectory.step_sum(t, side="right")
+    jump = np.zeros((N + 1, 3))
+    jump[1:] = np.diff(stepv, axis=0)
+    return Grid(t, cs, A, bw, hs, hds, pos, stepv, jump)
+
+
+def _fractional_weights(spec: dict[str, Any], N: int, dt: float) -> dict[str, NDArray]:
+    """Slope and jump weights of both exact channels of every member."""
+    B = len(spec["scheme"])
+    Lw = fm.padded_length(N)
+    wts = {name: np.zeros((B, Lw)) for name in ("kI", "jI", "kD", "jD")}
+    for b in range(B):
+        scheme = spec["scheme"][b]
+        for ch, order in (("I", spec["i_order"][b]), ("D", spec["d_order"][b])):
+            if scheme == "product":
+                wts["k" + ch][b], wts["j" + ch][b] = fm.product_weights(order, Lw, dt)
+            else:
+                wts["k" + ch][b], wts["j" + ch][b] = fm.sample_weights(scheme, order, Lw, dt)
+    return wts
+
+
+def _check_memory(t_final: float, dt: float, B: int, ns: int, ny: int, exact: bool,
+                  nsteps: int) -> None:
+    """ValueError before allocation when the run would need more than the memory limit."""
+    N = t_final / dt + nsteps
+    per_point = B * (7 + 7 + 3 * 6 + 6) + (2 * ns + 1) * 3 + 9  # records, reference
+    if exact:
+        per_point += B * (3 * 5 + 8)  # slopes, jumps, far field; four weight arrays of 2N
+    need = 8.0 * per_point * (N + 1) + 8.0 * B * ny
+    limit = float(get_default("uam.simulate.max_bytes", None))
+    if not need <= limit:
+        raise ValueError(
+            f"t_final / dt = {t_final!r} / {dt!r} = {t_final / dt:.3g} steps would need about "
+            f"{need / 1e9:.3g} GB for the simulation's histories, above the limit "
+            f"uam.simulate.max_bytes = {limit / 1e9:.3g} GB; increase dt or decrease t_final "
+            "(or raise the limit with fotf.config.set_defaults)"
+        )
+
+
+def _failure_reason(status: int, model: UAM, controller: Any, q: NDArray, dt: float) -> str:
+    """What failed, and for an overflow the likely cause."""
+    lengths = model.params.as_array()
+    J = model.jacobian(q) if np.all(np.isfinite(q)) else np.full((3, 7), np.nan)
+    big_kinematics = not np.all(np.isfinite(J)) or np.max(np.abs(J)) > 1e100
+    if status == _SINGULAR and not big_kinematics:
+        return _REASONS[status]
+    if status == _NOCONV:
+        return _REASONS[status]
+    gains = {name: float(np.max(getattr(controller, name))) for name in ("kp", "ki", "kd")}
+    name, gain = max(gains.items(), key=lambda kv: kv[1])
+    if big_kinematics or np.max(np.abs(lengths)) > 1e6:
+        cause = (f"the link lengths (l1, l2, l3, lc) = {lengths.tolist()} m are too large "
+                 "(J(q) overflows)")
+    elif gain * dt > 10.0:
+        cause = (f"the gain {name} = {gain:g} is too large for dt = {dt:g} "
+                 f"({name} * dt = {gain * dt:.3g}; an explicit step needs it of order 1 or "
+                 "less)")
+    else:
+        cause = "the closed loop is unstable with these gains, solver and dt"
+    return (f"the state overflowed (non-finite or above {STATE_LIMIT:g} in magnitude); likely "
+            f"cause: {cause}")
+
+
 def _positive_real(value: Any, name: str) -> float:
     if not isinstance(value, numbers.Real) or isinstance(value, bool):
         raise TypeError(f"{name} must be a positive real number, got {value!r}")
@@ -1009,109 +589,68 @@ def simulate_batch(
             f"{np.column_stack([jlo, jhi]).tolist()}; pass a q0 inside the limits"
         )
 
-    t = _grid(trajectory, t_final, dt, hold_steps_in_stages, exact)
-    N = t.size - 1
-    cs, A, bw = _TABLEAUX[solver]
-    ns = cs.size
-    dts = np.diff(t)
-    tst = (t[:-1, None] + cs[None, :] * dts[:, None]).T  # (ns, N)
-    vec = trajectory._call
-    hs = np.empty((ns, N, 3))
-    hds = np.empty((ns + 1, N, 3))
-    for s in range(ns):
-        hs[s] = vec(trajectory._position, "position", tst[s])
-        hds[s] = vec(trajectory._velocity, "velocity", tst[s])
-    pos = vec(trajectory._position, "position", t)
-    hds[ns] = vec(trajectory._velocity, "velocity", t[1:])  # at t_n+1, for the last record
-    stepv = trajectory.step_sum(t, side="right")
-    jump = np.zeros((N + 1, 3))
-    jump[1:] = np.diff(stepv, axis=0)
-
     B = len(controllers)
     nI, nD = spec["nI"], spec["nD"]
-    ia = 7 + 3 * nI + 3 * nD
-    ny = ia + 7 + 3  # q, filter states, lag states, ISE integrators
+    ns = TABLEAUX[solver][0].size
+    ny = 7 + 3 * nI + 3 * nD + 7 + 3  # q, filter states, lag states, ISE integrators
+    _check_memory(t_final, dt, B, ns, ny, exact, len(trajectory.step_times))
+    t = _grid(trajectory, t_final, dt, hold_steps_in_stages, exact)
+    N = t.size - 1
+    grid = _sample_reference(trajectory, t, solver)
+    ia = ny - 10
     Y = np.zeros((B, ny))
     Y[:, :7] = q_init
-    _run = _kernel(model.convention)[0]
-    lengths = model.params.as_array()
     null_target = np.array([model.qh[4:] if qt is None else qt for qt in spec["null_target"]])
     if lag:
         # the lag starts in steady state with the command at t = 0 (terms of the
         # derivative/fractional channels taken as zero)
         J = model.jacobian(q_init)
-        e0 = pos[0] + stepv[0] - model.fkine(q_init)
+        e0 = grid.pos[0] + grid.stepv[0] - model.fkine(q_init)
         for b in range(B):
-            v = hds[0, 0] + spec["kp"][b] * e0
+            v = grid.hds[0, 0] + spec["kp"][b] * e0
             Jw = J * spec["winv"][b]
             Pb = Jw.T @ np.linalg.inv(Jw @ J.T + spec["lam2"][b] * np.eye(3))
             u0 = np.zeros(7)
             u0[4:] = spec["null_gain"][b] * (null_target[b] - q_init[4:])
             u = np.clip(u0 + Pb @ (v - J @ u0), -sat, sat)
             Y[b, ia:ia + 7] = np.where(tau > 0, u, 0.0)
-    Npad = ((N + _BLOCK - 1) // _BLOCK) * _BLOCK if exact else 1
-    Lw = 2 * Npad if exact else 1
-    wts = {"kI": np.zeros((B, Lw)), "jI": np.zeros((B, Lw)), "kD": np.zeros((B, Lw)),
-           "jD": np.zeros((B, Lw))}
+    plant = Plant(CONVENTIONS.index(model.convention), model.params.as_array(), sat, tau, lag,
+                  jlo, jhi)
+    law = Law(spec["kp"], spec["ki"], spec["kd"], spec["lam2"], spec["winv"],
+              spec["null_gain"], null_target, bool(spec["impulsive"]))
+    chans = Channels(
+        Channel(int(spec["i_kind"]), spec["iA"], spec["iB"], spec["iC"], spec["iD"]),
+        Channel(int(spec["d_kind"]), spec["dA"], spec["dB"], spec["dC"], spec["dD"]),
+    )
+    mem = fm.allocate(B, N, _fractional_weights(spec, N, dt) if exact else None)
+    state = State(Y, np.zeros((B, 2, 3)))
+    rec = Record(*(np.zeros((B, N + 1, k)) for k in (7, 7, 3, 3, 3, 3)),
+                 np.zeros((B, N + 1, 2, 3)), np.zeros((B, N + 1, 3)),
+                 np.zeros(B, dtype=np.int64), np.full(B, -1, dtype=np.int64))
     if exact:
-        for b in range(B):
-            scheme = spec["scheme"][b]
-            for ch, order in (("I", spec["i_order"][b]), ("D", spec["d_order"][b])):
-                if scheme == "product":
-                    wts["k" + ch][b], wts["j" + ch][b] = _product_weights(order, Lw, dt)
-                else:
-                    wts["k" + ch][b], wts["j" + ch][b] = _sample_weights(scheme, order, Lw, dt)
-    sig = np.zeros((B, 3, Npad))
-    jmpI = np.zeros((B, 3, Npad))
-    jmpD = np.zeros((B, 3, Npad))
-    farI = np.zeros((B, 3, Npad))
-    farD = np.zeros((B, 3, Npad))
-    Q = np.zeros((B, N + 1, 7))
-    Uo = np.zeros((B, N + 1, 7))
-    H = np.zeros((B, N + 1, 3))
-    E = np.zeros((B, N + 1, 3))
-    EM = np.zeros((B, N + 1, 3))
-    Fo = np.zeros((B, N + 1, 2, 3))
-    IS = np.zeros((B, N + 1, 3))
-    HD = np.zeros((B, N + 1, 3))
-    status = np.zeros(B, dtype=np.int64)
-    fail_n = np.full(B, -1, dtype=np.int64)
-    dblock = np.zeros((B, 2, 3))
-    Fbar = np.zeros((B, 2, 3))
-    eprev = np.zeros((B, 3))
-
-    def call(n0: int, n1: int) -> None:
-        _run(n0, n1, N, t, cs, A, bw, hs, hds, pos, stepv, jump, Y, spec["kp"], spec["ki"],
-             spec["kd"], spec["iA"], spec["iB"], spec["iC"], spec["iD"], spec["dA"],
-             spec["dB"], spec["dC"], spec["dD"], spec["i_kind"], spec["d_kind"], spec["lam2"],
-             spec["winv"], spec["null_gain"], null_target,
-             sat, tau, lag, jlo, jhi, spec["impulsive"], dblock, Fbar, wts["kI"],
-             wts["jI"], wts["kD"], wts["jD"], sig, jmpI, jmpD, farI, farD, eprev, Q, Uo,
-             H, E, EM, HD, Fo, IS, status, fail_n, lengths)
-
-    if exact:
-        far = _FarField(wts, _BLOCK)
-        nblocks = Npad // _BLOCK
+        far = fm.FarField(mem)
+        nblocks = mem.sig.shape[2] // fm.BLOCK
         for k in range(nblocks):
             if k > 0:
-                far.update(k, sig, jmpI, jmpD, farI, farD)
-            n0 = k * _BLOCK
-            n1 = min(n0 + _BLOCK, N) if k < nblocks - 1 else N + 1
-            call(n0, n1)
-            if np.any(status != _OK):
+                far.update(k)
+            n0 = k * fm.BLOCK
+            n1 = min(n0 + fm.BLOCK, N) if k < nblocks - 1 else N + 1
+            run_block(n0, n1, grid, plant, law, chans, mem, state, rec)
+            if np.any(rec.status != _OK):
                 break
     else:
-        call(0, N + 1)
+        run_block(0, N + 1, grid, plant, law, chans, mem, state, rec)
     for b in range(B):
-        if status[b] != _OK:
-            n = int(fail_n[b])
+        if rec.status[b] != _OK:
+            n = int(rec.fail_n[b])
             raise SimulationDivergedError(
                 f"simulation failed at t = {t[n]:.6g} s (controller {b}): "
-                f"{_REASONS[int(status[b])]}",
+                + _failure_reason(int(rec.status[b]), model, controllers[b], Y[b, :7], dt),
                 float(t[n]),
                 Y[b, :7].copy(),
                 b,
             )
+    Q, Uo, H, E, EM, HD, Fo, IS = rec[:8]
     steps = tuple(ts for ts in trajectory.step_times if 0 < ts <= t_final)
     options = {
         "velocity_lag": None if not lag else tau.copy(),

@@ -111,9 +111,9 @@ def derivative_block_gain(solver: str, kd: float) -> float:
     >>> derivative_block_gain("rk4", 1.0) == 0.0
     True
     """
-    from uam.simulate import _TABLEAUX
+    from uam.solvers import TABLEAUX
 
-    b = _TABLEAUX[solver][2]
+    b = TABLEAUX[solver][2]
     return float(sum(bs * kd ** (s + 1) * (-1) ** s for s, bs in enumerate(b)))
 
 

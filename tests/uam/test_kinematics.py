@@ -372,3 +372,30 @@ def test_arm_subjacobian_singular_configuration(convention, q_singular):
     Ja = model.jacobian(np.array(q_singular, dtype=float))[:, 4:]
     assert np.linalg.svd(Ja, compute_uv=False)[-1] < 1e-15
     assert np.linalg.svd(model.jacobian(model.qh)[:, 4:], compute_uv=False)[-1] > 1e-2
+
+
+def test_generated_module_is_the_generators_output():
+    # uam/_kinematics_generated.py is written from the sympy model so that numba can
+    # cache the kernels; it must not drift from the expressions
+    from pathlib import Path
+
+    import uam.kinematics as kin
+
+    path = Path(kin.__file__).parent / kin._GENERATED_MODULE
+    assert path.read_text(encoding="utf-8") == kin._module_source(), (
+        "regenerate with: python -c 'import uam.kinematics as k; k._write_generated_module()'"
+    )
+
+
+@pytest.mark.parametrize("convention", ["paper", "geometric"])
+def test_run_time_convention_kernels_match_the_model(convention):
+    from uam._kinematics_generated import fkine_nb, jacobian_nb
+
+    model = UAM(UAMParams(l1=0.3, l2=0.4, l3=0.2, lc=0.1), convention=convention)
+    q = np.array([0.1, -0.2, 0.3, 0.4, 0.5, -0.6, 0.7])
+    h, J = np.empty(3), np.empty((3, 7))
+    conv = ("paper", "geometric").index(convention)
+    fkine_nb(conv, q, model.params.as_array(), h)
+    jacobian_nb(conv, q, model.params.as_array(), J)
+    np.testing.assert_allclose(h, model.fkine(q), rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(J, model.jacobian(q), rtol=1e-15, atol=1e-15)

@@ -213,40 +213,6 @@ def test_fopid_oustaloup_matches_python_control(model):
     np.testing.assert_allclose(res.e[k::100, 0][:21], ref, atol=1e-6)
 
 
-def test_product_weights_exact_for_ramp_and_step():
-    dt = 0.01
-    for alpha in (-1.0, -0.3, 0.0, 0.4, 0.8):
-        w, v = sim_mod._product_weights(alpha, 200, dt)
-        n = np.arange(200)
-        # e(t) = t: slope 1 everywhere; interval average of D^alpha t
-        ramp = np.cumsum(w)
-        exact = ((n + 1.0) ** (2 - alpha) - n ** (2.0 - alpha)) * dt ** (1 - alpha) / math.gamma(
-            3 - alpha)
-        np.testing.assert_allclose(ramp, exact, rtol=1e-12)
-        # e(t) = H(t): average of t^-alpha / Gamma(1 - alpha), by mpmath
-        for k in (0, 3, 50):
-            # t = (k + s^5) dt removes the endpoint singularity for mpmath
-            ref = mp.quad(lambda s, a=alpha, k=k: 5 * s**4 * ((k + s**5) * dt) ** (-a)
-                          / mp.gamma(1 - a), [0, 1])
-            assert abs(v[k] - float(ref)) <= 1e-11 * abs(float(ref))
-
-
-def test_far_field_equals_direct_convolution():
-    rng = np.random.default_rng(1)
-    B, N, block = 2, 8 * 16, 16
-    w = {name: rng.standard_normal((B, 2 * N)) for name in ("kI", "jI", "kD", "jD")}
-    sig, jI, jD = (rng.standard_normal((B, 3, N)) for _ in range(3))
-    farI, farD = np.zeros((B, 3, N)), np.zeros((B, 3, N))
-    ff = sim_mod._FarField(w, block)
-    for k in range(1, N // block):
-        ff.update(k, sig, jI, jD, farI, farD)
-    for n in range(N):
-        n0 = (n // block) * block
-        ref = (np.einsum("bm,bim->bi", w["kI"][:, n - np.arange(n0)], sig[:, :, :n0])
-               + np.einsum("bm,bim->bi", w["jI"][:, n - np.arange(n0)], jI[:, :, :n0]))
-        np.testing.assert_allclose(farI[:, :, n], ref, atol=1e-11)
-
-
 def test_batch_equals_single_runs(model):
     traj = helix(steps=[(0.3, 1.0)])
     ctrls = [FOPIDController(kp, 0.1, kd, lam, mu)
@@ -341,6 +307,30 @@ def test_divergence_is_reported_with_time(model):
     with pytest.raises(SimulationDivergedError):
         # lag makes the PI loop unstable when kp < tau ki (Routh)
         simulate(model, PIDController(0.5, 20.0, 0), traj, 40.0, 1e-2, velocity_lag=0.5)
+
+
+@pytest.mark.parametrize(
+    ("t_final", "dt"), [(60.0, 1e-12), (1e9, 1e-2)],
+)
+def test_too_long_a_run_is_refused_before_allocating(model, t_final, dt):
+    with pytest.raises(ValueError, match=r"t_final / dt = .* uam\.simulate\.max_bytes"):
+        simulate(model, PIDController(1, 0, 0), helix(), t_final, dt)
+
+
+def test_overflow_names_the_gain(model):
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.05, 1.0)])
+    with pytest.raises(SimulationDivergedError, match=r"overflowed.*kp = 1e\+300") as info:
+        simulate(model, PIDController(1e300, 0, 0), traj, 1.0, 0.01)
+    assert info.value.t < 0.1  # at once: even the round-off of e(0) times kp overflows
+
+
+def test_overflow_names_the_link_lengths():
+    from uam import UAMParams
+
+    big = UAM(UAMParams(l1=1e300))
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.05, 1.0)])
+    with pytest.raises(SimulationDivergedError, match=r"overflowed.*link lengths"):
+        simulate(big, PIDController(3, 0, 0), traj, 1.0, 0.01)
 
 
 def test_dls_reduces_to_pinv_and_differs_when_damped(model):

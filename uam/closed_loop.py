@@ -1,0 +1,157 @@
+r"""The compiled loop over the grid and the batch: events, records, steps.
+
+:func:`run_block` advances every member of a batch over grid points
+``n0 <= n < n1``: at each grid point the left limit of the error is recorded, an
+impulsive feed-forward moves the configuration (:func:`uam.plant.impulse`), the
+sample is recorded, the channels' major-step memories are updated
+(:func:`uam.realisations.major_update`), and the step to ``t_n+1`` is taken by the
+solver (:func:`uam.solvers.rk_step`) or, with exact fractional channels, by the
+implicit step of :mod:`uam.fractional_memory`.
+
+Its arguments are a few named tuples (:class:`uam.solvers.Grid`,
+:class:`uam.plant.Plant`, :class:`uam.control_law.Law`,
+:class:`uam.control_law.Channels`, :class:`uam.fractional_memory.Memory`,
+:class:`State`, :class:`Record`): numba compiles named tuples of arrays as typed
+structures, caches functions that take them (``cache=True``), and their fields are
+read by name.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba
+import numpy as np
+
+from ._kinematics_generated import fkine_nb
+from .control_law import make_work, rhs
+from .fractional_memory import implicit_step, record_jumps
+from .plant import impulse
+from .realisations import EXACT, major_update
+from .solvers import OK, OVERFLOW, SINGULAR, STATE_LIMIT, rk_step
+
+
+class State(NamedTuple):
+    """The solver state ``Y`` (B, ny) and the Derivative-block memory (B, 2, 3)."""
+
+    Y: np.ndarray
+    dblock: np.ndarray
+
+
+class Record(NamedTuple):
+    """Outputs over the batch: histories (B, N+1, ...), ``status`` and ``fail_n`` (B,)."""
+
+    Q: np.ndarray
+    U: np.ndarray
+    H: np.ndarray
+    E: np.ndarray
+    EM: np.ndarray
+    HD: np.ndarray
+    F: np.ndarray
+    IS: np.ndarray
+    status: np.ndarray
+    fail_n: np.ndarray
+
+
+@numba.njit(cache=True)
+def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no cover
+    """Integrate grid points ``n0 <= n < n1`` for every batch member still running."""
+    Y = state.Y
+    nb = Y.shape[0]
+    ny = Y.shape[1]
+    ns = grid.c.shape[0]
+    N = grid.t.shape[0] - 1
+    work = make_work(ns, ny)
+    exact = chans.i.kind == EXACT or chans.d.kind == EXACT
+    nI = chans.i.A.shape[1]
+    nD = chans.d.A.shape[1]
+    dh = np.zeros(3)
+    a_n = np.zeros(3)
+    h = work.h
+    for b in range(nb):
+        if rec.status[b] != OK:
+            continue
+        y = Y[b]
+        for j in range(7):
+            work.winv[j] = law.winv[b, j]
+        for k in range(3):
+            work.dblk[0, k] = state.dblock[b, 0, k]
+            work.dblk[1, k] = state.dblock[b, 1, k]
+        for n in range(n0, n1):
+            # --- left limit of the error (reference before the step, h before an impulse)
+            fkine_nb(plant.conv, y, plant.L, h)
+            for i in range(3):
+                prev = grid.stepv[n - 1, i] if n > 0 else grid.stepv[0, i]
+                rec.EM[b, n, i] = grid.pos[n, i] + prev - h[i]
+            # --- events at the grid point: impulsive feed-forward
+            for i in range(3):
+                dh[i] = 0.0
+            if law.impulsive and (grid.jump[n, 0] != 0.0 or grid.jump[n, 1] != 0.0
+                                  or grid.jump[n, 2] != 0.0):
+                hb0, hb1, hb2 = h[0], h[1], h[2]
+                if not impulse(plant, y, grid.jump[n], law.lam2[b], work):
+                    rec.status[b] = SINGULAR
+                    rec.fail_n[b] = n
+                    break
+                fkine_nb(plant.conv, y, plant.L, h)
+                dh[0], dh[1], dh[2] = h[0] - hb0, h[1] - hb1, h[2] - hb2
+            # --- record the grid point
+            for i in range(3):
+                hdn = grid.pos[n, i] + grid.stepv[n, i]
+                rec.HD[b, n, i] = hdn
+                rec.H[b, n, i] = h[i]
+                rec.E[b, n, i] = hdn - h[i]
+            for j in range(7):
+                rec.Q[b, n, j] = y[j]
+            for i in range(3):
+                rec.IS[b, n, i] = y[ny - 3 + i]
+            # --- major-step memories of the channels (Derivative block)
+            dt_prev = grid.t[n] - grid.t[n - 1] if n > 0 else 0.0
+            for i in range(3):
+                major_update(chans.d, b, i, rec.E[b, n, i], y, 7 + 3 * nI + i * nD, dt_prev,
+                             work)
+            if n == N:
+                # final point: input with the last interval's fractional terms
+                for i in range(3):
+                    work.hd[i] = rec.HD[b, n, i]
+                    work.hdd[i] = grid.hds[ns, n - 1, i]
+                    for c in range(2):
+                        work.F[c, i] = mem.Fbar[b, c, i]
+                        rec.F[b, n, c, i] = work.F[c, i]
+                work.dstage[0] = 0.0
+                rhs(y, b, law, chans, plant, work, work.K[0])
+                for j in range(7):
+                    rec.U[b, n, j] = work.U[j]
+                break
+            if not exact:
+                status = rk_step(y, n, grid.t[n + 1] - grid.t[n], b, grid, law, chans, plant,
+                                 work)
+            else:
+                # jumps of the error at t_n (reference jump minus the h jump of an impulse)
+                for i in range(3):
+                    a_n[i] = grid.jump[n, i] - dh[i]
+                record_jumps(mem, b, n, rec.E[b, n], a_n)
+                status = implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem)
+                if status == OK:
+                    for c in range(2):
+                        for i in range(3):
+                            rec.F[b, n, c, i] = work.F[c, i]
+            if status != OK:
+                rec.status[b] = status
+                rec.fail_n[b] = n
+                break
+            for j in range(7):
+                rec.U[b, n, j] = work.U0[j]
+            for k in range(ny):
+                if not (abs(work.ynew[k]) < STATE_LIMIT):
+                    rec.status[b] = OVERFLOW
+                    rec.fail_n[b] = n
+                    break
+            if rec.status[b] != OK:
+                break
+            for k in range(ny):
+                y[k] = work.ynew[k]
+        for k in range(3):
+            state.dblock[b, 0, k] = work.dblk[0, k]
+            state.dblock[b, 1, k] = work.dblk[1, k]
+    return 0
