@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import inspect
 import itertools
+import math
 import numbers
 import sys
 from collections.abc import Callable, Mapping, Sequence
@@ -168,8 +169,15 @@ def _frame(rows: dict[int, dict[str, Any]]) -> Any:
     return pd.DataFrame([rows[i] for i in order], index=pd.Index(order, name="index"))
 
 
-def _call(function: Callable, point: dict[str, Any]) -> Any:
-    return function(**point)
+def _call_chunk(function: Callable, points: list[dict[str, Any]]) -> tuple[list, Any]:
+    """Run consecutive points in one task; stop at the first failure and return it."""
+    out = []
+    for point in points:
+        try:
+            out.append(function(**point))
+        except Exception as exc:  # noqa: BLE001 - handed back to sweep, which raises
+            return out, exc
+    return out, None
 
 
 def sweep(
@@ -177,6 +185,7 @@ def sweep(
     grid: Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any]],
     executor: Executor | None = None,
     progress: bool = True,
+    chunksize: int | None = None,
 ) -> Any:
     """Evaluate `function` on every point of `grid`.
 
@@ -192,6 +201,9 @@ def sweep(
         ``Client.get_executor()`` spreads them over a cluster.
     progress : bool, default True
         A tqdm bar (never when stdout is not a terminal).
+    chunksize : int, optional
+        Consecutive points per executor task (default: the grid in about 64
+        tasks), which amortises the per-task cost of short points.
 
     Returns
     -------
@@ -223,6 +235,8 @@ def sweep(
         raise TypeError(f"function must be callable, got {function!r}")
     if executor is not None and not isinstance(executor, Executor):
         raise TypeError(f"executor must be a concurrent.futures.Executor, got {executor!r}")
+    if chunksize is not None and (not isinstance(chunksize, int) or chunksize < 1):
+        raise ValueError(f"chunksize must be an integer >= 1, got {chunksize!r}")
     points = grid_points(grid)
     _check_names(function, list(points[0]))
     from tqdm.auto import tqdm
@@ -247,30 +261,37 @@ def sweep(
                     fail(i, exc)
                 bar.update(1)
         else:
+            size = chunksize or max(1, math.ceil(len(points) / 64))
+            starts = range(0, len(points), size)
             futures: dict[Future, int] = {
-                executor.submit(_call, function, p): i for i, p in enumerate(points)
+                executor.submit(_call_chunk, function, points[i:i + size]): i for i in starts
             }
             pending = set(futures)
-            while pending:
+            failure: tuple[int, BaseException] | None = None
+            while pending and failure is None:
                 done, pending = wait(pending, return_when="FIRST_COMPLETED")
                 for fut in sorted(done, key=futures.get):
-                    i = futures[fut]
-                    exc = fut.exception()
-                    if exc is None:
-                        try:
-                            rows[i] = _row(points[i], fut.result())
-                        except Exception as bad:  # noqa: BLE001 - re-raised as SweepError
-                            exc = bad
-                    if exc is not None:
-                        for other in pending:
-                            other.cancel()
-                        # keep what the others finished meanwhile
-                        for other in pending:
-                            if other.done() and not other.cancelled() and not other.exception():
-                                j = futures[other]
-                                rows[j] = _row(points[j], other.result())
-                        fail(i, exc)
-                    bar.update(1)
+                    first = futures[fut]
+                    try:
+                        results, exc = fut.result()
+                        for k, out in enumerate(results):
+                            rows[first + k] = _row(points[first + k], out)
+                            bar.update(1)
+                        if exc is not None:
+                            failure = failure or (first + len(results), exc)
+                    except Exception as bad:  # noqa: BLE001 - re-raised as SweepError
+                        failure = failure or (first + sum(
+                            1 for j in range(first, first + size) if j in rows), bad)
+            if failure is not None:
+                for other in pending:
+                    other.cancel()
+                # keep what the chunks still running finish: nothing computed is lost
+                for other in pending:
+                    if not other.cancelled():
+                        results, _ = other.result()
+                        for k, out in enumerate(results):
+                            rows[futures[other] + k] = _row(points[futures[other] + k], out)
+                fail(*failure)
     return _frame(rows)
 
 

@@ -82,3 +82,19 @@ def test_csv_round_trip_and_parquet(tmp_path):
     pytest.importorskip("pyarrow")
     back = pd.read_parquet(write_table(df, tmp_path / "t.parquet"))
     pd.testing.assert_frame_equal(back, df)
+
+
+def test_chunked_tasks_keep_the_rows_before_the_failure():
+    with ThreadPoolExecutor(2) as ex:
+        df = sweep(affine, {"a": [1, 2, 3, 4, 5], "b": [1]}, ex, progress=False, chunksize=2)
+        pd.testing.assert_frame_equal(df, sweep(affine, {"a": [1, 2, 3, 4, 5], "b": [1]},
+                                                progress=False))
+        with pytest.raises(SweepError) as info:
+            sweep(fails_at_three, {"a": [1, 2, 3, 4, 5]}, ex, progress=False, chunksize=2)
+    err = info.value
+    assert err.point == {"a": 3} and err.index == 2
+    part = err.partial
+    assert {0, 1} <= set(part.index) and 3 not in part.index  # its chunk stopped at 3
+    assert part.loc[[0, 1], "sq"].tolist() == [1, 4]
+    with pytest.raises(ValueError, match="chunksize must be"):
+        sweep(affine, {"a": [1], "b": [1]}, ThreadPoolExecutor(1), chunksize=0)
