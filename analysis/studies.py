@@ -574,6 +574,53 @@ class PaperTuningStudy:
 
     _HEAD = ("case", "kp", "ki", "kd", "λ", "μ", "ISE tuned", "ISE paper's", "gain")
 
+    def matches(self, rtol: float = 0.05) -> list[str]:
+        """Cases whose tuned parameters are all within `rtol` of the paper's.
+
+        Parameters
+        ----------
+        rtol : float, default 0.05
+            Relative tolerance (absolute ``rtol`` for a paper value of 0).
+
+        Returns
+        -------
+        list of str
+            The case labels.
+
+        Examples
+        --------
+        >>> from analysis.studies import PaperTuningStudy
+        >>> PaperTuningStudy([]).matches()
+        []
+        """
+        out = []
+        for row in self.rows:
+            p = row["result"].params
+            if all(math.isclose(v, paper.GAINS[k], rel_tol=rtol, abs_tol=rtol)
+                   for k, v in p.items()):
+                out.append(row["case"])
+        return out
+
+    def verdict(self) -> str:
+        """One sentence: does ISE minimisation give the paper's parameters?
+
+        Returns
+        -------
+        str
+            The answer, from :meth:`matches`.
+
+        Examples
+        --------
+        >>> from analysis.studies import PaperTuningStudy
+        >>> PaperTuningStudy([]).verdict()
+        "No: in none of the 0 set-ups does ISE minimisation return the paper's parameters."
+        """
+        hits = self.matches()
+        if not hits:
+            return (f"No: in none of the {len(self.rows)} set-ups does ISE minimisation "
+                    "return the paper's parameters.")
+        return ("Within 5% in: " + "; ".join(hits) + f" (of {len(self.rows)} set-ups).")
+
     def to_markdown(self) -> str:
         """The cases as a Markdown table (``*``: on a bound of the box).
 

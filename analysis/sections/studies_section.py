@@ -33,7 +33,7 @@ def _tuning_text(st: studies.PaperTuningStudy) -> str:
     sim = rows[cases[5]]["result"]
     return (
         "**Does ISE minimisation give the paper's kp = 3, ki = 0.1, kd = 1 and λ = 0.1, "
-        "μ = 0.8?** No, under none of our variants. Without a constraint the ISE of the "
+        f"μ = 0.8?** {st.verdict()} Without a constraint the ISE of the "
         "decoupled loop falls monotonically with the loop's speed, so every gain goes to a "
         f"bound of the search box (exact loop: kp = {free_pid.params['kp']:g}, ki = "
         f"{free_pid.params['ki']:g}, kd = {free_pid.params['kd']:g}, ISE "

@@ -16,6 +16,7 @@ def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     tuning = studies.paper_tuning_study(progress=False)
     (OUT / "tuning_table.rst").write_text(tuning.to_rst(), encoding="utf-8")
+    (OUT / "tuning_verdict.rst").write_text(f"**{tuning.verdict()}**\n", encoding="utf-8")
     lm = studies.lambda_mu_study(progress=False)
     fig, ax = plt.subplots(figsize=(7, 5))
     studies.lambda_mu_plot(lm, ax=ax)
