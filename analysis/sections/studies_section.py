@@ -141,7 +141,7 @@ for velocity loops much faster than that.
 draws: about ±{2 / math.sqrt(len(mc.table)):.2f}). The controller uses the same Jacobian as the
 plant, so J J# = I whatever the lengths: they cannot change the continuous-time error loop,
 and in the discrete {mc.variant} variant they enter only through the solver's error on the
-nonlinear kinematics (under 1%); the spread comes from the gains.
+nonlinear kinematics; the spread comes from the gains.
 
 ![Monte Carlo ISE](study_monte_carlo.png)
 """

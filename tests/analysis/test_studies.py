@@ -40,7 +40,7 @@ def test_lag_study_and_monte_carlo():
     assert lag.onset["pid"] == 0.3
     assert len(lag_plot(lag)) == 2
     mc = monte_carlo_study(n=3, kind="pid", link_spread=0.3, gain_spread=0.0,
-                           progress=False)
+                           variant="simulink-filtered", progress=False)
     # the controller knows its Jacobian: link lengths alone leave the error loop
     # unchanged; in the discrete simulink variant they enter through the solver's error
     # on the nonlinear kinematics only (the per-axis spread of docs/reproducibility.rst)
