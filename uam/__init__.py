@@ -5,6 +5,9 @@ trajectory control for an unmanned aerial robotic manipulator": a quadrotor
 (planar translation, yaw) carrying a 3-DOF arm, with ``hdot = J(q) U``.
 """
 
+# first: removes numba cache files of kernels whose sources changed (see the module)
+from . import _numba_cache as _numba_cache  # isort: skip
+
 # --- model ------------------------------------------------------------------
 from . import ik as ik
 from . import kinematics as kinematics

@@ -68,8 +68,16 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
     dh = np.zeros(3)
     a_n = np.zeros(3)
     h = work.h
+    t = grid.t
+    pos = grid.pos
+    stepv = grid.stepv
+    jump = grid.jump
+    conv = plant.conv
+    L = plant.L
+    Q, Uo, H, E, EM, HD, Fo, IS, status_, fail_n = rec
+    ynew = work.ynew
     for b in range(nb):
-        if rec.status[b] != OK:
+        if status_[b] != OK:
             continue
         y = Y[b]
         for j in range(7):
@@ -79,78 +87,78 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
             work.dblk[1, k] = state.dblock[b, 1, k]
         for n in range(n0, n1):
             # --- left limit of the error (reference before the step, h before an impulse)
-            fkine_nb(plant.conv, y, plant.L, h)
+            fkine_nb(conv, y, L, h)
             for i in range(3):
-                prev = grid.stepv[n - 1, i] if n > 0 else grid.stepv[0, i]
-                rec.EM[b, n, i] = grid.pos[n, i] + prev - h[i]
+                prev = stepv[n - 1, i] if n > 0 else stepv[0, i]
+                EM[b, n, i] = pos[n, i] + prev - h[i]
             # --- events at the grid point: impulsive feed-forward
             for i in range(3):
                 dh[i] = 0.0
-            if law.impulsive and (grid.jump[n, 0] != 0.0 or grid.jump[n, 1] != 0.0
-                                  or grid.jump[n, 2] != 0.0):
+            if law.impulsive and (jump[n, 0] != 0.0 or jump[n, 1] != 0.0
+                                  or jump[n, 2] != 0.0):
                 hb0, hb1, hb2 = h[0], h[1], h[2]
-                if not impulse(plant, y, grid.jump[n], law.lam2[b], work):
-                    rec.status[b] = SINGULAR
-                    rec.fail_n[b] = n
+                if not impulse(plant, y, jump[n], law.lam2[b], work):
+                    status_[b] = SINGULAR
+                    fail_n[b] = n
                     break
-                fkine_nb(plant.conv, y, plant.L, h)
+                fkine_nb(conv, y, L, h)
                 dh[0], dh[1], dh[2] = h[0] - hb0, h[1] - hb1, h[2] - hb2
             # --- record the grid point
             for i in range(3):
-                hdn = grid.pos[n, i] + grid.stepv[n, i]
-                rec.HD[b, n, i] = hdn
-                rec.H[b, n, i] = h[i]
-                rec.E[b, n, i] = hdn - h[i]
+                hdn = pos[n, i] + stepv[n, i]
+                HD[b, n, i] = hdn
+                H[b, n, i] = h[i]
+                E[b, n, i] = hdn - h[i]
             for j in range(7):
-                rec.Q[b, n, j] = y[j]
+                Q[b, n, j] = y[j]
             for i in range(3):
-                rec.IS[b, n, i] = y[ny - 3 + i]
+                IS[b, n, i] = y[ny - 3 + i]
             # --- major-step memories of the channels (Derivative block)
-            dt_prev = grid.t[n] - grid.t[n - 1] if n > 0 else 0.0
+            dt_prev = t[n] - t[n - 1] if n > 0 else 0.0
             for i in range(3):
-                major_update(chans.d, b, i, rec.E[b, n, i], y, 7 + 3 * nI + i * nD, dt_prev,
+                major_update(chans.d, b, i, E[b, n, i], y, 7 + 3 * nI + i * nD, dt_prev,
                              work)
             if n == N:
                 # final point: input with the last interval's fractional terms
                 for i in range(3):
-                    work.hd[i] = rec.HD[b, n, i]
+                    work.hd[i] = HD[b, n, i]
                     work.hdd[i] = grid.hds[ns, n - 1, i]
                     for c in range(2):
                         work.F[c, i] = mem.Fbar[b, c, i]
-                        rec.F[b, n, c, i] = work.F[c, i]
+                        Fo[b, n, c, i] = work.F[c, i]
                 work.dstage[0] = 0.0
                 rhs(y, b, law, chans, plant, work, work.K[0])
                 for j in range(7):
-                    rec.U[b, n, j] = work.U[j]
+                    Uo[b, n, j] = work.U[j]
                 break
             if not exact:
-                status = rk_step(y, n, grid.t[n + 1] - grid.t[n], b, grid, law, chans, plant,
+                status = rk_step(y, n, t[n + 1] - t[n], b, grid, law, chans, plant,
                                  work)
             else:
                 # jumps of the error at t_n (reference jump minus the h jump of an impulse)
                 for i in range(3):
-                    a_n[i] = grid.jump[n, i] - dh[i]
-                record_jumps(mem, b, n, rec.E[b, n], a_n)
+                    a_n[i] = jump[n, i] - dh[i]
+                record_jumps(mem, b, n, E[b, n], a_n)
                 status = implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem)
                 if status == OK:
                     for c in range(2):
                         for i in range(3):
-                            rec.F[b, n, c, i] = work.F[c, i]
+                            Fo[b, n, c, i] = work.F[c, i]
             if status != OK:
-                rec.status[b] = status
-                rec.fail_n[b] = n
+                status_[b] = status
+                fail_n[b] = n
                 break
             for j in range(7):
-                rec.U[b, n, j] = work.U0[j]
+                Uo[b, n, j] = work.U0[j]
             for k in range(ny):
-                if not (abs(work.ynew[k]) < STATE_LIMIT):
-                    rec.status[b] = OVERFLOW
-                    rec.fail_n[b] = n
+                if not (abs(ynew[k]) < STATE_LIMIT):
+                    status_[b] = OVERFLOW
+                    fail_n[b] = n
                     break
-            if rec.status[b] != OK:
+            if status_[b] != OK:
                 break
             for k in range(ny):
-                y[k] = work.ynew[k]
+                y[k] = ynew[k]
         for k in range(3):
             state.dblock[b, 0, k] = work.dblk[0, k]
             state.dblock[b, 1, k] = work.dblk[1, k]

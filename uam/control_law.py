@@ -88,7 +88,7 @@ def make_work(ns, ny):  # pragma: no cover - compiled
                 np.empty(ny))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def rhs(y, b, law, chans, plant, work, dy):  # pragma: no cover - compiled
     """Right-hand side at ``y`` for member `b`; writes `dy`, ``work.U`` and ``work.e``.
 
@@ -98,22 +98,35 @@ def rhs(y, b, law, chans, plant, work, dy):  # pragma: no cover - compiled
     J = work.J
     P = work.P
     e = work.e
-    fkine_nb(plant.conv, y, plant.L, h)
-    jacobian_nb(plant.conv, y, plant.L, J)
-    if pinv_nb(J, work.winv, law.lam2[b], P) < 0.0:
+    conv = plant.conv
+    L = plant.L
+    fkine_nb(conv, y, L, h)
+    jacobian_nb(conv, y, L, J)
+    winv = work.winv
+    if pinv_nb(J, winv, law.lam2[b], P) < 0.0:
         return False
-    nI = chans.i.A.shape[1]
-    nD = chans.d.A.shape[1]
+    chI = chans.i
+    chD = chans.d
+    nI = chI.A.shape[1]
+    nD = chD.A.shape[1]
+    hd = work.hd
+    hdd = work.hdd
+    FI = work.F[0]
+    FD = work.F[1]
+    dblk = work.dblk
+    dstage = work.dstage[0]
+    kp = law.kp[b]
+    ki = law.ki[b]
+    kd = law.kd[b]
     v0 = 0.0
     v1 = 0.0
     v2 = 0.0
     for i in range(3):
-        ei = work.hd[i] - h[i]
+        ei = hd[i] - h[i]
         e[i] = ei
-        vi = work.hdd[i] + law.kp[b, i] * ei
-        vi += law.ki[b, i] * stage_value(chans.i, 0, b, i, ei, y, 7 + i * nI, dy, work)
-        vi += law.kd[b, i] * stage_value(chans.d, 1, b, i, ei, y, 7 + 3 * nI + i * nD, dy,
-                                         work)
+        vi = hdd[i] + kp[i] * ei
+        vi += ki[i] * stage_value(chI, b, i, ei, y, 7 + i * nI, dy, FI, dblk, dstage)
+        vi += kd[i] * stage_value(chD, b, i, ei, y, 7 + 3 * nI + i * nD, dy, FD, dblk, dstage)
         if i == 0:
             v0 = vi
         elif i == 1:
@@ -135,6 +148,9 @@ def rhs(y, b, law, chans, plant, work, dy):  # pragma: no cover - compiled
         v2 -= J[2, 4] * n4 + J[2, 5] * n5 + J[2, 6] * n6
     ia = 7 + 3 * nI + 3 * nD
     U = work.U
+    sat = plant.sat
+    tau = plant.tau
+    lag = plant.lag
     for j in range(7):
         u = P[j, 0] * v0 + P[j, 1] * v1 + P[j, 2] * v2
         if j == 4:
@@ -143,7 +159,7 @@ def rhs(y, b, law, chans, plant, work, dy):  # pragma: no cover - compiled
             u += n5
         elif j == 6:
             u += n6
-        U[j] = command_to_input(plant, y, j, u, ia, dy)
+        U[j] = command_to_input(sat, tau, lag, y, j, u, ia, dy)
     for i in range(3):
         dy[ia + 7 + i] = e[i] * e[i]  # ISE integrator states
     rates(plant, y, U, dy)

@@ -164,7 +164,7 @@ class FarField:
         m.farD[:, :, lo:hi] += yD[:, :, L : L + hi - lo]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def record_jumps(mem, b, n, e_n, a_n):  # pragma: no cover - compiled
     """Store the error jumps at ``t_n`` (``e(0)`` as the first jump of the integral)."""
     for i in range(3):
@@ -177,21 +177,28 @@ def record_jumps(mem, b, n, e_n, a_n):  # pragma: no cover - compiled
         mem.eprev[b, i] = e_n[i]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def history(mem, b, i, n, n0):  # pragma: no cover - compiled
     """The history sums of axis `i` at step `n`: far field plus this block's near field."""
+    wkI = mem.wkI[b]
+    wkD = mem.wkD[b]
+    wjI = mem.wjI[b]
+    wjD = mem.wjD[b]
+    sig = mem.sig[b, i]
+    jI = mem.jmpI[b, i]
+    jD = mem.jmpD[b, i]
     sI = mem.farI[b, i, n]
     sD = mem.farD[b, i, n]
     for m in range(n0, n):
-        sI += mem.wkI[b, n - m] * mem.sig[b, i, m]
-        sD += mem.wkD[b, n - m] * mem.sig[b, i, m]
+        sI += wkI[n - m] * sig[m]
+        sD += wkD[n - m] * sig[m]
     for m in range(n0, n + 1):
-        sI += mem.wjI[b, n - m] * mem.jmpI[b, i, m]
-        sD += mem.wjD[b, n - m] * mem.jmpD[b, i, m]
+        sI += wjI[n - m] * jI[m]
+        sD += wjD[n - m] * jD[m]
     return sI, sD
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem):  # pragma: no cover
     """Solve the step from ``t_n`` for the slope of the error; the terms end in ``work.F``.
 

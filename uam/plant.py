@@ -52,26 +52,31 @@ class Plant(NamedTuple):
     jhi: np.ndarray
 
 
-@numba.njit(cache=True)
-def command_to_input(plant, y, j, u, ia, dy):  # pragma: no cover - compiled
-    """Saturate the command `u` of input `j`; returns the applied input (lag state if any)."""
-    if u > plant.sat[j]:
-        u = plant.sat[j]
-    elif u < -plant.sat[j]:
-        u = -plant.sat[j]
-    if plant.lag and plant.tau[j] > 0.0:
-        dy[ia + j] = (u - y[ia + j]) / plant.tau[j]
+@numba.njit(cache=True, inline="always")
+def command_to_input(sat, tau, lag, y, j, u, ia, dy):  # pragma: no cover - compiled
+    """Saturate the command `u` of input `j`; returns the applied input (lag state if any).
+
+    `sat`, `tau`, `lag`: the fields of :class:`Plant`.
+    """
+    if u > sat[j]:
+        u = sat[j]
+    elif u < -sat[j]:
+        u = -sat[j]
+    if lag and tau[j] > 0.0:
+        dy[ia + j] = (u - y[ia + j]) / tau[j]
         return y[ia + j]
     dy[ia + j] = 0.0
     return u
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def rates(plant, y, U, dy):  # pragma: no cover - compiled
     """Joint limits on `U`, then ``dy[:7] = T(q) U``."""
+    jlo = plant.jlo
+    jhi = plant.jhi
     for j in range(4, 7):
         qj = y[j]
-        if (qj >= plant.jhi[j - 4] and U[j] > 0.0) or (qj <= plant.jlo[j - 4] and U[j] < 0.0):
+        if (qj >= jhi[j - 4] and U[j] > 0.0) or (qj <= jlo[j - 4] and U[j] < 0.0):
             U[j] = 0.0
     c = math.cos(y[3])
     s = math.sin(y[3])
@@ -81,7 +86,7 @@ def rates(plant, y, U, dy):  # pragma: no cover - compiled
         dy[j] = U[j]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def clamp_joints(plant, y):  # pragma: no cover - compiled
     """Clamp ``theta1..theta3`` of `y` into the joint limits."""
     for j in range(4, 7):

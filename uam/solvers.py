@@ -72,7 +72,7 @@ class Grid(NamedTuple):
 OK, OVERFLOW, SINGULAR = 0, 1, 3
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def rk_step(y, n, dt, b, grid, law, chans, plant, work):  # pragma: no cover - compiled
     """One step from ``t_n`` into ``work.ynew``; first-stage ``U``, ``e`` into ``U0``, ``e0``.
 
@@ -81,29 +81,41 @@ def rk_step(y, n, dt, b, grid, law, chans, plant, work):  # pragma: no cover - c
     """
     cs = grid.c
     A = grid.A
+    hs = grid.hs
+    hds = grid.hds
+    stepv = grid.stepv
     K = work.K
     ytmp = work.ytmp
+    hd = work.hd
+    hdd = work.hdd
+    dstage = work.dstage
     ns = cs.shape[0]
     ny = y.shape[0]
     for s in range(ns):
+        big = False
         for k in range(ny):
             acc = y[k]
             for r in range(s):
                 acc += dt * A[s, r] * K[r, k]
             ytmp[k] = acc
-            if not (abs(acc) < STATE_LIMIT):
-                return OVERFLOW
+            big |= not (abs(acc) < STATE_LIMIT)
+        if big:
+            return OVERFLOW
         for i in range(3):
-            work.hd[i] = grid.hs[s, n, i] + grid.stepv[n, i]
-            work.hdd[i] = grid.hds[s, n, i]
-        work.dstage[0] = 1.0 / (cs[s] * dt) if cs[s] > 0.0 else 0.0
+            hd[i] = hs[s, n, i] + stepv[n, i]
+            hdd[i] = hds[s, n, i]
+        dstage[0] = 1.0 / (cs[s] * dt) if cs[s] > 0.0 else 0.0
         if not rhs(ytmp, b, law, chans, plant, work, K[s]):
             return SINGULAR
         if s == 0:
+            U = work.U
+            e = work.e
+            U0 = work.U0
+            e0 = work.e0
             for j in range(7):
-                work.U0[j] = work.U[j]
+                U0[j] = U[j]
             for i in range(3):
-                work.e0[i] = work.e[i]
+                e0[i] = e[i]
     bw = grid.b
     ynew = work.ynew
     for k in range(ny):

@@ -50,25 +50,25 @@ FOPID = {
 }
 
 
-@numba.njit(cache=True)
-def stage_value(ch, channel, b, i, e, y, base, dy, work):  # pragma: no cover - compiled
-    """Value of `channel` (0 integral, 1 derivative) of member `b`, axis `i`, at a stage.
+@numba.njit(cache=True, inline="always")
+def stage_value(ch, b, i, e, y, base, dy, F, dblk, dstage):  # pragma: no cover - compiled
+    """Value of a channel of member `b`, axis `i`, at a stage.
 
     Writes the derivatives of the channel's solver states (from ``y[base:]``) into
-    `dy`; ``work.F`` holds the exact fractional terms, ``work.dblk`` the Derivative
-    block memory and ``work.dstage[0]`` the stage's ``1 / (t - T_prev)``.
+    `dy`; `F` holds the channel's exact fractional terms (3,), `dblk` the
+    Derivative-block memory (2, 3) and `dstage` the stage's ``1 / (t - T_prev)``.
     """
     kind = ch.kind
     if kind == LTI:
         return lti.stage(ch, b, e, y, base, dy)
     if kind == DERIVATIVE_BLOCK:
-        return derivative_block.stage(ch, b, i, e, y, base, dy, work.dblk, work.dstage[0])
+        return derivative_block.stage(ch, b, i, e, y, base, dy, dblk, dstage)
     if kind == HELD_QUOTIENT:
-        return held_quotient.stage(ch, b, i, e, y, base, dy, work.dblk)
-    return exact_operator.stage(work.F, channel, i)
+        return held_quotient.stage(ch, b, i, e, y, base, dy, dblk)
+    return exact_operator.stage(F, i)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def major_update(ch, b, i, e, y, base, dt_prev, work):  # pragma: no cover - compiled
     """Update of a channel's memory at a major step (``dt_prev = 0`` at the start)."""
     kind = ch.kind

@@ -40,7 +40,7 @@ def fopid(c: Any) -> dict[str, Any]:
                 d_filter=lti.oustaloup_filter(c.mu - 1.0, c.band, c.order))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def major(ch, b, i, e, y, base, dt_prev, memory):  # pragma: no cover - compiled
     """At a major step: output ``(u_n - u(T_prev)) / dt_prev`` (0 at the start).
 
@@ -51,7 +51,7 @@ def major(ch, b, i, e, y, base, dt_prev, memory):  # pragma: no cover - compiled
     memory[1, i] = u
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def stage(ch, b, i, e, y, base, dy, memory, dstage):  # pragma: no cover - compiled
     """Output at a stage; ``dstage = 1 / (t - T_prev)``, 0 at the major step itself."""
     u = lti.stage(ch, b, e, y, base, dy)

@@ -24,7 +24,7 @@ def fopid(c: Any) -> dict[str, Any]:
     return dict(i_kind=KIND, d_kind=KIND, i_filter=lti.ZERO, d_filter=lti.ZERO)
 
 
-@numba.njit(cache=True)
-def stage(F, channel, i):  # pragma: no cover - compiled
-    """The fractional term of `channel` (0 integral, 1 derivative) on axis `i`."""
-    return F[channel, i]
+@numba.njit(cache=True, inline="always")
+def stage(F, i):  # pragma: no cover - compiled
+    """The channel's fractional term on axis `i` (`F`: the terms of the step, (3,))."""
+    return F[i]

@@ -32,7 +32,7 @@ def fopid(c: Any) -> dict[str, Any]:
 major = derivative_block.major
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def stage(ch, b, i, e, y, base, dy, memory):  # pragma: no cover - compiled
     """The major step's quotient (the filter's states still advance)."""
     lti.stage(ch, b, e, y, base, dy)

@@ -84,28 +84,28 @@ def fopid_oustaloup(c: Any) -> dict[str, Any]:
 
 
 # ---------------------------------------------------------------- compiled
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def stage(ch, b, e, y, base, dy):  # pragma: no cover - compiled
     """Output ``C x + D e`` of member `b`'s filter at ``y[base:]``; writes ``x'`` into `dy`."""
-    A = ch.A[b]
-    B = ch.B[b]
-    C = ch.C[b]
-    n = A.shape[0]
+    A = ch.A
+    B = ch.B
+    C = ch.C
+    n = A.shape[1]
     out = ch.D[b] * e
     for r in range(n):
-        out += C[r] * y[base + r]
-        acc = B[r] * e
+        out += C[b, r] * y[base + r]
+        acc = B[b, r] * e
         for k in range(n):
-            acc += A[r, k] * y[base + k]
+            acc += A[b, r, k] * y[base + k]
         dy[base + r] = acc
     return out
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def output(ch, b, e, y, base):  # pragma: no cover - compiled
     """Output ``C x + D e`` only (no state derivative)."""
-    C = ch.C[b]
+    C = ch.C
     out = ch.D[b] * e
-    for r in range(C.shape[0]):
-        out += C[r] * y[base + r]
+    for r in range(C.shape[1]):
+        out += C[b, r] * y[base + r]
     return out
