@@ -25,12 +25,13 @@ TITLE = "Tuning and robustness studies"
 
 
 def _tuning_text(st: studies.PaperTuningStudy) -> str:
-    rows = {r["case"]: r for r in st.rows}
-    cases = [c for c, _ in studies.PAPER_TUNING_CASES]
-    free_pid = rows[cases[0]]["result"]
-    umax = rows[cases[1]]["result"]
-    orders = rows[cases[3]]["result"]
-    sim = rows[cases[5]]["result"]
+    def case(start: str):
+        return next(r["result"] for r in st.rows if r["case"].startswith(start))
+
+    free_pid = case("PID gains, exact loop, no constraint")
+    umax = case("PID gains, exact loop, umax")
+    orders = case("FOPID orders at the paper's gains, exact loop")
+    sim = case("FOPID orders at the paper's gains, simulink simulation")
     return (
         "**Does ISE minimisation give the paper's kp = 3, ki = 0.1, kd = 1 and λ = 0.1, "
         f"μ = 0.8?** {st.verdict()} Without a constraint the ISE of the "
