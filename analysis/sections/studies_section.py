@@ -46,11 +46,13 @@ def _tuning_text(st: studies.PaperTuningStudy) -> str:
         f"ki = {umax.params['ki']:.3g}, kd = {umax.params['kd']:.3g}: the paper's gains lie "
         "on a nearly flat ridge of the constrained problem (kp/(1 + kd) = umax/2 for the "
         "ideal PID, whose command peaks at kp A/(1 + kd) right after a step). With the "
-        "paper's gains fixed, the ISE-optimal orders are λ at the lower bound and μ near 1 "
-        f"(exact loop: λ = {orders.params['lam']:.3g}, μ = {orders.params['mu']:.3g}, ISE "
-        f"{orders.value:.4f} against {orders.paper_value:.4f}; the simulink simulation: "
-        f"λ = {sim.params['lam']:.3g}, μ = {sim.params['mu']:.3g}). λ = 0.1, μ = 0.8 is not an "
-        "ISE optimum; the paper says these orders were chosen heuristically, which is "
+        "paper's gains fixed, the ISE-optimal orders of the exact loop are "
+        f"λ = {orders.params['lam']:.3g}, μ = {orders.params['mu']:.3g} (ISE "
+        f"{orders.value:.4f} against {orders.paper_value:.4f}), and of the simulink "
+        f"simulation (Derivative blocks at dt = 0.01) λ = {sim.params['lam']:.3g}, "
+        f"μ = {sim.params['mu']:.3g} (ISE {sim.value / 3:.4f} against "
+        f"{sim.paper_value / 3:.4f} per axis). λ = 0.1, μ = 0.8 is an ISE optimum under none "
+        "of them; the paper says these orders were chosen heuristically, which is "
         "consistent. `*` marks a parameter on a bound of the box."
     )
 
