@@ -62,3 +62,30 @@ def test_paper_tuning_study_table():
     md = st.to_markdown()
     assert md.count("\n") == 3 and f"{res.value:.4f}" in md
     assert PaperTuningStudy([]).to_rst().startswith(".. list-table::")
+
+
+def test_section_text_quotes_the_cases_it_names():
+    from analysis.sections.studies_section import _tuning_text
+    from analysis.studies import PAPER_TUNING_CASES
+    from analysis.tuning import TuneResult
+
+    def result(params, value, evaluate="loop", constraints=None):
+        return TuneResult(params, value, "pid", "ise", evaluate, "exact", "pid", None,
+                          constraints or {}, None, [], value * 2)
+
+    fake = {
+        0: result({"kp": 10.0, "ki": 2.0, "kd": 0.0}, 0.4),
+        1: result({"kp": 1.5, "ki": 0.8, "kd": 0.01}, 2.6667, constraints={"umax": 3.0}),
+    }
+    rows = []
+    for k, (label, _) in enumerate(PAPER_TUNING_CASES):
+        res = fake.get(k) or result({"kp": 3.0, "ki": 0.1, "kd": 1.0, "lam": 0.2 + k / 100,
+                                      "mu": 0.5}, 0.9,
+                                     "simulation" if "simulation" in label else "loop")
+        rows.append({"case": label, "result": res, "at_bounds": []})
+    text = _tuning_text(PaperTuningStudy(rows))
+    assert "ISE 2.6667" in text and "kp = 1.5" in text
+    k_orders = next(k for k, (c, _) in enumerate(PAPER_TUNING_CASES)
+                    if c.startswith("FOPID orders at the paper's gains, exact loop"))
+    assert f"λ = {0.2 + k_orders / 100:.3g}" in text
+    assert text.count("No: in none of the") == 1
