@@ -14,7 +14,10 @@ from .loopplots import (
     wplane_plot,
 )
 from .loopspec import AxisLoop, make_loops, parse_controller
+from .objectives import Scenario, objective
 from .report import ReportResult, Section, write_report
+from .sweeps import SweepError, sweep
+from .tuning import TuneResult, tune
 
 __all__ = [
     "LoopReport",
@@ -35,4 +38,10 @@ __all__ = [
     "nichols_chart",
     "sensitivity_plot",
     "wplane_plot",
+    "Scenario",
+    "SweepError",
+    "TuneResult",
+    "objective",
+    "sweep",
+    "tune",
 ]

@@ -48,6 +48,10 @@ def _load(spec: str) -> Callable:
     return getattr(importlib.import_module(module), func)
 
 
+#: sections added by ``fopid-uam report --studies``
+STUDY_SECTIONS: tuple[str, ...] = ("analysis.sections.studies_section:build",)
+
+
 def _run_report(args: argparse.Namespace) -> int:
     from .loopspec import make_loops, one_line
     from .report import write_report
@@ -55,7 +59,8 @@ def _run_report(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     loops = make_loops(args.controller, args.plant)
     builders = []
-    for spec in REPORT_SECTIONS:
+    specs = REPORT_SECTIONS + (STUDY_SECTIONS if getattr(args, "studies", False) else ())
+    for spec in specs:
         build = _load(spec)
         if "loops" in inspect.signature(build).parameters:
             build = functools.partial(build, loops=loops)
@@ -63,7 +68,7 @@ def _run_report(args: argparse.Namespace) -> int:
     settings = {
         "controllers": "; ".join(lp.description for lp in loops),
         "plant": one_line(loops[0].plant),
-        "sections": ", ".join(REPORT_SECTIONS),
+        "sections": ", ".join(specs),
     }
     result = write_report(
         Path(args.out),
@@ -145,6 +150,12 @@ def build_parser() -> argparse.ArgumentParser:
     from analysis.lyapunov.cli import add_subcommands as add_lyapunov_subcommands
 
     add_lyapunov_subcommands(sub)
+    # tuning, sweeps and the studies (issue #12)
+    rep.add_argument("--studies", action="store_true",
+                     help="add the tuning and robustness studies (slower)")
+    from .tuning_cli import add_subcommands as add_tuning_subcommands
+
+    add_tuning_subcommands(sub)
     parser.add_argument(
         "--debug", action="store_true", help="show the full traceback of a failure"
     )
