@@ -3,10 +3,10 @@
 numba checks only the source file of a cached function, not the files of the
 functions it calls: after an edit of, say, :mod:`uam.control_law`, the cached
 :func:`uam.closed_loop.run_block` would still hold the old code. So the cache files
-of the package are removed whenever the hash of the package's sources changes
-(a stamp file next to them records the hash). Only numba's cache files in the
-package's ``__pycache__`` folders are touched; with ``NUMBA_CACHE_DIR`` set, the
-caller owns the cache.
+of the package are removed whenever the hash of its modules that use numba
+changes (a stamp file next to the cache records the hash). Only numba's cache
+files in the package's ``__pycache__`` folders are touched; with
+``NUMBA_CACHE_DIR`` set, the caller owns the cache.
 """
 
 from __future__ import annotations
@@ -20,7 +20,9 @@ _STAMP = "numba-sources.sha256"
 
 
 def _sources() -> list[Path]:
-    return sorted([*_PACKAGE.glob("*.py"), *_PACKAGE.glob("realisations/*.py")])
+    """The package's modules that use numba (an edit elsewhere cannot stale a kernel)."""
+    files = sorted([*_PACKAGE.glob("*.py"), *_PACKAGE.glob("realisations/*.py")])
+    return [f for f in files if b"numba" in f.read_bytes()]
 
 
 def invalidate_stale() -> bool:

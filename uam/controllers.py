@@ -389,7 +389,8 @@ class FOPIDController(_TaskSpaceController):
         Order of the derivative, ``0 < mu < 1`` (``mu = 1`` is the PID; the
         derivative of a reference step, an impulse, has no finite grid value).
     realisation : {"exact", "oustaloup", "simulink", "held-quotient", "filtered-oustaloup"}
-        How the fractional operators are realised (default ``"exact"``):
+        How the fractional operators are realised (default ``"exact"``).
+
         ``"exact"``
             the Caputo operators evaluated on the step grid with full memory
             (product integration of the piecewise-linear error with the

@@ -8,8 +8,9 @@ def test_stale_cache_files_are_removed(tmp_path, monkeypatch):
     pkg = tmp_path / "pkg"
     (pkg / "realisations" / "__pycache__").mkdir(parents=True)
     (pkg / "__pycache__").mkdir()
-    (pkg / "a.py").write_text("x = 1\n")
-    (pkg / "realisations" / "b.py").write_text("y = 2\n")
+    (pkg / "a.py").write_text("import numba\n")
+    (pkg / "realisations" / "b.py").write_text("import numba\ny = 2\n")
+    (pkg / "c.py").write_text("z = 1\n")  # no kernels: its edits do not count
     cached = [pkg / "__pycache__" / "a.f-1.py311.nbi",
               pkg / "realisations" / "__pycache__" / "b.g-2.py311.nbc"]
     monkeypatch.setattr(_numba_cache, "_PACKAGE", pkg)
@@ -21,7 +22,10 @@ def test_stale_cache_files_are_removed(tmp_path, monkeypatch):
         f.write_bytes(b"fresh")
     assert _numba_cache.invalidate_stale() is False  # same sources: the cache stays
     assert all(f.exists() for f in cached)
-    (pkg / "realisations" / "b.py").write_text("y = 3\n")  # a callee's module changes
+    (pkg / "c.py").write_text("z = 2\n")
+    assert _numba_cache.invalidate_stale() is False
+    assert all(f.exists() for f in cached)
+    (pkg / "realisations" / "b.py").write_text("import numba\ny = 3\n")  # a callee changes
     assert _numba_cache.invalidate_stale() is True
     assert not any(f.exists() for f in cached)
 
