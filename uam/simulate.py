@@ -309,8 +309,13 @@ def _check_memory(t_final: float, dt: float, B: int, ns: int, ny: int, exact: bo
 
 def _failure_reason(status: int, model: UAM, controller: Any, q: NDArray, dt: float) -> str:
     """What failed, and for an overflow the likely cause."""
+    from ._kinematics_generated import jacobian_nb
+
     lengths = model.params.as_array()
-    J = model.jacobian(q) if np.all(np.isfinite(q)) else np.full((3, 7), np.nan)
+    J = np.full((3, 7), np.nan)
+    if np.all(np.isfinite(q)):  # the kernel: no finiteness check, an overflow shows as inf
+        jacobian_nb(CONVENTIONS.index(model.convention), np.ascontiguousarray(q, float),
+                    lengths, J)
     big_kinematics = not np.all(np.isfinite(J)) or np.max(np.abs(J)) > 1e100
     if status == _SINGULAR and not big_kinematics:
         return _REASONS[status]
