@@ -6,7 +6,18 @@ objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 
 from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from .loop import LoopReport, Margins, axis_loop, loop_report
+from .loopplots import (
+    critical_nyquist_plot,
+    margin_bode_plot,
+    nichols_chart,
+    sensitivity_plot,
+    wplane_plot,
+)
+from .loopspec import AxisLoop, make_loops, parse_controller
+from .objectives import Scenario, objective
 from .report import ReportResult, Section, write_report
+from .sweeps import SweepError, sweep
+from .tuning import TuneResult, tune
 
 __all__ = [
     "LoopReport",
@@ -19,4 +30,18 @@ __all__ = [
     "exact_nyquist_plot",
     "loop_report",
     "write_report",
+    "AxisLoop",
+    "make_loops",
+    "parse_controller",
+    "critical_nyquist_plot",
+    "margin_bode_plot",
+    "nichols_chart",
+    "sensitivity_plot",
+    "wplane_plot",
+    "Scenario",
+    "SweepError",
+    "TuneResult",
+    "objective",
+    "sweep",
+    "tune",
 ]

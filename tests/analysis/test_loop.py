@@ -11,6 +11,7 @@ import control as ct
 import numpy as np
 import pytest
 
+import fotf
 from analysis.freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from analysis.loop import (
     axis_loop,
@@ -19,7 +20,7 @@ from analysis.loop import (
     loop_report,
     markdown_table,
 )
-from analysis.sections import loop_section
+from analysis.sections import loop_section, stability_section
 
 KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
 
@@ -158,11 +159,38 @@ def test_loop_report_rejects_delay():
 
 def test_frequency_responses_are_exact():
     w = np.logspace(-2, 2, 11)
-    (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=w, labels=["FO"])
+    frd = fotf.fotf(axis_loop("fopid"), name="FO").frequency_response(w)
     assert frd.name == "FO"
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
-    with pytest.raises(ValueError, match="labels"):
+
+
+def test_deprecated_freqplot_names_delegate_to_fotf():
+    w = np.logspace(-2, 2, 11)
+    with pytest.warns(DeprecationWarning, match="fotf.frequency_response"):
+        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=w, labels=["FO"])
+    assert frd.name == "FO"
+    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
+    with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="labels"):
         exact_frequency_responses([axis_loop("pid")], labels=["a", "b"])
+    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match=r"systems\[1\]"):
+        exact_frequency_responses(["1/s", None])
+    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match="omega"):
+        exact_frequency_responses("1/s", "x")
+    # frequencies as given, in their order (a list of two is two frequencies)
+    with pytest.warns(DeprecationWarning):
+        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=[2.0, 1.0])
+    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(np.array([2.0, 1.0])), rtol=1e-13)
+    # without omega the old grid: freq.omega_num points in freq.omega_limits
+    with pytest.warns(DeprecationWarning):
+        (frd,) = exact_frequency_responses(axis_loop("pid"))
+    lo, hi = fotf.get_default("freq.omega_limits")
+    assert frd.omega.size == fotf.get_default("freq.omega_num")
+    assert frd.omega[0] == pytest.approx(lo, rel=1e-12)
+    assert frd.omega[-1] == pytest.approx(hi, rel=1e-12)
+    with pytest.warns(DeprecationWarning, match="fotf.nyquist_plot"):
+        nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w, max_curve_magnitude=1e6)
+    xy = nyq.lines[0][0][0].get_xydata()
+    assert np.allclose(xy[:, 0] + 1j * xy[:, 1], _fopid_loop_direct(w), rtol=1e-12)
 
 
 def test_plots_draw_on_given_axes():
@@ -170,13 +198,15 @@ def test_plots_draw_on_given_axes():
 
     w = np.logspace(-2, 2, 50)
     fig, axs = plt.subplots(2, 1)
-    cplt = exact_bode_plot([axis_loop("pid"), axis_loop("fopid")], omega=w, ax=axs)
+    with pytest.warns(DeprecationWarning, match="fotf.bode_plot"):
+        cplt = exact_bode_plot([axis_loop("pid"), axis_loop("fopid")], omega=w, ax=axs)
     assert cplt.figure is fig
     # magnitude lines carry the exact values
     ydata = cplt.lines[0, 0][1].get_ydata()
     assert np.allclose(ydata, np.abs(_fopid_loop_direct(w)), rtol=1e-12)
+    assert [line.get_label() for line in cplt.lines[0, 0]] == ["G1", "G2"]
     fig2, ax2 = plt.subplots()
-    nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w, ax=ax2)
+    nyq = fotf.nyquist_plot(axis_loop("fopid"), omega=w, ax=ax2)
     assert nyq.figure is fig2
 
 
@@ -195,9 +225,11 @@ def test_section_builder(tmp_path, fopid_brute):
     pm = float(np.degrees(np.angle(_fopid_loop_direct(np.array([wgc]))))[0] + 180)
     assert f"| {fmt_angle(pm)} | {fmt_value(wgc)} |" in sec.markdown
     assert f"| {fmt_value(1 / (1 + KD))} (at ∞) |" in sec.markdown  # PID Ms
-    assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in sec.markdown
-    assert "2 s^2 + 3 s + 0.1" in sec.markdown
-    assert sec.markdown.count("**stable**") == 2
+    # the verdicts are in the stability section
+    stab = stability_section.build(tmp_path).markdown
+    assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in stab
+    assert "2 s^2 + 3 s + 0.1" in stab
+    assert stab.count("**stable**") == 2
     # open loop: L = C/s has its only poles at the origin, of order 2 (PID), 1 + lam
-    assert "open-loop poles: s = 0 (order 2)." in sec.markdown
-    assert f"open-loop poles: s = 0 (order {1 + LAM:g})." in sec.markdown
+    assert "open-loop poles: s = 0 (order 2)." in stab
+    assert f"open-loop poles: s = 0 (order {1 + LAM:g})." in stab
