@@ -140,7 +140,8 @@ def test_closed_loop_matches_exact_step_response():
         for i in range(B):
             k = n0 + i
             rest = F[i] + w[1 : i + 1] @ y[k - np.arange(1, i + 1)]
-            y[k] = (1.0 - rest) / (1.0 + w[0])  # implicit in y_k
+            u = 1.0 if k else 0.0  # at rest up to t_0, as FOMCON's GL (y_0 = 0)
+            y[k] = (u - rest) / (1.0 + w[0])  # implicit in y_k
         op.commit_block(y[n0 : n0 + B])
     t = dt * np.arange(y.size)
     err = np.abs(y - (1 - erfcx(np.sqrt(t))))
