@@ -105,6 +105,11 @@ def _as_fotf(sys: Any, name: str = "L") -> FOTF:
     scale = float(np.max(np.abs(G.den)))
     if G.is_zero():
         return G
+    if np.any(np.abs(np.r_[G.num, G.den]) < _TINY):
+        raise ValueError(
+            f"{name} = {G!r}: a coefficient is subnormal (below 2.2e-308), with fewer "
+            "significant digits than the analysis needs; rescale the system"
+        )
     if scale == 1.0:
         _check_asymptotes(G, name)
         return G
@@ -138,8 +143,8 @@ def _hi_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
     n = coef.size
     if n <= 1:
         return 0.0
-    ratios = (n - 1) * np.abs(coef[1:]) / (eps * abs(coef[0]))
     with np.errstate(over="ignore", under="ignore"):
+        ratios = (n - 1) * np.abs(coef[1:]) / (eps * abs(coef[0]))
         return float(np.max(ratios ** (1.0 / (orders[0] - orders[1:]))))
 
 
@@ -148,8 +153,8 @@ def _lo_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
     n = coef.size
     if n <= 1:
         return math.inf
-    ratios = eps * abs(coef[-1]) / ((n - 1) * np.abs(coef[:-1]))
     with np.errstate(over="ignore", under="ignore"):
+        ratios = eps * abs(coef[-1]) / ((n - 1) * np.abs(coef[:-1]))
         return float(np.min(ratios ** (1.0 / (orders[:-1] - orders[-1]))))
 
 

@@ -157,8 +157,20 @@ def _sparse_poly(
 _DENSE_MAX_DEGREE = 120
 
 
+class _RootRangeError(ValueError, ArithmeticError):
+    """Roots of G that double precision cannot hold (a ValueError naming G)."""
+
+
 def _roots(coef: NDArray, powers: NDArray, what: str) -> NDArray[np.complex128]:
     """All roots of ``sum c_k w^{n_k}`` (with multiplicity), robustly."""
+    with np.errstate(over="ignore", under="ignore"):
+        scaled = coef / np.max(np.abs(coef))
+    if np.any(np.abs(scaled[coef != 0]) < np.finfo(float).tiny):
+        raise _RootRangeError(
+            f"G: the coefficients of its {what} span more than the range of doubles "
+            f"({np.abs(coef).min():g} to {np.abs(coef).max():g}); its roots are not "
+            "representable"
+        )
     low = int(powers.min())
     powers = powers - low
     origin = np.zeros(low, dtype=complex)
@@ -176,7 +188,7 @@ def _roots(coef: NDArray, powers: NDArray, what: str) -> NDArray[np.complex128]:
             dense[deg - powers] = coef
             roots = np.roots(dense).astype(complex)
     if not np.all(np.isfinite(roots)):
-        raise ArithmeticError(f"root finding for the {what} failed (non-finite roots)")
+        raise _RootRangeError(f"G: root finding for the {what} failed (non-finite roots)")
     return np.concatenate([roots, origin])
 
 
@@ -284,9 +296,9 @@ def _map_to_s(roots_w: NDArray, q: float) -> NDArray[np.complex128]:
         mag_in = np.abs(roots_w[inside]) ** (1.0 / q)
         mag_cut = np.abs(roots_w[on_cut]) ** (1.0 / q)
     if not (np.all(np.isfinite(mag_in)) and np.all(np.isfinite(mag_cut))):
-        raise ArithmeticError(
-            f"a pole or zero lies beyond the floating-point range: |s| = |w|^(1/q) with "
-            f"q={q:.6g} overflows"
+        raise _RootRangeError(
+            f"G: a pole or zero lies beyond the floating-point range: |s| = |w|^(1/q) "
+            f"with q={q:.6g} overflows"
         )
     s = mag_in * np.exp(1j * arg[inside] / q)
     return np.sort_complex(np.concatenate([s, -mag_cut + 0j]))

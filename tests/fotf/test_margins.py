@@ -618,3 +618,12 @@ def test_asymptotes_beyond_double_range_are_refused(L):
     for call in (stability_margins, fotf.hinf_norm):
         with pytest.raises(ValueError, match="asymptote has the gain"):
             call(L)
+
+
+def test_subnormal_coefficients_are_refused_and_huge_ratios_do_not_warn():
+    with pytest.raises(ValueError, match="subnormal"):
+        fotf.bandwidth(FOTF([2.0], [1.0], [2.0, 5e-324], [2.0, 0.0]))  # nan before
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # overflow in the dominance ratios
+        norm, _ = fotf.hinf_norm(FOTF([3.0], [1.0], [1.0, -1e308], [1.0, 0.0]))
+    assert norm == pytest.approx(3.0, rel=1e-6)

@@ -306,3 +306,12 @@ def test_commensurate_order_is_a_clean_decimal(expr, q):
     # 2.1/3 = 0.7000000000000001 in floating point; the order reported is 0.7
     assert fotf.fotf(expr).commensurate_order() == q
     assert fotf.fotf(expr).stability().q == q
+
+
+@pytest.mark.parametrize(
+    "G", [FOTF([1e-300], [0.0], [1e-300, 1e200], [1.0, 0.0]),    # LinAlgError before
+          FOTF([1.0], [0.0], [1e-300, 1e200, 1.0], [2.0, 1.0, 0.0])],
+)
+def test_roots_beyond_double_range_name_g(G):
+    with pytest.raises(ValueError, match="G: the coefficients of its denominator span"):
+        fotf.poles(G)
