@@ -160,6 +160,9 @@ def _lo_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
 
 def _pow(base: float, exponent: float) -> float:
     """``base ** exponent`` saturated to ``[0, 1e304]`` instead of overflowing."""
+    if not base > 0.0 or math.isinf(base):  # a positive ratio that under/overflowed
+        tiny = not base > 0.0
+        return 0.0 if tiny == (exponent > 0) else math.exp(700.0)
     return math.exp(min(700.0, max(-745.0, math.log(base) * exponent)))
 
 

@@ -627,3 +627,13 @@ def test_subnormal_coefficients_are_refused_and_huge_ratios_do_not_warn():
         warnings.simplefilter("error", RuntimeWarning)  # overflow in the dominance ratios
         norm, _ = fotf.hinf_norm(FOTF([3.0], [1.0], [1.0, -1e308], [1.0, 0.0]))
     assert norm == pytest.approx(3.0, rel=1e-6)
+
+
+def test_asymptote_levels_that_underflow_saturate():
+    # c / level = 1e-300 / 1e200 underflowed to 0 and log(0) raised "math domain error"
+    G = FOTF([1e-300, 1e200], [300.0, 0.0], [1.0], [0.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # regimes beyond 1e+-60 rad/s
+        bw = fotf.bandwidth(G)
+    # |G| = 1e200 |1 + 1e-500 (j w)^300|: drops only when it rises, never: inf
+    assert bw == math.inf
