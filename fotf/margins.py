@@ -447,9 +447,11 @@ def _value_and_slope(G: FOTF, w: Any) -> tuple[NDArray, NDArray, NDArray, NDArra
             (mags / w[:, None]) @ np.abs(coef * orders),
         )
 
-    n, dn, an, adn = terms(G.num, G.num_orders)
-    d, dd, ad, add = terms(G.den, G.den_orders)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # powers beyond double range (s^300 at w = 1e2) give inf sums: those points'
+        # values and bounds come out non-finite and are not trusted by the callers
+        n, dn, an, adn = terms(G.num, G.num_orders)
+        d, dd, ad, add = terms(G.den, G.den_orders)
         delay = np.exp(-G.delay * s)
         value = n / d * delay
         slope = 1j * (dn * d - n * dd) / d**2 * delay - 1j * G.delay * value

@@ -14,7 +14,7 @@ import math
 import control
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, reject, settings
 from hypothesis import strategies as st
 
 import fotf
@@ -50,7 +50,11 @@ def systems(draw, max_terms=3):
     no = draw(st.lists(orders, min_size=nn, max_size=nn))
     do = draw(st.lists(orders, min_size=nd, max_size=nd))
     delay = draw(st.sampled_from([0.0, 0.0, 0.0, 0.1, 2.0]))
-    return FOTF(num, no, den, do, delay=delay)
+    try:
+        return FOTF(num, no, den, do, delay=delay)
+    except ValueError as err:  # refused construction (e.g. 1e308 + 1e308): named, fine
+        assert "num" in str(err) or "den" in str(err)
+        reject()
 
 
 #: small, well-scaled systems for the heavier functions (approximation, time domain)
