@@ -211,10 +211,11 @@ class _Asymptotes:
         """Frequency beyond which the asymptote cannot reach ``|G| = level``."""
         c, r = abs(self.c_hi), self.r
         f = (1 + self.eps_hi) / (1 - self.eps_hi)
-        if r > 0:
-            return _pow(f * c / level, 1.0 / r)
-        if r < 0:
-            return _pow(c / (f * level), 1.0 / r)
+        with np.errstate(over="ignore", under="ignore"):  # _pow saturates inf and 0
+            if r > 0:
+                return _pow(f * c / level, 1.0 / r)
+            if r < 0:
+                return _pow(c / (f * level), 1.0 / r)
         return 0.0
 
     def lo_level(self, level: float) -> float:
