@@ -18,9 +18,11 @@ The controller objects only hold and validate the law and how its operators
 are realised; :func:`uam.simulate` integrates them with the kinematics. Each
 realisation is a pair of *channels* (integral and derivative) of one of three
 kinds: a linear filter with continuous states (integrated by the ODE solver),
-a linear filter followed by a Simulink ``Derivative`` block (difference quotient
-over the last major step), or the exact fractional operator on the step grid
-(see :doc:`/uam_simulation`).
+a linear filter followed by a Simulink ``Derivative`` block (at every solver
+stage the quotient ``(u(t) - u(T_prev)) / (t - T_prev)`` with ``T_prev`` the last
+major step, as documented by MathWorks), the same filter followed by a difference
+quotient held through the stages, or the exact fractional operator on the step
+grid (see :doc:`/uam_simulation`).
 """
 
 from __future__ import annotations
@@ -35,47 +37,25 @@ from numpy.typing import ArrayLike, NDArray
 
 from fotf.config import get_default, register_default
 
+from . import realisations
+from .realisations.lti import Filter
+
 __all__ = ["FOPIDController", "PIDController"]
 
 register_default("uam.control.dls_damping", 0.05)
 register_default("uam.control.filter_N", 100.0)
 
-PID_DERIVATIVES = ("ideal", "filtered", "simulink")
-FOPID_REALISATIONS = ("exact", "oustaloup", "simulink")
+PID_DERIVATIVES = tuple(realisations.PID)
+FOPID_REALISATIONS = tuple(realisations.FOPID)
 IK_METHODS = ("pinv", "dls")
 FEEDFORWARDS = ("smooth", "impulsive")
 
-#: channel kinds understood by the simulation kernel
-LTI, LTI_SIMDERIV, EXACT = 0, 1, 2
-
-
-@dataclass(frozen=True)
-class _Filter:
-    """``x' = A x + B u, y = C x + D u`` (SISO, one copy per axis)."""
-
-    A: NDArray[np.float64]
-    B: NDArray[np.float64]
-    C: NDArray[np.float64]
-    D: float
-
-    @property
-    def nx(self) -> int:
-        return self.A.shape[0]
-
-
-def _ss_filter(sys: Any) -> _Filter:
-    A = np.asarray(sys.A, dtype=float)
-    return _Filter(
-        A.reshape(A.shape[0], A.shape[0]),
-        np.asarray(sys.B, dtype=float).reshape(-1),
-        np.asarray(sys.C, dtype=float).reshape(-1),
-        float(np.asarray(sys.D, dtype=float).reshape(())),
-    )
-
-
-_INTEGRATOR = _Filter(np.zeros((1, 1)), np.ones(1), np.ones(1), 0.0)
-_IDENTITY = _Filter(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 1.0)
-_ZERO = _Filter(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 0.0)
+#: channel kinds understood by the simulation kernel (see :mod:`uam.realisations`): a
+#: linear filter, the filter followed by a Simulink Derivative block (stage-exact), the
+#: exact operator, the filter followed by a difference quotient held through the stages
+LTI, LTI_SIMDERIV, EXACT, LTI_HELD = (realisations.LTI, realisations.DERIVATIVE_BLOCK,
+                                      realisations.EXACT, realisations.HELD_QUOTIENT)
+_Filter = Filter
 
 
 @dataclass(frozen=True)
@@ -87,7 +67,7 @@ class ControllerSpec:
     kp, ki, kd : numpy.ndarray
         Effective per-axis gains, shape ``(3,)``.
     i_kind, d_kind : int
-        Channel kinds (``LTI``, ``LTI_SIMDERIV``, ``EXACT``).
+        Channel kinds (``LTI``, ``LTI_SIMDERIV``, ``EXACT``, ``LTI_HELD``).
     i_filter, d_filter : _Filter
         Linear filters of the channels (unused for ``EXACT``).
     i_order, d_order : float
@@ -185,6 +165,15 @@ def _real(value: Any, name: str, lo: float, hi: float, hi_open: bool = False) ->
     return v
 
 
+def _filter_bandwidth(N: Any) -> float:
+    N = get_default("uam.control.filter_N", N)
+    if not isinstance(N, numbers.Real) or isinstance(N, bool):
+        raise TypeError(f"N must be a positive real number, got {N!r}")
+    if not (math.isfinite(float(N)) and float(N) > 0):
+        raise ValueError(f"N must be a positive finite number (rad/s), got {N!r}")
+    return float(N)
+
+
 def _choice(value: Any, name: str, options: tuple[str, ...]) -> str:
     if value not in options:
         raise ValueError(f"{name} must be one of {options}, got {value!r}")
@@ -252,7 +241,7 @@ class PIDController(_TaskSpaceController):
     ----------
     kp, ki, kd : float or array_like
         Non-negative gains, a scalar or one per axis (length 3).
-    derivative : {"ideal", "filtered", "simulink"}, default "ideal"
+    derivative : {"ideal", "filtered", "simulink", "held-quotient"}, default "ideal"
         How ``e'`` is obtained:
 
         ``"ideal"``
@@ -264,9 +253,21 @@ class PIDController(_TaskSpaceController):
         ``"filtered"``
             ``kd N s / (s + N)`` acting on ``e``, one state per axis.
         ``"simulink"``
-            a Simulink ``Derivative`` block: the difference quotient of ``e``
-            over the last major time step, held during the solver stages (a
-            reference step becomes a pulse of height ``jump / dt`` for one step).
+            a Simulink ``Derivative`` block (Simulink / Continuous) as its
+            reference page defines it: at every evaluation time ``t``, major or
+            minor, ``y(t) = (e(t) - e(T_prev)) / (t - T_prev)`` with ``T_prev``
+            the last major time step, and ``y = 0`` at the start. At a major step
+            ``t_n`` that is ``(e_n - e_n-1) / dt``; at a solver stage
+            ``t_n + c h`` it is ``(e_stage - e_n) / (c h)`` with ``e_stage`` the
+            error of that stage's state (MathWorks, "Derivative",
+            https://www.mathworks.com/help/simulink/slref/derivative.html).
+            A reference step held through the stages (a ``Step`` block) enters
+            only the first stage of one step, as a pulse ``jump / dt``.
+        ``"held-quotient"``
+            the quotient ``(e_n - e_n-1) / dt`` of the major step held through
+            all solver stages. Not what Simulink does; kept to show how much
+            the Derivative block's stage rule matters (the loop is then barely
+            damped at the Nyquist frequency for ``kd >= 1``).
     N : float, optional
         Filter bandwidth of ``"filtered"`` in rad/s; default
         ``"uam.control.filter_N"`` (100).
@@ -341,7 +342,7 @@ class PIDController(_TaskSpaceController):
         kp: ArrayLike,
         ki: ArrayLike,
         kd: ArrayLike,
-        derivative: Literal["ideal", "filtered", "simulink"] = "ideal",
+        derivative: Literal["ideal", "filtered", "simulink", "held-quotient"] = "ideal",
         N: float | None = None,
         ik: Literal["pinv", "dls"] = "pinv",
         damping: float | None = None,
@@ -352,12 +353,7 @@ class PIDController(_TaskSpaceController):
     ) -> None:
         super().__init__(kp, ki, kd, ik, damping, feedforward, weights, null_gain, null_target)
         self.derivative = _choice(derivative, "derivative", PID_DERIVATIVES)
-        N = get_default("uam.control.filter_N", N)
-        if not isinstance(N, numbers.Real) or isinstance(N, bool):
-            raise TypeError(f"N must be a positive real number, got {N!r}")
-        if not (math.isfinite(float(N)) and float(N) > 0):
-            raise ValueError(f"N must be a positive finite number (rad/s), got {N!r}")
-        self.N = float(N)
+        self.N = _filter_bandwidth(N)
 
     @property
     def realisation(self) -> str:
@@ -372,23 +368,10 @@ class PIDController(_TaskSpaceController):
         )
 
     def _law_spec(self) -> ControllerSpec:
-        if self.derivative == "ideal":
-            scale = 1.0 / (1.0 + self.kd)
-            return ControllerSpec(
-                self.kp * scale, self.ki * scale, np.zeros(3), LTI, LTI,
-                _INTEGRATOR, _ZERO, -1.0, 1.0, self._lam2, self.feedforward == "impulsive",
-                winv=1.0 / self.weights,
-            )
-        if self.derivative == "filtered":
-            n = self.N
-            dfilt = _Filter(np.array([[-n]]), np.array([n]), np.array([-n]), n)
-            kind = LTI
-        else:
-            dfilt, kind = _IDENTITY, LTI_SIMDERIV
-        return ControllerSpec(
-            self.kp, self.ki, self.kd, LTI, kind, _INTEGRATOR, dfilt, -1.0, 1.0,
-            self._lam2, self.feedforward == "impulsive", winv=1.0 / self.weights,
-        )
+        parts = dict(kp=self.kp, ki=self.ki, kd=self.kd, i_order=-1.0, d_order=1.0)
+        parts.update(realisations.PID[self.derivative](self))
+        return ControllerSpec(**parts, lam2=self._lam2,
+                              impulsive=self.feedforward == "impulsive", winv=1.0 / self.weights)
 
 
 class FOPIDController(_TaskSpaceController):
@@ -405,7 +388,8 @@ class FOPIDController(_TaskSpaceController):
     mu : float
         Order of the derivative, ``0 < mu < 1`` (``mu = 1`` is the PID; the
         derivative of a reference step, an impulse, has no finite grid value).
-    realisation : {"exact", "oustaloup", "simulink"}, default "exact"
+    realisation : {"exact", "oustaloup", "simulink", "held-quotient", "filtered-oustaloup"}
+        How the fractional operators are realised (default ``"exact"``):
         ``"exact"``
             the Caputo operators evaluated on the step grid with full memory
             (product integration of the piecewise-linear error with the
@@ -419,7 +403,17 @@ class FOPIDController(_TaskSpaceController):
         ``"simulink"``
             the usual Simulink/FOMCON block diagram:
             ``ki Oust(s^-lam) + kd d/dt[Oust(s^(mu - 1))]``, ``d/dt`` a Simulink
-            ``Derivative`` block (difference quotient over the last major step).
+            ``Derivative`` block evaluated at every solver stage as documented
+            (see ``derivative="simulink"`` of :class:`PIDController`).
+        ``"held-quotient"``
+            as ``"simulink"`` but with the quotient of the major step held
+            through the solver stages (not Simulink's rule; for comparison).
+        ``"filtered-oustaloup"``
+            the filtered fractional derivative ``s^mu / (1 + s/N)^mu`` (bounded
+            high-frequency gain ``kd N^mu``, the PID's ``N s/(s + N)`` at
+            ``mu = 1``) by the Oustaloup filter of ``(N s/(s + N))^mu``
+            (:mod:`uam.realisations.filtered_fractional`); ``s^-lam`` as in
+            ``"oustaloup"``.
     band : (float, float), default (1e-2, 1e2)
         Oustaloup band in rad/s.
     order : int, default 5
@@ -444,6 +438,9 @@ class FOPIDController(_TaskSpaceController):
         See :class:`PIDController`.
     null_target : array_like, optional
         See :class:`PIDController`.
+    N : float, optional
+        Filter bandwidth of ``"filtered-oustaloup"`` in rad/s; default
+        ``"uam.control.filter_N"`` (100).
 
     Attributes
     ----------
@@ -472,10 +469,10 @@ class FOPIDController(_TaskSpaceController):
     >>> c = FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8)
     >>> c.realisation, c.mu
     ('exact', 0.8)
-    >>> FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8, realisation="gl")
+    >>> FOPIDController(3.0, 0.1, 1.0, lam=0.1, mu=0.8, realisation="gl")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: realisation must be one of ('exact', 'oustaloup', 'simulink'), got 'gl'
+    ValueError: realisation must be one of ('exact', 'oustaloup', 'simulink', ...), got 'gl'
     """
 
     name = "FOPID"
@@ -487,7 +484,8 @@ class FOPIDController(_TaskSpaceController):
         kd: ArrayLike,
         lam: float,
         mu: float,
-        realisation: Literal["exact", "oustaloup", "simulink"] = "exact",
+        realisation: Literal["exact", "oustaloup", "simulink", "held-quotient",
+                             "filtered-oustaloup"] = "exact",
         band: tuple[float, float] = (1e-2, 1e2),
         order: int = 5,
         scheme: Literal["product", "gl", "flmm"] = "product",
@@ -497,8 +495,10 @@ class FOPIDController(_TaskSpaceController):
         weights: ArrayLike | None = None,
         null_gain: float = 0.0,
         null_target: ArrayLike | None = None,
+        N: float | None = None,
     ) -> None:
         super().__init__(kp, ki, kd, ik, damping, feedforward, weights, null_gain, null_target)
+        self.N = _filter_bandwidth(N)
         self.scheme = _choice(scheme, "scheme", ("product", "gl", "flmm"))
         self.lam = _real(lam, "lam", 0.0, 1.0)
         self.mu = _real(mu, "mu", 0.0, 1.0, hi_open=True)
@@ -527,32 +527,13 @@ class FOPIDController(_TaskSpaceController):
             f"realisation={self._realisation!r}"
             + (f", scheme={self.scheme!r}" if self._realisation == "exact"
                else f", band={self.band!r}, order={self.order!r}")
+            + (f", N={self.N!r}" if self._realisation == "filtered-oustaloup" else "")
             + f"{self._repr_options()})"
         )
 
-    def _oustaloup(self, alpha: float) -> _Filter:
-        from fotf import FOTF
-        from fotf.approx import to_ss
-
-        sys = to_ss(FOTF([1.0], [alpha], [1.0], [0.0]), method="oustaloup",
-                    band=self.band, order=self.order)
-        return _ss_filter(sys)
-
     def _law_spec(self) -> ControllerSpec:
-        imp = self.feedforward == "impulsive"
-        if self._realisation == "exact":
-            return ControllerSpec(
-                self.kp, self.ki, self.kd, EXACT, EXACT, _ZERO, _ZERO, -self.lam, self.mu,
-                self._lam2, imp, self.scheme, 1.0 / self.weights,
-            )
-        ifilt = self._oustaloup(-self.lam)
-        if self._realisation == "oustaloup":
-            return ControllerSpec(
-                self.kp, self.ki, self.kd, LTI, LTI, ifilt, self._oustaloup(self.mu),
-                -self.lam, self.mu, self._lam2, imp, winv=1.0 / self.weights,
-            )
-        return ControllerSpec(
-            self.kp, self.ki, self.kd, LTI, LTI_SIMDERIV, ifilt,
-            self._oustaloup(self.mu - 1.0), -self.lam, self.mu, self._lam2, imp,
-            winv=1.0 / self.weights,
-        )
+        parts = dict(kp=self.kp, ki=self.ki, kd=self.kd, i_order=-self.lam, d_order=self.mu)
+        parts.update(realisations.FOPID[self._realisation](self))
+        return ControllerSpec(**parts, lam2=self._lam2,
+                              impulsive=self.feedforward == "impulsive", scheme=self.scheme,
+                              winv=1.0 / self.weights)

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -167,6 +167,17 @@ def _positive(value: float, name: str, allow_zero: bool = False) -> float:
     return value
 
 
+def _solve(A: NDArray, rhs: NDArray, sigma_min: float, lam: float) -> NDArray:
+    try:
+        return np.linalg.solve(A, rhs)
+    except np.linalg.LinAlgError as err:  # J J^T + lam^2 I singular to working precision
+        raise ValueError(
+            f"J W^-1 J^T + damping^2 I is singular to working precision (sigma_min of J "
+            f"{sigma_min:.3g}, damping {lam:.3g}): the damping is too small for the scale "
+            "of J; raise damping/threshold or rescale J"
+        ) from err
+
+
 def resolve(
     J: ArrayLike,
     v: ArrayLike,
@@ -216,6 +227,9 @@ def resolve(
     ------
     SingularJacobianError
         ``method="pinv"`` and ``sigma_min(J W^-1/2) < tol``.
+    ValueError
+        For arrays of the wrong shape or with non-finite entries, or `J` and
+        `v` so large that the manipulability or the inputs overflow a float.
 
     Notes
     -----
@@ -270,7 +284,13 @@ def resolve(
     Jw = Ja * np.sqrt(winv)  # J W^-1/2
     sing = np.linalg.svd(Jw, compute_uv=False)
     sigma_min = float(sing[-1])
-    manip = float(np.prod(sing))
+    with np.errstate(over="ignore"):
+        manip = float(np.prod(sing))
+    if not math.isfinite(manip):
+        raise ValueError(
+            f"J is too large: its manipulability (product of singular values, largest "
+            f"{sing[0]:.3g}) overflows a float; rescale the task"
+        )
     lam = 0.0
     if method == "pinv":
         tol = _positive(get_default("uam.ik.sigma_tol", tol), "tol", allow_zero=True)
@@ -281,13 +301,21 @@ def resolve(
         lam_max = _positive(get_default("uam.ik.dls_lambda_max", damping), "damping")
         if sigma_min < eps:
             lam = lam_max * math.sqrt(1.0 - (sigma_min / eps) ** 2)
-    A = (Ja * winv) @ Ja.T + lam**2 * np.eye(m)
-    rhs = va if u0 is None else va - Ja @ u0
-    y = np.linalg.solve(A, rhs)
-    u = winv * (Ja.T @ y)
-    if u0 is not None:
-        u = u + u0
-    residual = float(np.linalg.norm(Ja @ u - va))
+    with np.errstate(over="ignore", invalid="ignore"):  # overflow refused below
+        A = (Ja * winv) @ Ja.T + lam**2 * np.eye(m)
+        rhs = va if u0 is None else va - Ja @ u0
+        y = _solve(A, rhs, sigma_min, lam) if np.all(np.isfinite(A)) else np.full(m, np.nan)
+        u = winv * (Ja.T @ y)
+        if u0 is not None:
+            u = u + u0
+        r = Ja @ u - va
+    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(r))):
+        raise ValueError(
+            f"J and v are too large: the resolved inputs overflow a float (max |J| = "
+            f"{np.max(np.abs(Ja)):.3g}, max |v| = {np.max(np.abs(va)):.3g}); rescale the task"
+        )
+    scale = float(np.max(np.abs(r)))  # an overflow-safe 2-norm
+    residual = scale * float(np.linalg.norm(r / scale)) if scale > 0 else 0.0
     return IKResult(u, sigma_min, manip, lam, residual, method)
 
 
@@ -345,7 +373,7 @@ def home_task(
     if qh.ndim != 1:
         raise ValueError(f"q_home must have shape (7,), got shape {qh.shape}")
     gain = _positive(gain, "gain")
-    idx = list(joints)
+    idx = list(joints) if isinstance(joints, Iterable) and not isinstance(joints, str) else []
     if not idx or any(
         isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < 7 for k in idx
     ):

@@ -98,7 +98,7 @@ Convention = Literal["paper", "geometric"]
 
 
 def _check_convention(convention: Any) -> str:
-    if convention not in CONVENTIONS:
+    if not isinstance(convention, str) or convention not in CONVENTIONS:
         raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
     return convention
 
@@ -217,6 +217,63 @@ def _generated(convention: str, vector: bool) -> tuple[Any, Any, str]:
     return namespace["fkine_kernel"], namespace["jacobian_kernel"], src
 
 
+#: the package module holding the generated kernels (so that numba can cache them)
+_GENERATED_MODULE = "_kinematics_generated.py"
+
+
+def _module_source() -> str:
+    """Source of :mod:`uam._kinematics_generated`, from the sympy expressions.
+
+    For every convention: the vectorised numpy functions ``fkine_<c>_np`` and
+    ``jacobian_<c>_np`` (used by :class:`UAM`) and the scalar numba kernels
+    ``fkine_<c>_nb`` / ``jacobian_<c>_nb`` compiled with ``cache=True``; and
+    ``fkine_nb(conv, q, L, out)`` / ``jacobian_nb(conv, q, L, out)`` that pick
+    the convention by its index in :data:`CONVENTIONS` at run time (one compiled
+    simulation loop serves both). Generated into a file, not ``exec``-ed, because
+    numba caches only functions defined in a module file.
+    """
+    out = [
+        '"""Kinematics kernels generated from the sympy model of :mod:`uam.kinematics`.',
+        "",
+        "Do not edit. Regenerate with",
+        "``python -c 'import uam.kinematics as k; k._write_generated_module()'``;",
+        "``tests/uam/test_kinematics.py`` checks that this file is the generator's output.",
+        '"""',
+        "",
+        "import math",
+        "",
+        "import numba",
+        "import numpy",
+        "",
+    ]
+    for conv in CONVENTIONS:
+        for vector, suffix in ((True, "np"), (False, "nb")):
+            src = _generated(conv, vector)[2]
+            src = src.replace("def fkine_kernel(", f"def fkine_{conv}_{suffix}(")
+            src = src.replace("def jacobian_kernel(", f"def jacobian_{conv}_{suffix}(")
+            if not vector:
+                src = src.replace("def ", "@numba.njit(cache=True)\ndef ")
+            out += ["", src.rstrip("\n").replace("\n\ndef", "\n\n\ndef").replace(
+                "\n\n@numba", "\n\n\n@numba"), ""]
+    for name in ("fkine", "jacobian"):
+        out += ["", "@numba.njit(cache=True)", f"def {name}_nb(conv, q, L, out):",
+                f'    """``{name}`` of convention ``CONVENTIONS[conv]`` with lengths ``L``."""']
+        for k, conv in enumerate(CONVENTIONS):
+            key = "if" if k == 0 else "elif" if k < len(CONVENTIONS) - 1 else "else"
+            cond = f" conv == {k}" if key != "else" else ""
+            out += [f"    {key}{cond}:",
+                    f"        {name}_{conv}_nb(q, L[0], L[1], L[2], L[3], out)"]
+        out.append("")
+    return "\n".join(out).replace("\n\n\n\n", "\n\n\n")
+
+
+def _write_generated_module() -> None:
+    """Rewrite :mod:`uam._kinematics_generated` from the sympy model."""
+    from pathlib import Path
+
+    (Path(__file__).parent / _GENERATED_MODULE).write_text(_module_source(), encoding="utf-8")
+
+
 def _as_config(q: ArrayLike, name: str = "q") -> NDArray[np.float64]:
     """Validate a configuration (7,) or a stack of them (N, 7)."""
     if isinstance(q, str):
@@ -240,8 +297,18 @@ def _rotate_xy(q: ArrayLike, x: ArrayLike, name: str, sign: float) -> NDArray[np
         raise ValueError(f"{name} must have the shape of q {qa.shape}, got shape {xa.shape}")
     c, s = np.cos(qa[..., 3]), sign * np.sin(qa[..., 3])
     out = xa.copy()
-    out[..., 0] = c * xa[..., 0] - s * xa[..., 1]
-    out[..., 1] = s * xa[..., 0] + c * xa[..., 1]
+    with np.errstate(over="ignore", invalid="ignore"):  # refused by _finite below
+        out[..., 0] = c * xa[..., 0] - s * xa[..., 1]
+        out[..., 1] = s * xa[..., 0] + c * xa[..., 1]
+    return _finite(out, f"the rotated {name}", name)
+
+
+def _finite(out: NDArray[np.float64], what: str, names: str) -> NDArray[np.float64]:
+    """`out`, or a ValueError when finite inputs overflowed on the way to it."""
+    if not np.all(np.isfinite(out)):
+        raise ValueError(
+            f"{names} too large: {what} overflows a float (max ~1.8e308)"
+        )
     return out
 
 
@@ -296,7 +363,10 @@ class UAM:
             raise TypeError(f"params must be a UAMParams, got {type(params).__name__}")
         self._params = params
         self._convention = _check_convention(convention)
-        self._fk, self._jac, _ = _generated(self._convention, True)
+        from . import _kinematics_generated as gen
+
+        self._fk = getattr(gen, f"fkine_{self._convention}_np")
+        self._jac = getattr(gen, f"jacobian_{self._convention}_np")
         self._args = tuple(float(v) for v in params.as_array())
 
     n: int = 7
@@ -350,7 +420,9 @@ class UAM:
         """
         qa = _as_config(q)
         out = np.empty(qa.shape[:-1] + (3,))
-        return self._fk(qa, *self._args, out)
+        with np.errstate(over="ignore", invalid="ignore"):  # refused by _finite
+            out = self._fk(qa, *self._args, out)
+        return _finite(out, "the end-effector position", "q or the link lengths")
 
     def jacobian(self, q: ArrayLike) -> NDArray[np.float64]:
         """Jacobian ``J(q)`` with ``hdot = J(q) U`` (body-frame ``V``).
@@ -377,7 +449,9 @@ class UAM:
         """
         qa = _as_config(q)
         out = np.empty(qa.shape[:-1] + (3, 7))
-        return self._jac(qa, *self._args, out)
+        with np.errstate(over="ignore", invalid="ignore"):  # refused by _finite
+            out = self._jac(qa, *self._args, out)
+        return _finite(out, "the Jacobian", "q or the link lengths")
 
     def input_to_rate(self, q: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """Configuration rates ``qdot = T(q) U`` from inputs ``U``.
@@ -509,10 +583,10 @@ class UAMKernels:
 
 @functools.cache
 def _generic_nb(convention: str) -> tuple[Any, Any]:
-    import numba
+    """The cached numba kernels of one convention (from :mod:`uam._kinematics_generated`)."""
+    from . import _kinematics_generated as gen
 
-    fk, jac, _ = _generated(convention, False)
-    return numba.njit(fk), numba.njit(jac)
+    return getattr(gen, f"fkine_{convention}_nb"), getattr(gen, f"jacobian_{convention}_nb")
 
 
 @functools.cache
@@ -524,11 +598,12 @@ def _kernels(params: UAMParams, convention: str) -> UAMKernels:
     fk_g, jac_g = _generic_nb(convention)
     l1, l2, l3, lc = (float(v) for v in params.as_array())
 
-    @numba.njit
+    # closures over the lengths; numba keys its cache on the closure's values
+    @numba.njit(cache=True)
     def fkine_nb(q, out):  # pragma: no cover - compiled
         fk_g(q, l1, l2, l3, lc, out)
 
-    @numba.njit
+    @numba.njit(cache=True)
     def jacobian_nb(q, out):  # pragma: no cover - compiled
         jac_g(q, l1, l2, l3, lc, out)
 
@@ -539,7 +614,8 @@ def compiled_kernels(model: UAM) -> UAMKernels:
     """Numba kernels ``fkine``, ``jacobian``, ``pinv``, ``resolve`` of a model.
 
     The forward kinematics and Jacobian are generated from the sympy
-    expressions (``sympy.printing.pycode``) and jitted with ``numba.njit``;
+    expressions (``sympy.printing.pycode``, into ``uam/_kinematics_generated.py``) and
+    jitted with ``numba.njit(cache=True)``;
     they are cached per ``(params, convention)`` (in memory) and compiled on
     first call. See the module docstring for the calling conventions.
 

@@ -1,5 +1,6 @@
 """Smoke tests of the console script and its parser."""
 
+import argparse
 import shutil
 import subprocess
 import sys
@@ -32,3 +33,151 @@ def test_unknown_command_exits_with_usage_error():
     with pytest.raises(SystemExit) as exc:
         cli.main(["no-such-command"])
     assert exc.value.code == 2
+
+
+# --- no traceback reaches a user --------------------------------------------------
+_BUILT = []
+
+
+def _recording_section(out):
+    _BUILT.append(out)
+    return Section("Recorded", "body")
+
+
+def _failing_section(out):
+    raise RuntimeError("the section could not be built\nsecond line of detail")
+
+
+def _oom_section(out):
+    raise MemoryError("Unable to allocate 7.00 TiB for an array")
+
+
+def _interrupted_section(out):
+    raise KeyboardInterrupt
+
+
+def _error_lines(err: str) -> list[str]:
+    assert "Traceback" not in err
+    return [line for line in err.splitlines() if "error:" in line]
+
+
+@pytest.mark.parametrize("out,match", [
+    ("/proc/fopid-uam-x", "nothing can be created in '/proc'"),
+    ("", "expected the name of a folder, got ''"),
+    ("   ", "expected the name of a folder, got '   '"),
+    (None, "it is an existing file, not a folder"),  # None: an existing file
+])
+def test_report_refuses_an_unwritable_out_before_building(out, match, tmp_path, capsys,
+                                                          monkeypatch):
+    if out is None:
+        out = str(tmp_path / "existing")
+        (tmp_path / "existing").write_text("keep")
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_recording_section",))
+    monkeypatch.chdir(tmp_path)
+    _BUILT.clear()
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["report", "--out", out])
+    assert exc.value.code == 2
+    lines = _error_lines(capsys.readouterr().err)
+    assert len(lines) == 1 and lines[0].startswith("fopid-uam report: error: argument --out: ")
+    assert match in lines[0]
+    assert _BUILT == []  # refused before any section ran
+    assert sorted(p.name for p in tmp_path.iterdir()) == (["existing"] if "existing" in out
+                                                         else [])
+
+
+def test_runtime_failure_is_one_line_and_exit_1(capsys, monkeypatch):
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_failing_section",))
+    assert cli.main(["report", "--out", "unused"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    # the report's per-stage progress lines ("[i/n] ...") precede the one error line
+    lines = [line for line in err.splitlines() if not line.startswith("[")]
+    assert lines == [
+        "fopid-uam report: error: RuntimeError: the section could not be built | second line "
+        "of detail (--debug shows the traceback)"
+    ]
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_oom_section",))
+    assert cli.main(["report", "--out", "unused"]) == 1
+    assert "error: out of memory: Unable to allocate 7.00 TiB" in capsys.readouterr().err
+    monkeypatch.setattr(cli, "REPORT_SECTIONS",
+                        ("tests.analysis.test_cli:_interrupted_section",))
+    assert cli.main(["report", "--out", "unused"]) == 130
+    assert capsys.readouterr().err.splitlines()[-1] == "fopid-uam report: interrupted"
+
+
+@pytest.mark.parametrize("argv", [
+    ["--debug", "report", "--out", "unused"],
+    ["report", "--debug", "--out", "unused"],
+])
+def test_debug_shows_the_exception(argv, monkeypatch):
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_failing_section",))
+    with pytest.raises(RuntimeError, match="could not be built"):
+        cli.main(argv)
+
+
+def test_every_subcommand_accepts_debug():
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name in sub.choices:
+        required = {"margins": ["1/(s+1)"]}.get(name, [])  # positional arguments
+        args = parser.parse_args([name, *required, "--debug"])
+        assert args.debug is True and args.command == name
+    assert parser.parse_args(["table1"]).debug is False
+
+
+def test_console_script_prints_no_traceback(tmp_path):
+    exe = shutil.which("fopid-uam") or shutil.which("fopid-uam", path=sys.prefix + "/bin")
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    run = subprocess.run([exe, "report", "--out", str(blocker)], capture_output=True,
+                         text=True, cwd=tmp_path)
+    assert run.returncode == 2 and run.stdout == ""
+    assert _error_lines(run.stderr) == [
+        f"fopid-uam report: error: argument --out: cannot write into {str(blocker)!r}: "
+        "it is an existing file, not a folder"
+    ]
+
+
+def test_sweep_and_tune_subcommands(tmp_path, capsys):
+    out = tmp_path / "grid.csv"
+    assert cli.main(["sweep", "--grid", "lam=0.1,0.5", "--no-progress", "--out", str(out)]) == 0
+    import pandas as pd
+
+    from analysis import objective
+
+    df = pd.read_csv(out)
+    assert df["ise"].tolist() == pytest.approx([objective("fopid", {"lam": v}) for v in
+                                                (0.1, 0.5)])
+    assert cli.main(["tune", "--kind", "pid", "--bounds", "kp=1:4", "--bounds", "ki=0.1",
+                     "--bounds", "kd=1", "--maxiter", "2", "--popsize", "3",
+                     "--no-progress"]) == 0
+    assert "kp = 4" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv", [
+    ["tune", "--bounds", "kp=3:1"],
+    ["tune", "--constraint", "phase=45"],
+    ["sweep", "--grid", "foo=1"],
+    ["sweep", "--grid", "lam=0.1,2"],
+    ["sweep"],
+])
+def test_tune_and_sweep_errors_are_usage_errors(argv, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "error:" in err and "Traceback" not in err
+
+
+def test_report_studies_flag_adds_the_section(tmp_path, monkeypatch):
+    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_tiny_section",))
+    monkeypatch.setattr(cli, "STUDY_SECTIONS", ("tests.analysis.test_cli:_study_section",))
+    assert cli.main(["report", "--out", str(tmp_path)]) == 0
+    assert "Studies" not in (tmp_path / "report.md").read_text()
+    assert cli.main(["report", "--studies", "--out", str(tmp_path)]) == 0
+    assert "Studies" in (tmp_path / "report.md").read_text()
+
+
+def _study_section(out):
+    return Section("Studies", "body")

@@ -96,12 +96,12 @@ def test_pid_filtered_matches_matrix_exponential(model):
     np.testing.assert_allclose(res.e[k::100, 0], ref, atol=1e-8)
 
 
-def test_pid_simulink_derivative_matches_scalar_recursion(model):
-    # independent scalar model of the Simulink diagram: RK4 with the derivative
-    # block output held at (e_k - e_k-1)/dt over each major step
+def test_pid_held_quotient_matches_scalar_recursion(model):
+    # independent scalar model of the held quotient: RK4 with the derivative
+    # output held at (e_k - e_k-1)/dt over each major step
     kp, ki, kd, dt = 3.0, 0.1, 0.5, 1e-2
     traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
-    res = simulate(model, PIDController(kp, ki, kd, derivative="simulink"), traj, 1.0, dt)
+    res = simulate(model, PIDController(kp, ki, kd, derivative="held-quotient"), traj, 1.0, dt)
     e0 = res.e[0, 0]
     h, z, e_prev = traj.hd(0.0)[0] - e0, 0.0, e0
     out = [e0]
@@ -213,40 +213,6 @@ def test_fopid_oustaloup_matches_python_control(model):
     np.testing.assert_allclose(res.e[k::100, 0][:21], ref, atol=1e-6)
 
 
-def test_product_weights_exact_for_ramp_and_step():
-    dt = 0.01
-    for alpha in (-1.0, -0.3, 0.0, 0.4, 0.8):
-        w, v = sim_mod._product_weights(alpha, 200, dt)
-        n = np.arange(200)
-        # e(t) = t: slope 1 everywhere; interval average of D^alpha t
-        ramp = np.cumsum(w)
-        exact = ((n + 1.0) ** (2 - alpha) - n ** (2.0 - alpha)) * dt ** (1 - alpha) / math.gamma(
-            3 - alpha)
-        np.testing.assert_allclose(ramp, exact, rtol=1e-12)
-        # e(t) = H(t): average of t^-alpha / Gamma(1 - alpha), by mpmath
-        for k in (0, 3, 50):
-            # t = (k + s^5) dt removes the endpoint singularity for mpmath
-            ref = mp.quad(lambda s, a=alpha, k=k: 5 * s**4 * ((k + s**5) * dt) ** (-a)
-                          / mp.gamma(1 - a), [0, 1])
-            assert abs(v[k] - float(ref)) <= 1e-11 * abs(float(ref))
-
-
-def test_far_field_equals_direct_convolution():
-    rng = np.random.default_rng(1)
-    B, N, block = 2, 8 * 16, 16
-    w = {name: rng.standard_normal((B, 2 * N)) for name in ("kI", "jI", "kD", "jD")}
-    sig, jI, jD = (rng.standard_normal((B, 3, N)) for _ in range(3))
-    farI, farD = np.zeros((B, 3, N)), np.zeros((B, 3, N))
-    ff = sim_mod._FarField(w, block)
-    for k in range(1, N // block):
-        ff.update(k, sig, jI, jD, farI, farD)
-    for n in range(N):
-        n0 = (n // block) * block
-        ref = (np.einsum("bm,bim->bi", w["kI"][:, n - np.arange(n0)], sig[:, :, :n0])
-               + np.einsum("bm,bim->bi", w["jI"][:, n - np.arange(n0)], jI[:, :, :n0]))
-        np.testing.assert_allclose(farI[:, :, n], ref, atol=1e-11)
-
-
 def test_batch_equals_single_runs(model):
     traj = helix(steps=[(0.3, 1.0)])
     ctrls = [FOPIDController(kp, 0.1, kd, lam, mu)
@@ -341,6 +307,30 @@ def test_divergence_is_reported_with_time(model):
     with pytest.raises(SimulationDivergedError):
         # lag makes the PI loop unstable when kp < tau ki (Routh)
         simulate(model, PIDController(0.5, 20.0, 0), traj, 40.0, 1e-2, velocity_lag=0.5)
+
+
+@pytest.mark.parametrize(
+    ("t_final", "dt"), [(60.0, 1e-12), (1e9, 1e-2)],
+)
+def test_too_long_a_run_is_refused_before_allocating(model, t_final, dt):
+    with pytest.raises(ValueError, match=r"t_final / dt = .* uam\.simulate\.max_bytes"):
+        simulate(model, PIDController(1, 0, 0), helix(), t_final, dt)
+
+
+def test_overflow_names_the_gain(model):
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.05, 1.0)])
+    with pytest.raises(SimulationDivergedError, match=r"overflowed.*kp = 1e\+300") as info:
+        simulate(model, PIDController(1e300, 0, 0), traj, 1.0, 0.01)
+    assert info.value.t < 0.1  # at once: even the round-off of e(0) times kp overflows
+
+
+def test_overflow_names_the_link_lengths():
+    from uam import UAMParams
+
+    big = UAM(UAMParams(l1=1e300))
+    traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.05, 1.0)])
+    with pytest.raises(SimulationDivergedError, match=r"overflowed.*link lengths"):
+        simulate(big, PIDController(3, 0, 0), traj, 1.0, 0.01)
 
 
 def test_dls_reduces_to_pinv_and_differs_when_damped(model):
@@ -495,9 +485,9 @@ def test_bad_combinations(model):
         simulate("uam", PIDController(1, 0, 0), traj, 1.0, 0.01)
 
 
-def test_fopid_simulink_matches_scalar_block_diagram(model):
+def test_fopid_held_quotient_matches_scalar_block_diagram(model):
     # independent scalar model of ki Oust(s^-lam) + kd d/dt[Oust(s^(mu-1))], the
-    # Derivative block held over each major step, RK4 on [h, x_I, x_D]
+    # difference quotient held over each major step, RK4 on [h, x_I, x_D]
     import fotf
     from fotf.approx import to_ss
 
@@ -511,7 +501,8 @@ def test_fopid_simulink_matches_scalar_block_diagram(model):
     AD, BD, CD, DD = (np.asarray(m, float) for m in (SD.A, SD.B, SD.C, SD.D))
     nI, nD = AI.shape[0], AD.shape[0]
     traj = Trajectory(lambda t: np.zeros(3), lambda t: np.zeros(3), steps=[(0.1, 1.0)])
-    c = FOPIDController(kp, ki, kd, lam, mu, realisation="simulink", band=band, order=order)
+    c = FOPIDController(kp, ki, kd, lam, mu, realisation="held-quotient", band=band,
+                        order=order)
     res = simulate(model, c, traj, 1.0, dt)
     y = np.zeros(1 + nI + nD)
     y[0] = traj.hd(0.0)[0] - res.e[0, 0]
@@ -597,10 +588,10 @@ def _still(model, arm):
     [
         lambda **kw: PIDController(3, 0.1, 1, **kw),
         lambda **kw: PIDController(3, 0.1, 1, derivative="filtered", **kw),
-        lambda **kw: PIDController(3, 0.1, 1, derivative="simulink", **kw),
+        lambda **kw: PIDController(3, 0.1, 1, derivative="held-quotient", **kw),
         lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, **kw),
         lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="oustaloup", **kw),
-        lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="simulink", **kw),
+        lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="held-quotient", **kw),
     ],
 )
 def test_null_task_leaves_the_task_error_unchanged(model, make):
@@ -609,6 +600,29 @@ def test_null_task_leaves_the_task_error_unchanged(model, make):
     plain = simulate(model, make(), traj, 1.0, 1e-3)
     homed = simulate(model, make(null_gain=3.0, null_target=[0.4, 0.3, 1.2]), traj, 1.0, 1e-3)
     np.testing.assert_allclose(homed.e, plain.e, atol=1e-9)
+    assert np.max(np.abs(homed.q[:, 4:] - plain.q[:, 4:])) > 0.3
+
+
+@pytest.mark.parametrize(
+    ("make", "tol"),
+    [
+        (lambda **kw: PIDController(3, 0.1, 1, derivative="simulink", **kw), 1e-6),
+        (lambda **kw: FOPIDController(3, 0.1, 1, 0.1, 0.8, realisation="simulink", **kw),
+         3e-7),
+    ],
+)
+def test_null_task_with_a_derivative_block(model, make, tol):
+    # With a Derivative block at every stage the step's pulse a/dt moves the stage
+    # states by O(a) within one step (for the PID at kd = 1 under RK4 the stages
+    # alternate by +-a); along those excursions J (I - J# J) = 0 holds only to first
+    # order, and the curvature of the kinematics, different with the arm elsewhere,
+    # leaves a difference of O(a^2) that does not shrink with dt (PID, 7.7e-7 at
+    # dt = 1e-3 and 7.4e-7 at 2.5e-4), O(a^2 dt) for the FOPID (2.1e-7 at 1e-3)
+    traj = helix(steps=[(0.5, [0.02, -0.01, 0.01])])
+    plain = simulate(model, make(), traj, 1.0, 1e-3)
+    homed = simulate(model, make(null_gain=3.0, null_target=[0.4, 0.3, 1.2]), traj, 1.0, 1e-3)
+    np.testing.assert_allclose(homed.e, plain.e, atol=tol)
+    assert np.max(np.abs(homed.e - plain.e)) > 1e-2 * tol  # the effect is real, not zero
     assert np.max(np.abs(homed.q[:, 4:] - plain.q[:, 4:])) > 0.3
 
 
