@@ -105,6 +105,11 @@ def _as_fotf(sys: Any, name: str = "L") -> FOTF:
     scale = float(np.max(np.abs(G.den)))
     if G.is_zero():
         return G
+    if np.any(np.abs(np.r_[G.num, G.den]) < _TINY):
+        raise ValueError(
+            f"{name} = {G!r}: a coefficient is subnormal (below 2.2e-308), with fewer "
+            "significant digits than the analysis needs; rescale the system"
+        )
     if scale == 1.0:
         _check_asymptotes(G, name)
         return G
@@ -138,8 +143,8 @@ def _hi_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
     n = coef.size
     if n <= 1:
         return 0.0
-    ratios = (n - 1) * np.abs(coef[1:]) / (eps * abs(coef[0]))
     with np.errstate(over="ignore", under="ignore"):
+        ratios = (n - 1) * np.abs(coef[1:]) / (eps * abs(coef[0]))
         return float(np.max(ratios ** (1.0 / (orders[0] - orders[1:]))))
 
 
@@ -148,13 +153,16 @@ def _lo_dominance(coef: NDArray, orders: NDArray, eps: float) -> float:
     n = coef.size
     if n <= 1:
         return math.inf
-    ratios = eps * abs(coef[-1]) / ((n - 1) * np.abs(coef[:-1]))
     with np.errstate(over="ignore", under="ignore"):
+        ratios = eps * abs(coef[-1]) / ((n - 1) * np.abs(coef[:-1]))
         return float(np.min(ratios ** (1.0 / (orders[:-1] - orders[-1]))))
 
 
 def _pow(base: float, exponent: float) -> float:
     """``base ** exponent`` saturated to ``[0, 1e304]`` instead of overflowing."""
+    if not base > 0.0 or math.isinf(base):  # a positive ratio that under/overflowed
+        tiny = not base > 0.0
+        return 0.0 if tiny == (exponent > 0) else math.exp(700.0)
     return math.exp(min(700.0, max(-745.0, math.log(base) * exponent)))
 
 
@@ -203,10 +211,11 @@ class _Asymptotes:
         """Frequency beyond which the asymptote cannot reach ``|G| = level``."""
         c, r = abs(self.c_hi), self.r
         f = (1 + self.eps_hi) / (1 - self.eps_hi)
-        if r > 0:
-            return _pow(f * c / level, 1.0 / r)
-        if r < 0:
-            return _pow(c / (f * level), 1.0 / r)
+        with np.errstate(over="ignore", under="ignore"):  # _pow saturates inf and 0
+            if r > 0:
+                return _pow(f * c / level, 1.0 / r)
+            if r < 0:
+                return _pow(c / (f * level), 1.0 / r)
         return 0.0
 
     def lo_level(self, level: float) -> float:
@@ -439,9 +448,11 @@ def _value_and_slope(G: FOTF, w: Any) -> tuple[NDArray, NDArray, NDArray, NDArra
             (mags / w[:, None]) @ np.abs(coef * orders),
         )
 
-    n, dn, an, adn = terms(G.num, G.num_orders)
-    d, dd, ad, add = terms(G.den, G.den_orders)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # powers beyond double range (s^300 at w = 1e2) give inf sums: those points'
+        # values and bounds come out non-finite and are not trusted by the callers
+        n, dn, an, adn = terms(G.num, G.num_orders)
+        d, dd, ad, add = terms(G.den, G.den_orders)
         delay = np.exp(-G.delay * s)
         value = n / d * delay
         slope = 1j * (dn * d - n * dd) / d**2 * delay - 1j * G.delay * value

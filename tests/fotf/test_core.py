@@ -327,7 +327,10 @@ def test_product_property(G, H):
 def test_sum_and_quotient_property(G, H):
     g, h = G(1j * OMEGA), H(1j * OMEGA)
     assert _close((G + H)(1j * OMEGA), g + h, 1e-9)
-    assert _close((G / H)(1j * OMEGA), g / h, 1e-9)
+    q = (G / H)(1j * OMEGA)
+    pole = h == 0  # e.g. H = s^2 + 1 at s = 1j: G(s) is documented to be inf there
+    assert _close(q[~pole], g[~pole] / h[~pole], 1e-9)
+    assert np.all(q[pole] == np.inf) or np.all(g[pole] == 0)
 
 
 @settings(max_examples=50, deadline=None)
