@@ -33,6 +33,7 @@ __all__ = [
     "parse_plant",
     "paper_loops",
     "make_loops",
+    "paper_row_labels",
 ]
 
 #: keys each controller kind accepts, and those it requires
@@ -307,3 +308,46 @@ def make_loops(
             loop = AxisLoop(f"{loop.name} #{seen[loop.name]}", loop.kind, loop.controller, P)
         loops.append(loop)
     return loops
+
+
+def paper_row_labels(loops: Sequence[AxisLoop] | None = None) -> dict[str, str]:
+    """Summary-table rows for results about the paper's own PID and FOPID.
+
+    Some sections are about the paper's controllers on the manipulator, whatever
+    loops the report analyses: Table 1, the tuning study. Their cells go on the row
+    of a loop that *is* the paper's controller (``uam.paper.GAINS``) around the
+    paper's plant ``1/s``; when `loops` has none, on a row of their own labelled
+    ``"PID (paper)"`` / ``"FOPID (paper)"``, so that a reader never takes them for
+    results of another controller or plant.
+
+    Parameters
+    ----------
+    loops : sequence of AxisLoop, optional
+        The report's loops (default :func:`paper_loops`).
+
+    Returns
+    -------
+    dict
+        ``{"pid": label, "fopid": label}``.
+
+    Examples
+    --------
+    >>> from analysis.loopspec import make_loops, paper_row_labels
+    >>> paper_row_labels()
+    {'pid': 'PID', 'fopid': 'FOPID'}
+    >>> paper_row_labels(make_loops(["pid:kp=3,ki=0.1,kd=1", "pid:kp=2"]))
+    {'pid': 'PID kp=3, ki=0.1, kd=1', 'fopid': 'FOPID (paper)'}
+    >>> paper_row_labels(make_loops(plant="1/(s+1)"))
+    {'pid': 'PID (paper)', 'fopid': 'FOPID (paper)'}
+    """
+
+    def key(loop: AxisLoop) -> tuple:
+        c = loop.controller
+        return (loop.kind, c.kp, c.ki, c.kd, c.lam, c.mu, c.N)
+
+    loops = paper_loops() if loops is None else list(loops)
+    out = {}
+    for ref in paper_loops():
+        same = [lp for lp in loops if key(lp) == key(ref) and lp.plant == ref.plant]
+        out[ref.kind] = same[0].name if same else f"{ref.name} (paper)"
+    return out

@@ -164,7 +164,7 @@ def build(outdir: Path, *, t_final: float = T_FINAL) -> Section:
     >>> sec.title, "| (23)->(26) |" in sec.markdown  # doctest: +SKIP
     ('Lyapunov analysis', True)
     """
-    from uam import paper
+    from analysis import paper_runs
 
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -174,7 +174,7 @@ def build(outdir: Path, *, t_final: float = T_FINAL) -> Section:
     certs = [("PID", certify(loop=axis_loop("pid", g["kp"], g["ki"], g["kd"]))),
              ("FOPID", certify(loop=axis_loop("fopid", **g)))]
     fopid = certs[1][1]
-    run = paper.run("exact", t_final=t_final)
+    run = paper_runs.table1("exact", t_final=t_final).run  # the Table 1 section's run
     v_pid = pid_lyapunov_values(run.pid.t, run.pid.e)
     path, peaks = _figure(outdir, run.pid.t, v_pid, fopid)
     ob = fopid.obstruction

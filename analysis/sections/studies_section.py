@@ -16,17 +16,84 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from analysis import studies
+from analysis.loopspec import paper_row_labels
 from analysis.report import Section
 
-__all__ = ["build", "TITLE"]
+__all__ = ["build", "summary_cells", "SUMMARY_COLUMN", "TITLE"]
 
 #: section heading
 TITLE = "Tuning and robustness studies"
 
 
+def _case(st: studies.PaperTuningStudy, start: str):
+    return next(r["result"] for r in st.rows if r["case"].startswith(start))
+
+
+#: summary column filled by this section
+SUMMARY_COLUMN = "ISE-tuned vs paper (exact loop)"
+
+
+def summary_cells(st: studies.PaperTuningStudy, labels: dict[str, str]) -> dict:
+    """Summary cells: the tuned parameters and ISE beside the paper's, per controller.
+
+    The PID's are the gains tuned under the paper's own peak velocity command (without
+    a limit every gain runs to a bound), the FOPID's the orders tuned at the paper's
+    gains; both on the exact decoupled loop.
+
+    Parameters
+    ----------
+    st : analysis.studies.PaperTuningStudy
+        The computed study (with the cases of :data:`analysis.studies.PAPER_TUNING_CASES`).
+    labels : dict
+        Row labels, ``{"pid": ..., "fopid": ...}`` (:func:`analysis.loopspec.paper_row_labels`).
+
+    Returns
+    -------
+    dict
+        ``{row label: {SUMMARY_COLUMN: cell}}``.
+
+    Examples
+    --------
+    >>> from analysis.studies import PaperTuningStudy, paper_tuning_study
+    >>> from analysis.sections.studies_section import SUMMARY_COLUMN, summary_cells
+    >>> fast = dict(maxiter=2, popsize=3)
+    >>> st = paper_tuning_study([
+    ...     ("PID gains, exact loop, umax <= 3 m/s",
+    ...      dict(kind="pid", constraints={"umax": 3.0}, **fast)),
+    ...     ("FOPID orders at the paper's gains, exact loop",
+    ...      dict(kind="fopid", fixed_gains=True, **fast))], progress=False)
+    >>> cells = summary_cells(st, {"pid": "PID", "fopid": "FOPID (paper)"})
+    >>> cells["FOPID (paper)"][SUMMARY_COLUMN].startswith("orders at the paper's gains")
+    True
+    >>> summary_cells(PaperTuningStudy([]), {"pid": "PID", "fopid": "FOPID"})
+    Traceback (most recent call last):
+    ...
+    ValueError: the tuning study has no case 'PID gains, exact loop, umax'
+    """
+
+    def case(start: str):
+        try:
+            return _case(st, start)
+        except StopIteration:
+            raise ValueError(f"the tuning study has no case {start!r}") from None
+
+    pid = case("PID gains, exact loop, umax")
+    orders = case("FOPID orders at the paper's gains, exact loop")
+    return {
+        labels["pid"]: {SUMMARY_COLUMN: (
+            f"gains under the paper's peak command: kp {pid.params['kp']:.3g}, "
+            f"ki {pid.params['ki']:.3g}, kd {pid.params['kd']:.3g}; ISE {pid.value:.4f} "
+            f"vs paper's {pid.paper_value:.4f}")},
+        labels["fopid"]: {SUMMARY_COLUMN: (
+            f"orders at the paper's gains: λ {orders.params['lam']:.3g}, "
+            f"μ {orders.params['mu']:.3g}; ISE {orders.value:.4f} "
+            f"vs paper's {orders.paper_value:.4f}")},
+    }
+
+
 def _tuning_text(st: studies.PaperTuningStudy) -> str:
     def case(start: str):
-        return next(r["result"] for r in st.rows if r["case"].startswith(start))
+        return _case(st, start)
 
     free_pid = case("PID gains, exact loop, no constraint")
     umax = case("PID gains, exact loop, umax")
@@ -57,18 +124,21 @@ def _tuning_text(st: studies.PaperTuningStudy) -> str:
     )
 
 
-def build(outdir: Path) -> Section:
+def build(outdir: Path, loops=None) -> Section:
     """Run the studies, save their figures into `outdir`, return the section.
 
     Parameters
     ----------
     outdir : pathlib.Path
         Folder for the PNG files.
+    loops : sequence of analysis.loopspec.AxisLoop, optional
+        The report's loops; they choose the summary rows of the tuning cells
+        (:func:`analysis.loopspec.paper_row_labels`), nothing else.
 
     Returns
     -------
     Section
-        Title, Markdown and figure paths.
+        Title, Markdown, figure paths and the summary cells (:func:`summary_cells`).
 
     Examples
     --------
@@ -148,4 +218,5 @@ nonlinear kinematics; the spread comes from the gains.
 
 ![Monte Carlo ISE](study_monte_carlo.png)
 """
-    return Section(TITLE, md.strip(), figures)
+    return Section(TITLE, md.strip(), figures,
+                   summary=summary_cells(tuning, paper_row_labels(loops)))

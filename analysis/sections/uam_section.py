@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from analysis.loopspec import paper_row_labels
 from analysis.report import Section
 
 __all__ = ["Evidence", "build", "derivative_block_gain", "evidence"]
@@ -214,9 +215,10 @@ def evidence() -> Evidence:
     >>> sorted(ev.fits)  # doctest: +SKIP
     ['exact', 'simulink']
     """
+    from analysis import paper_runs
     from uam import paper
 
-    tables = {name: paper.table1(name) for name in paper.VARIANTS}
+    tables = {name: paper_runs.table1(name) for name in paper.VARIANTS}
     sk = paper.VARIANTS["simulink"]
     sens = {}
     for dt in (1e-2, 1e-3):
@@ -230,7 +232,7 @@ def evidence() -> Evidence:
         sensitivity=sens,
         fits={name: paper.fit_initial_errors(name) for name in ("exact", "simulink")},
         no_feedforward={
-            name: paper.table1(name, feedforward=False) for name in ("exact", "simulink")
+            name: paper_runs.table1(name, feedforward=False) for name in ("exact", "simulink")
         },
         fomcon_band=_diverges(sk),
         coupling=_printed_jacobian_coupling(tables["simulink"].run.pid),
@@ -257,13 +259,16 @@ def _sensitivity_markdown(ev: Evidence) -> str:
     return "\n".join(rows)
 
 
-def build(outdir: Path) -> Section:
+def build(outdir: Path, loops=None) -> Section:
     """Build the reproducibility section of the report.
 
     Parameters
     ----------
     outdir : pathlib.Path
         Folder for the figures (``fig6.png``, ``fig7.png``, ``fig8.png``).
+    loops : sequence of analysis.loopspec.AxisLoop, optional
+        The report's loops; they choose the summary rows of the "Table 1" cells
+        (:func:`analysis.loopspec.paper_row_labels`), nothing else.
 
     Returns
     -------
@@ -467,7 +472,7 @@ def build(outdir: Path) -> Section:
         title="Reproducing the paper's Table 1 and Figures 6-8",
         markdown="\n".join(md),
         figures=figures,
-        summary=_table1_status(T, tables),
+        summary=_table1_status(T, tables, paper_row_labels(loops)),
     )
 
 
@@ -475,10 +480,10 @@ def build(outdir: Path) -> Section:
 REPRODUCED_RTOL = 0.05
 
 
-def _table1_status(paper_table, tables) -> dict[str, dict[str, str]]:
+def _table1_status(paper_table, tables, labels) -> dict[str, dict[str, str]]:
     """Summary cells: per controller, the variant closest to the paper's Table 1."""
     cells = {}
-    for label, key in (("PID", "pid"), ("FOPID", "fopid")):
+    for key, label in labels.items():
         want = np.asarray(getattr(paper_table, key), dtype=float)
         errors = {
             name: float(np.max(np.abs(np.asarray(getattr(res, key)) - want) / np.abs(want)))

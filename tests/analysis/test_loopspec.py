@@ -68,3 +68,38 @@ def test_make_loops_names_repeats_and_shares_the_plant():
     assert one_line(loops[0].plant) == "(2)/(s + 1)"
     assert [lp.name for lp in make_loops(None)] == ["PID", "FOPID"]
     assert np.isclose(complex(make_loops([], "1/s")[1].L(1j)), complex(paper_loops()[1].L(1j)))
+
+
+def test_paper_row_labels_put_paper_only_cells_on_the_paper_loops_or_own_rows():
+    from analysis.loopspec import make_loops, paper_row_labels
+
+    # the default report: the paper's loops carry the paper-only cells
+    assert paper_row_labels(make_loops()) == {"pid": "PID", "fopid": "FOPID"}
+    # a user's controller that is the paper's FOPID lends its row; the PID gets its own
+    loops = make_loops(["fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8", "pid:kp=2"])
+    labels = paper_row_labels(loops)
+    assert labels == {"pid": "PID (paper)", "fopid": loops[0].name}
+    # the paper's gains around another plant are not the paper's loops
+    assert paper_row_labels(make_loops(plant="1/(s+1)")) == {
+        "pid": "PID (paper)", "fopid": "FOPID (paper)"}
+    # a derivative filter makes another controller
+    assert paper_row_labels(make_loops(["pid:kp=3,ki=0.1,kd=1,N=100"]))["pid"] == "PID (paper)"
+
+
+def test_table1_cells_of_a_user_report_sit_on_rows_labelled_paper():
+    from analysis.loopspec import make_loops, paper_row_labels
+    from analysis.report import Section, summary_table
+    from analysis.sections.uam_section import _table1_status
+    from uam import paper
+
+    loops = make_loops(["pid:kp=2"])
+    T = paper.TABLE1
+    tables = {"x": paper.Table1Result("x", T.pid, T.fopid)}
+    cells = _table1_status(T, tables, paper_row_labels(loops))
+    assert set(cells) == {"PID (paper)", "FOPID (paper)"}
+    table = summary_table([Section("Loop", "", summary={loops[0].name: {"PM": "60"}}),
+                           Section("Table", "", summary=cells)])
+    rows = [line.split(" | ")[0] for line in table.splitlines()[2:]]
+    assert rows == ["| [PID kp=2, ki=0, kd=0](#loop)", "| [PID (paper)](#table)",
+                    "| [FOPID (paper)](#table)"]
+    assert "reproduced: closest variant `x` is off by 0 %" in table

@@ -192,6 +192,9 @@ def test_footer_carries_time_version_and_settings_not_the_markdown(full_report):
 
 
 def test_second_run_gives_identical_markdown_and_figures(full_report, tmp_path):
+    from analysis import paper_runs
+
+    paper_runs.table1.cache_clear()  # simulate again, do not reuse the first run's
     again = _run(tmp_path)
     assert again.markdown.read_bytes() == full_report.markdown.read_bytes()
     first = sorted(p.name for p in full_report.markdown.parent.glob("*.png"))
