@@ -26,9 +26,12 @@ print(study.table.head())
 # %%
 # The orders that minimise the ISE
 # --------------------------------
-# The gains are fixed by equal bounds; only ``lam`` and ``mu`` are searched.
-res = tune("fopid", bounds={"kp": (3, 3), "ki": (0.1, 0.1), "kd": (1, 1)},
-           maxiter=10, popsize=6, seed=0, progress=False)
+# The gains are fixed by equal bounds; only ``lam`` and ``mu`` are searched. The
+# settings are those of the case "FOPID orders at the paper's gains, exact loop" of
+# :func:`analysis.studies.paper_tuning_study`, so the orders printed here are the ones
+# in the tuning table of the docs and of ``fopid-uam report --studies``.
+res = tune("fopid", variant="exact", bounds={"kp": (3, 3), "ki": (0.1, 0.1), "kd": (1, 1)},
+           maxiter=15, popsize=8, seed=0, progress=False)
 print(res)
 
 # %%
