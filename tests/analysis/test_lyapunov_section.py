@@ -13,7 +13,7 @@ from uam.paper import GAINS
 
 
 class _Run:
-    """Stand-in for uam.paper.run: the per-axis linear PID loop from e(0) = 1 (exact)."""
+    """Stand-in for the run of analysis.paper_runs.table1: the per-axis linear PID loop from e(0) = 1 (exact)."""
 
     def __init__(self, t_final):
         kp, ki, kd = GAINS["kp"], GAINS["ki"], GAINS["kd"]
@@ -24,9 +24,11 @@ class _Run:
 
 
 def test_section_builds_figure_and_tables(tmp_path, monkeypatch):
-    from uam import paper
+    from analysis import paper_runs
 
-    monkeypatch.setattr(paper, "run", lambda variant, t_final: _Run(t_final))
+    # the section takes the run of the Table 1 section (shared, computed once)
+    monkeypatch.setattr(paper_runs, "table1",
+                        lambda variant, t_final: SimpleNamespace(run=_Run(t_final)))
     sec = build(tmp_path, t_final=5.0)
     assert sec.title == TITLE and sec.figures == [tmp_path / "lyapunov.png"]
     assert (tmp_path / "lyapunov.png").stat().st_size > 10_000
