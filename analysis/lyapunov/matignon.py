@@ -178,7 +178,11 @@ class MatignonProof:
 
     def __str__(self) -> str:
         verdict = {True: "stable (proved)", False: "not stable (proved)", None: "undecided"}
-        return f"exact Matignon, q = {self.q}: {verdict[self.stable]} - {self.reason}"
+        head = verdict[self.stable]
+        # the reasons of the proofs open with their own verdict; do not say it twice
+        proved = self.reason.startswith(("stable", "unstable", "not "))
+        body = self.reason if proved else f"{head} - {self.reason}"
+        return f"exact Matignon, q = {self.q}: {body}"
 
 
 def _rational_orders(orders: Sequence[float], q_float: float) -> tuple[Fraction, list[int]]:
@@ -508,7 +512,7 @@ def exact_matignon(G: Any) -> MatignonProof:
     >>> exact_matignon("1/(s^1.5 + 1)").stable, exact_matignon("1/(s^2.5 + 1)").stable
     (True, False)
     >>> print(exact_matignon("1/(s^1.1 + s^0.9 + 3*s^0.1 + 0.1)"))   # the paper's FOPID
-    exact Matignon, q = 1/10: stable (proved) - ... smallest angular margin 0.1... rad
+    exact Matignon, q = 1/10: stable (proved): all 11 distinct roots ... margin 0.1... rad
     """
     import fotf
 
