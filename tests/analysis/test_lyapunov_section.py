@@ -13,7 +13,7 @@ from uam.paper import GAINS
 
 
 class _Run:
-    """Stand-in for the run of analysis.paper_runs.table1: the per-axis linear PID loop from e(0) = 1 (exact)."""
+    """Stand-in for the run of analysis.paper_runs.table1: the linear PID loop, e(0) = 1."""
 
     def __init__(self, t_final):
         kp, ki, kd = GAINS["kp"], GAINS["ki"], GAINS["kd"]

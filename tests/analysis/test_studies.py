@@ -89,3 +89,32 @@ def test_section_text_quotes_the_cases_it_names():
                     if c.startswith("FOPID orders at the paper's gains, exact loop"))
     assert f"λ = {0.2 + k_orders / 100:.3g}" in text
     assert text.count("No: in none of the") == 1
+
+
+def test_summary_cells_put_the_tuned_values_beside_the_papers_on_the_paper_rows():
+    from analysis.loopspec import make_loops, paper_row_labels
+    from analysis.sections.studies_section import SUMMARY_COLUMN, summary_cells
+    from analysis.studies import PAPER_TUNING_CASES
+    from analysis.tuning import TuneResult
+
+    def result(params, value, paper_value):
+        return TuneResult(params, value, "pid", "ise", "loop", "exact", "pid", None,
+                          {}, None, [], paper_value)
+
+    rows = []
+    for label, _ in PAPER_TUNING_CASES:
+        if label.startswith("PID gains, exact loop, umax"):
+            res = result({"kp": 1.5, "ki": 0.8, "kd": 0.01}, 2.6667, 2.6967)
+        elif label.startswith("FOPID orders at the paper's gains, exact loop"):
+            res = result({"kp": 3.0, "ki": 0.1, "kd": 1.0, "lam": 0.01, "mu": 1.0},
+                         0.6453, 0.6910)
+        else:  # any other case must not be quoted
+            res = result({"kp": 7.77, "ki": 7.77, "kd": 7.77}, 7.77, 7.77)
+        rows.append({"case": label, "result": res, "at_bounds": []})
+    labels = paper_row_labels(make_loops(["pid:kp=2"]))
+    cells = summary_cells(PaperTuningStudy(rows), labels)
+    assert set(cells) == {"PID (paper)", "FOPID (paper)"}
+    pid, fopid = cells["PID (paper)"][SUMMARY_COLUMN], cells["FOPID (paper)"][SUMMARY_COLUMN]
+    assert "kp 1.5, ki 0.8, kd 0.01; ISE 2.6667 vs paper's 2.6967" in pid
+    assert "λ 0.01, μ 1; ISE 0.6453 vs paper's 0.6910" in fopid
+    assert "7.77" not in pid + fopid
