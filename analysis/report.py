@@ -235,6 +235,7 @@ img { max-width: 100%; }
 code { background: #f4f4f4; padding: 0 0.2em; }
 pre { background: #f4f4f4; padding: 0.6em; overflow-x: auto; }
 h2#summary + p + table td { text-align: left; }
+h2#summary + p + table th { text-align: left; vertical-align: bottom; }
 footer { color: #666; font-size: 0.85em; }
 """
 

@@ -30,7 +30,7 @@ def _case(st: studies.PaperTuningStudy, start: str):
 
 
 #: summary column filled by this section
-SUMMARY_COLUMN = "ISE-tuned vs paper (exact loop)"
+SUMMARY_COLUMN = "ISE-tuned vs paper's (exact loop)"
 
 
 def summary_cells(st: studies.PaperTuningStudy, labels: dict[str, str]) -> dict:
@@ -63,7 +63,7 @@ def summary_cells(st: studies.PaperTuningStudy, labels: dict[str, str]) -> dict:
     ...     ("FOPID orders at the paper's gains, exact loop",
     ...      dict(kind="fopid", fixed_gains=True, **fast))], progress=False)
     >>> cells = summary_cells(st, {"pid": "PID", "fopid": "FOPID (paper)"})
-    >>> cells["FOPID (paper)"][SUMMARY_COLUMN].startswith("orders at the paper's gains")
+    >>> cells["FOPID (paper)"][SUMMARY_COLUMN].startswith("λ ")
     True
     >>> summary_cells(PaperTuningStudy([]), {"pid": "PID", "fopid": "FOPID"})
     Traceback (most recent call last):
@@ -81,13 +81,12 @@ def summary_cells(st: studies.PaperTuningStudy, labels: dict[str, str]) -> dict:
     orders = case("FOPID orders at the paper's gains, exact loop")
     return {
         labels["pid"]: {SUMMARY_COLUMN: (
-            f"gains under the paper's peak command: kp {pid.params['kp']:.3g}, "
-            f"ki {pid.params['ki']:.3g}, kd {pid.params['kd']:.3g}; ISE {pid.value:.4f} "
-            f"vs paper's {pid.paper_value:.4f}")},
+            f"kp {pid.params['kp']:.3g}, ki {pid.params['ki']:.3g}, "
+            f"kd {pid.params['kd']:.3g} (peak command ≤ paper's): ISE {pid.value:.4f} "
+            f"vs {pid.paper_value:.4f}")},
         labels["fopid"]: {SUMMARY_COLUMN: (
-            f"orders at the paper's gains: λ {orders.params['lam']:.3g}, "
-            f"μ {orders.params['mu']:.3g}; ISE {orders.value:.4f} "
-            f"vs paper's {orders.paper_value:.4f}")},
+            f"λ {orders.params['lam']:.3g}, μ {orders.params['mu']:.3g} "
+            f"(paper's gains): ISE {orders.value:.4f} vs {orders.paper_value:.4f}")},
     }
 
 

@@ -115,6 +115,6 @@ def test_summary_cells_put_the_tuned_values_beside_the_papers_on_the_paper_rows(
     cells = summary_cells(PaperTuningStudy(rows), labels)
     assert set(cells) == {"PID (paper)", "FOPID (paper)"}
     pid, fopid = cells["PID (paper)"][SUMMARY_COLUMN], cells["FOPID (paper)"][SUMMARY_COLUMN]
-    assert "kp 1.5, ki 0.8, kd 0.01; ISE 2.6667 vs paper's 2.6967" in pid
-    assert "λ 0.01, μ 1; ISE 0.6453 vs paper's 0.6910" in fopid
+    assert pid == "kp 1.5, ki 0.8, kd 0.01 (peak command ≤ paper's): ISE 2.6667 vs 2.6967"
+    assert fopid == "λ 0.01, μ 1 (paper's gains): ISE 0.6453 vs 0.6910"
     assert "7.77" not in pid + fopid
