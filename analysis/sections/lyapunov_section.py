@@ -17,6 +17,7 @@ import numpy as np
 import scipy.linalg
 
 from analysis.loop import axis_loop, fmt_value
+from analysis.loopspec import paper_row_labels
 from analysis.lyapunov import (
     certify,
     paper_fopid_audit,
@@ -27,7 +28,7 @@ from analysis.lyapunov import (
 from analysis.report import Section, save_figure
 from uam.paper import GAINS, T_FINAL
 
-__all__ = ["build", "TITLE"]
+__all__ = ["build", "summary_cells", "SUMMARY_COLUMN", "TITLE"]
 
 #: section heading
 TITLE = "Lyapunov analysis"
@@ -140,7 +141,49 @@ def _largest_rise(t: np.ndarray, v: np.ndarray) -> float:
     return float(rises.max()) if rises.size else 0.0
 
 
-def build(outdir: Path, *, t_final: float = T_FINAL) -> Section:
+#: summary column filled by this section (the stability section already gives each
+#: loop's verdict and certificate; this one says whether the paper's proof stands)
+SUMMARY_COLUMN = "paper's Lyapunov proof"
+
+
+def summary_cells(pid, audit, labels: dict[str, str]) -> dict[str, dict[str, str]]:
+    """Summary cells: does the paper's Lyapunov argument hold, per controller?
+
+    Parameters
+    ----------
+    pid : analysis.lyapunov.PaperPID
+        :func:`analysis.lyapunov.paper_pid`.
+    audit : analysis.lyapunov.FOPIDAudit
+        :func:`analysis.lyapunov.paper_fopid_audit`.
+    labels : dict
+        Row labels, ``{"pid": ..., "fopid": ...}`` (:func:`analysis.loopspec.paper_row_labels`).
+
+    Returns
+    -------
+    dict
+        ``{row label: {SUMMARY_COLUMN: cell}}``.
+
+    Examples
+    --------
+    >>> from analysis.lyapunov import paper_fopid_audit, paper_pid
+    >>> from analysis.sections.lyapunov_section import SUMMARY_COLUMN, summary_cells
+    >>> cells = summary_cells(paper_pid(), paper_fopid_audit(), {"pid": "PID", "fopid": "FOPID"})
+    >>> cells["FOPID"][SUMMARY_COLUMN]
+    'fails: 9 of 15 audited steps do not hold (first: after (16))'
+    """
+    origin = [{sym: 0 for sym in pid.invariant_set[0]}] if pid.invariant_set else None
+    if pid.vdot_matches_paper and pid.invariant_set == origin:
+        pid_cell = ("holds, with LaSalle's set the origin (not eq. 15's z = const)")
+    else:
+        pid_cell = f"fails: Vdot = {pid.Vdot}, LaSalle's set {pid.invariant_set}"
+    failed = [st for st in audit.steps if st.holds is False]
+    fopid_cell = (f"fails: {len(failed)} of {len(audit.steps)} audited steps do not "
+                  f"hold (first: {failed[0].step})") if failed else "holds"
+    return {labels["pid"]: {SUMMARY_COLUMN: pid_cell},
+            labels["fopid"]: {SUMMARY_COLUMN: fopid_cell}}
+
+
+def build(outdir: Path, *, t_final: float = T_FINAL, loops=None) -> Section:
     """Build the "Lyapunov analysis" section and save ``lyapunov.png``.
 
     Parameters
@@ -149,6 +192,9 @@ def build(outdir: Path, *, t_final: float = T_FINAL) -> Section:
         Folder for the figure.
     t_final : float, optional
         Length of the paper's PID run (default the paper's 60 s).
+    loops : sequence of analysis.loopspec.AxisLoop, optional
+        The report's loops; they choose the summary rows of its cells
+        (:func:`analysis.loopspec.paper_row_labels`), nothing else.
 
     Returns
     -------
@@ -209,4 +255,5 @@ def build(outdir: Path, *, t_final: float = T_FINAL) -> Section:
         "",
         f"![Lyapunov functions along solutions]({path.name})",
     ]
-    return Section(TITLE, "\n".join(md), [path])
+    return Section(TITLE, "\n".join(md), [path],
+                   summary=summary_cells(pid, audit, paper_row_labels(loops)))

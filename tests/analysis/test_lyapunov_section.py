@@ -39,6 +39,24 @@ def test_section_builds_figure_and_tables(tmp_path, monkeypatch):
     # on the exact linear solution V never rises: the reported largest rise is ~0
     rise = float(re.search(r"away from the steps: (\S+),", sec.markdown).group(1))
     assert rise <= 1e-12
+    # summary: the count of failed steps is that of the audit table's "no" rows
+    from analysis.sections.lyapunov_section import SUMMARY_COLUMN
+
+    audit_rows = rows[1:1 + len(paper_fopid_audit().steps)]
+    n_no = sum(r.split(" | ")[2] == "**no**" for r in audit_rows)
+    cell = sec.summary["FOPID"][SUMMARY_COLUMN]
+    assert cell.startswith(f"fails: {n_no} of {len(audit_rows)} audited steps")
+    assert sec.summary["PID"][SUMMARY_COLUMN].startswith("holds")
+
+
+def test_summary_rows_of_a_report_on_other_loops_say_paper():
+    from analysis.loopspec import make_loops, paper_row_labels
+    from analysis.lyapunov import paper_pid
+    from analysis.sections.lyapunov_section import summary_cells
+
+    labels = paper_row_labels(make_loops(["pid:kp=2"]))
+    cells = summary_cells(paper_pid(), paper_fopid_audit(), labels)
+    assert list(cells) == ["PID (paper)", "FOPID (paper)"]
 
 
 def test_section_registered():
