@@ -64,7 +64,6 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
     work = make_work(ns, ny)
     exact = chans.i.kind == EXACT or chans.d.kind == EXACT
     nI = chans.i.A.shape[1]
-    nD = chans.d.A.shape[1]
     dh = np.zeros(3)
     a_n = np.zeros(3)
     h = work.h
@@ -116,8 +115,8 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
             # --- major-step memories of the channels (Derivative block)
             dt_prev = t[n] - t[n - 1] if n > 0 else 0.0
             for i in range(3):
-                major_update(chans.d, b, i, E[b, n, i], y, 7 + 3 * nI + i * nD, dt_prev,
-                             work)
+                work.e[i] = E[b, n, i]
+            major_update(chans.d, b, work.e, y, 7 + 3 * nI, dt_prev, work)
             if n == N:
                 # final point: input with the last interval's fractional terms
                 for i in range(3):

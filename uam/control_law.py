@@ -77,6 +77,8 @@ class Work(NamedTuple):
     K: np.ndarray  # (stages, ny) stage slopes
     ytmp: np.ndarray  # (ny,) stage state
     ynew: np.ndarray  # (ny,) end of step
+    imp: np.ndarray  # (6, 3) the implicit step's history sums, slopes and residuals
+    chv: np.ndarray  # (2, 3) the channels' values at a stage
 
 
 @numba.njit(cache=True)
@@ -85,7 +87,7 @@ def make_work(ns, ny):  # pragma: no cover - compiled
     return Work(np.empty(3), np.empty((3, 7)), np.empty((7, 3)), np.ones(7), np.empty(7),
                 np.empty(3), np.empty(3), np.empty(3), np.zeros((2, 3)), np.zeros((2, 3)),
                 np.zeros(1), np.empty(7), np.empty(3), np.empty((ns, ny)), np.empty(ny),
-                np.empty(ny))
+                np.empty(ny), np.zeros((6, 3)), np.zeros((2, 3)))
 
 
 @numba.njit(cache=True, inline="always")
@@ -111,28 +113,22 @@ def rhs(y, b, law, chans, plant, work, dy):  # pragma: no cover - compiled
     nD = chD.A.shape[1]
     hd = work.hd
     hdd = work.hdd
-    FI = work.F[0]
-    FD = work.F[1]
-    dblk = work.dblk
     dstage = work.dstage[0]
-    kp = law.kp[b]
-    ki = law.ki[b]
-    kd = law.kd[b]
-    v0 = 0.0
-    v1 = 0.0
-    v2 = 0.0
     for i in range(3):
-        ei = hd[i] - h[i]
-        e[i] = ei
-        vi = hdd[i] + kp[i] * ei
-        vi += ki[i] * stage_value(chI, b, i, ei, y, 7 + i * nI, dy, FI, dblk, dstage)
-        vi += kd[i] * stage_value(chD, b, i, ei, y, 7 + 3 * nI + i * nD, dy, FD, dblk, dstage)
-        if i == 0:
-            v0 = vi
-        elif i == 1:
-            v1 = vi
-        else:
-            v2 = vi
+        e[i] = hd[i] - h[i]
+    chv = work.chv
+    vI = chv[0]
+    vD = chv[1]
+    F = work.F
+    dblk = work.dblk
+    stage_value(chI, b, e, y, 7, dy, F[0], dblk, dstage, vI)
+    stage_value(chD, b, e, y, 7 + 3 * nI, dy, F[1], dblk, dstage, vD)
+    kp = law.kp
+    ki = law.ki
+    kd = law.kd
+    v0 = hdd[0] + kp[b, 0] * e[0] + ki[b, 0] * vI[0] + kd[b, 0] * vD[0]
+    v1 = hdd[1] + kp[b, 1] * e[1] + ki[b, 1] * vI[1] + kd[b, 1] * vD[1]
+    v2 = hdd[2] + kp[b, 2] * e[2] + ki[b, 2] * vI[2] + kd[b, 2] * vD[2]
     # null-space home task (uam.ik.home_task): U = U0 + J# (v - J U0),
     # U0 = k0 (qt - q) on theta1..theta3 (T(q)^-1 is the identity there)
     n4 = 0.0

@@ -198,7 +198,7 @@ def history(mem, b, i, n, n0):  # pragma: no cover - compiled
     return sI, sD
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem):  # pragma: no cover
     """Solve the step from ``t_n`` for the slope of the error; the terms end in ``work.F``.
 
@@ -207,12 +207,17 @@ def implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem):  # pragma: n
     Returns :data:`uam.solvers.OK`, :data:`NOCONV` or the failing step's status.
     """
     dt = grid.t[n + 1] - grid.t[n]
-    histI = np.empty(3)
-    histD = np.empty(3)
-    slope = np.empty(3)
-    res = np.zeros(3)
-    prev_slope = np.zeros(3)
-    prev_res = np.zeros(3)
+    imp = work.imp  # scratch rows, preallocated (no allocation per step)
+    histI = imp[0]
+    histD = imp[1]
+    slope = imp[2]
+    res = imp[3]
+    prev_slope = imp[4]
+    prev_res = imp[5]
+    for i in range(3):
+        res[i] = 0.0
+        prev_slope[i] = 0.0
+        prev_res[i] = 0.0
     for i in range(3):
         histI[i], histD[i] = history(mem, b, i, n, n0)
         # predictor: linear extrapolation of the slope (not across a jump)

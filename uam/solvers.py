@@ -72,7 +72,7 @@ class Grid(NamedTuple):
 OK, OVERFLOW, SINGULAR = 0, 1, 3
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def rk_step(y, n, dt, b, grid, law, chans, plant, work):  # pragma: no cover - compiled
     """One step from ``t_n`` into ``work.ynew``; first-stage ``U``, ``e`` into ``U0``, ``e0``.
 

@@ -51,29 +51,33 @@ FOPID = {
 
 
 @numba.njit(cache=True, inline="always")
-def stage_value(ch, b, i, e, y, base, dy, F, dblk, dstage):  # pragma: no cover - compiled
-    """Value of a channel of member `b`, axis `i`, at a stage.
+def stage_value(ch, b, e, y, base, dy, F, dblk, dstage, out):  # pragma: no cover
+    """Values of a channel of member `b` at a stage, 3 axes, into `out` (3,).
 
-    Writes the derivatives of the channel's solver states (from ``y[base:]``) into
-    `dy`; `F` holds the channel's exact fractional terms (3,), `dblk` the
-    Derivative-block memory (2, 3) and `dstage` the stage's ``1 / (t - T_prev)``.
+    `e` holds the three errors. Writes the derivatives of the channel's solver
+    states (from ``y[base:]``, axis after axis) into `dy`; `F` holds the
+    channel's exact fractional terms (3,), `dblk` the Derivative-block memory
+    (2, 3) and `dstage` the stage's ``1 / (t - T_prev)``. The three axes are one
+    call so that the channel's arrays are taken out of their structure once per
+    stage (each binding of an array costs a reference count).
     """
     kind = ch.kind
     if kind == LTI:
-        return lti.stage(ch, b, e, y, base, dy)
-    if kind == DERIVATIVE_BLOCK:
-        return derivative_block.stage(ch, b, i, e, y, base, dy, dblk, dstage)
-    if kind == HELD_QUOTIENT:
-        return held_quotient.stage(ch, b, i, e, y, base, dy, dblk)
-    return exact_operator.stage(F, i)
+        lti.stage(ch, b, e, y, base, dy, out)
+    elif kind == DERIVATIVE_BLOCK:
+        derivative_block.stage(ch, b, e, y, base, dy, dblk, dstage, out)
+    elif kind == HELD_QUOTIENT:
+        held_quotient.stage(ch, b, e, y, base, dy, dblk, out)
+    else:
+        exact_operator.stage(F, out)
 
 
 @numba.njit(cache=True, inline="always")
-def major_update(ch, b, i, e, y, base, dt_prev, work):  # pragma: no cover - compiled
-    """Update of a channel's memory at a major step (``dt_prev = 0`` at the start)."""
+def major_update(ch, b, e, y, base, dt_prev, work):  # pragma: no cover - compiled
+    """Update of a channel's memory at a major step, 3 axes (``dt_prev = 0`` at the start)."""
     kind = ch.kind
     if kind == DERIVATIVE_BLOCK or kind == HELD_QUOTIENT:
-        derivative_block.major(ch, b, i, e, y, base, dt_prev, work.dblk)
+        derivative_block.major(ch, b, e, y, base, dt_prev, work.dblk, work.chv[0])
 
 
 def has_memory(kind: int) -> bool:

@@ -25,6 +25,7 @@ def fopid(c: Any) -> dict[str, Any]:
 
 
 @numba.njit(cache=True, inline="always")
-def stage(F, i):  # pragma: no cover - compiled
-    """The channel's fractional term on axis `i` (`F`: the terms of the step, (3,))."""
-    return F[i]
+def stage(F, out):  # pragma: no cover - compiled
+    """The channel's fractional terms (`F`: its terms of the step, (3,)) into `out`."""
+    for i in range(3):
+        out[i] = F[i]

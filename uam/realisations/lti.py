@@ -85,27 +85,39 @@ def fopid_oustaloup(c: Any) -> dict[str, Any]:
 
 # ---------------------------------------------------------------- compiled
 @numba.njit(cache=True, inline="always")
-def stage(ch, b, e, y, base, dy):  # pragma: no cover - compiled
-    """Output ``C x + D e`` of member `b`'s filter at ``y[base:]``; writes ``x'`` into `dy`."""
+def stage(ch, b, e, y, base, dy, out):  # pragma: no cover - compiled
+    """Outputs ``C x + D e`` of member `b`'s filters (3 axes) into `out`; ``x'`` into `dy`.
+
+    Axis `i`'s states are ``y[base + i n : base + (i + 1) n]`` and `e` holds the
+    three errors. The three axes are done in one call so that the channel's
+    arrays are taken out of their structure once per stage, not once per axis.
+    """
     A = ch.A
     B = ch.B
     C = ch.C
     n = A.shape[1]
-    out = ch.D[b] * e
-    for r in range(n):
-        out += C[b, r] * y[base + r]
-        acc = B[b, r] * e
-        for k in range(n):
-            acc += A[b, r, k] * y[base + k]
-        dy[base + r] = acc
-    return out
+    d = ch.D[b]
+    for i in range(3):
+        ei = e[i]
+        bi = base + i * n
+        acc_out = d * ei
+        for r in range(n):
+            acc_out += C[b, r] * y[bi + r]
+            acc = B[b, r] * ei
+            for k in range(n):
+                acc += A[b, r, k] * y[bi + k]
+            dy[bi + r] = acc
+        out[i] = acc_out
 
 
 @numba.njit(cache=True, inline="always")
-def output(ch, b, e, y, base):  # pragma: no cover - compiled
-    """Output ``C x + D e`` only (no state derivative)."""
+def output(ch, b, e, y, base, out):  # pragma: no cover - compiled
+    """Outputs ``C x + D e`` of the three axes into `out` (no state derivative)."""
     C = ch.C
-    out = ch.D[b] * e
-    for r in range(C.shape[1]):
-        out += C[b, r] * y[base + r]
-    return out
+    n = C.shape[1]
+    d = ch.D[b]
+    for i in range(3):
+        acc = d * e[i]
+        for r in range(n):
+            acc += C[b, r] * y[base + i * n + r]
+        out[i] = acc
