@@ -12,6 +12,7 @@ derivative of its states).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -54,12 +55,24 @@ ZERO = Filter(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 0.0)
 
 
 def oustaloup_filter(alpha: float, band: tuple[float, float], order: int) -> Filter:
-    """The Oustaloup filter of ``s^alpha`` (:func:`fotf.approx.to_ss`, FOMCON form)."""
+    """The Oustaloup filter of ``s^alpha`` (:func:`fotf.approx.to_ss`, FOMCON form).
+
+    Memoised (its arrays read-only): a sweep builds the same few filters for
+    every run, and building one costs about as much as a short simulation.
+    """
+    return _oustaloup_filter(float(alpha), (float(band[0]), float(band[1])), int(order))
+
+
+@functools.lru_cache(maxsize=256)
+def _oustaloup_filter(alpha: float, band: tuple[float, float], order: int) -> Filter:
     from fotf import FOTF
     from fotf.approx import to_ss
 
-    return ss_filter(to_ss(FOTF([1.0], [alpha], [1.0], [0.0]), method="oustaloup",
-                           band=band, order=order))
+    f = ss_filter(to_ss(FOTF([1.0], [alpha], [1.0], [0.0]), method="oustaloup",
+                        band=band, order=order))
+    for arr in (f.A, f.B, f.C):
+        arr.setflags(write=False)
+    return f
 
 
 # ---------------------------------------------------------------- builders
