@@ -625,7 +625,9 @@ def test_subnormal_coefficients_are_refused_and_huge_ratios_do_not_warn():
         fotf.bandwidth(FOTF([2.0], [1.0], [2.0, 5e-324], [2.0, 0.0]))  # nan before
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)  # overflow in the dominance ratios
-        norm, _ = fotf.hinf_norm(FOTF([3.0], [1.0], [1.0, -1e308], [1.0, 0.0]))
+        # the documented notice that the search range is cut at 1e+-60 rad/s
+        with pytest.warns(UserWarning, match="asymptotic regimes of the system lie outside"):
+            norm, _ = fotf.hinf_norm(FOTF([3.0], [1.0], [1.0, -1e308], [1.0, 0.0]))
     assert norm == pytest.approx(3.0, rel=1e-6)
 
 
