@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 report: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/fopid-uam report --out report
+	MPLBACKEND=Agg $(BIN)/fopid-uam report --studies --out report
 
 test: lint pytest docs
 
