@@ -192,13 +192,8 @@ def objective_point(kind: str, objective_name: str, evaluate: str, variant: str,
 
 
 def _write(args: argparse.Namespace, table: Any) -> None:
-    if args.out:
-        try:
-            path = write_table(table, args.out)
-        except (ValueError, ImportError, OSError) as err:
-            print(f"fopid-uam: error: cannot write {args.out}: {err}", file=sys.stderr)
-            raise SystemExit(1) from None
-        print(f"wrote {path}")
+    if args.out:  # the path was checked when parsed; a failure now is main()'s one line
+        print(f"wrote {write_table(table, args.out)}")
 
 
 def run_tune(args: argparse.Namespace) -> int:
