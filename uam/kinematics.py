@@ -203,6 +203,25 @@ def _source(name: str, entries: list[tuple[str, sp.Expr]], syms: SymbolicUAM, ve
     return "\n".join(lines) + "\n"
 
 
+def _joint_source(name: str, syms: SymbolicUAM) -> str:
+    """Python source of ``name(q, l1, l2, l3, lc, h, J)`` writing ``h`` and ``J`` at once.
+
+    The two bodies of :func:`_source` (each with its own common subexpressions,
+    so that ``h`` and ``J`` are bitwise those of the separate kernels) in one
+    function: the compiler then evaluates the trigonometric terms they share
+    once (the closed loop needs both at every solver stage).
+    """
+    fk = _source(name, [(f"{i}", syms.h[i]) for i in range(3)], syms, False)
+    jac = _source(name, [(f"{i}, {j}", syms.J[i, j]) for i in range(3) for j in range(7)],
+                  syms, False)
+    fk_body = [line.replace("_c", "_f").replace("out[", "h[")
+               for line in fk.splitlines()[1:-1]]
+    jac_body = [line.replace("out[", "J[") for line in jac.splitlines()[1:-1]
+                if not line.startswith("    _q")]
+    lines = [f"def {name}(q, l1, l2, l3, lc, h, J):", *fk_body, *jac_body]
+    return "\n".join(lines) + "\n"
+
+
 @functools.cache
 def _generated(convention: str, vector: bool) -> tuple[Any, Any, str]:
     """Generate and ``exec`` the fkine and jacobian functions (cached)."""
@@ -226,11 +245,13 @@ def _module_source() -> str:
 
     For every convention: the vectorised numpy functions ``fkine_<c>_np`` and
     ``jacobian_<c>_np`` (used by :class:`UAM`) and the scalar numba kernels
-    ``fkine_<c>_nb`` / ``jacobian_<c>_nb`` compiled with ``cache=True``; and
-    ``fkine_nb(conv, q, L, out)`` / ``jacobian_nb(conv, q, L, out)`` that pick
-    the convention by its index in :data:`CONVENTIONS` at run time (one compiled
-    simulation loop serves both). Generated into a file, not ``exec``-ed, because
-    numba caches only functions defined in a module file.
+    ``fkine_<c>_nb`` / ``jacobian_<c>_nb`` / ``fkine_jacobian_<c>_nb`` (both at
+    once, sharing their subexpressions) compiled with ``cache=True``; and
+    ``fkine_nb(conv, q, L, out)`` / ``jacobian_nb(conv, q, L, out)`` /
+    ``fkine_jacobian_nb(conv, q, L, h, J)`` that pick the convention by its index
+    in :data:`CONVENTIONS` at run time (one compiled simulation loop serves both).
+    Generated into a file, not ``exec``-ed, because numba caches only functions
+    defined in a module file.
     """
     out = [
         '"""Kinematics kernels generated from the sympy model of :mod:`uam.kinematics`.',
@@ -255,6 +276,9 @@ def _module_source() -> str:
                 src = src.replace("def ", "@numba.njit(cache=True)\ndef ")
             out += ["", src.rstrip("\n").replace("\n\ndef", "\n\n\ndef").replace(
                 "\n\n@numba", "\n\n\n@numba"), ""]
+        out += ["", "@numba.njit(cache=True)",
+                _joint_source(f"fkine_jacobian_{conv}_nb", symbolic_model(conv)).rstrip("\n"),
+                ""]
     for name in ("fkine", "jacobian"):
         out += ["", "@numba.njit(cache=True)", f"def {name}_nb(conv, q, L, out):",
                 f'    """``{name}`` of convention ``CONVENTIONS[conv]`` with lengths ``L``."""']
@@ -264,6 +288,14 @@ def _module_source() -> str:
             out += [f"    {key}{cond}:",
                     f"        {name}_{conv}_nb(q, L[0], L[1], L[2], L[3], out)"]
         out.append("")
+    out += ["", "@numba.njit(cache=True)", "def fkine_jacobian_nb(conv, q, L, h, J):",
+            '    """``fkine`` into `h` and ``jacobian`` into `J` of ``CONVENTIONS[conv]``."""']
+    for k, conv in enumerate(CONVENTIONS):
+        key = "if" if k == 0 else "elif" if k < len(CONVENTIONS) - 1 else "else"
+        cond = f" conv == {k}" if key != "else" else ""
+        out += [f"    {key}{cond}:",
+                f"        fkine_jacobian_{conv}_nb(q, L[0], L[1], L[2], L[3], h, J)"]
+    out.append("")
     return "\n".join(out).replace("\n\n\n\n", "\n\n\n")
 
 

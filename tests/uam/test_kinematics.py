@@ -399,3 +399,31 @@ def test_run_time_convention_kernels_match_the_model(convention):
     jacobian_nb(conv, q, model.params.as_array(), J)
     np.testing.assert_allclose(h, model.fkine(q), rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(J, model.jacobian(q), rtol=1e-15, atol=1e-15)
+
+
+@pytest.mark.parametrize("convention", ["paper", "geometric"])
+def test_joint_fkine_jacobian_kernel_matches_the_model(convention):
+    # the closed loop evaluates h and J in one generated kernel (one CSE over both)
+    from uam._kinematics_generated import fkine_jacobian_nb
+
+    model = UAM(UAMParams(l1=0.3, l2=0.4, l3=0.2, lc=0.1), convention=convention)
+    rng = np.random.default_rng(3)
+    conv = ("paper", "geometric").index(convention)
+    for q in rng.uniform(-3, 3, (20, 7)):
+        h, J = np.empty(3), np.empty((3, 7))
+        fkine_jacobian_nb(conv, q, model.params.as_array(), h, J)
+        np.testing.assert_allclose(h, model.fkine(q), rtol=1e-15, atol=4e-16)
+        np.testing.assert_allclose(J, model.jacobian(q), rtol=1e-15, atol=4e-16)
+
+
+@pytest.mark.parametrize("convention", ["paper", "geometric"])
+def test_first_jacobian_columns_are_the_yaw_rotation(convention):
+    # uam.plant.rates takes cos(psi), sin(psi) from J[0, 0], J[1, 0]: h depends on
+    # xE, yE by translation, so J[:2, :2] = R_z(psi)[:2, :2] exactly and J[2, :2] = 0
+    model = UAM(PARAMS, convention=convention)
+    for q in np.random.default_rng(4).uniform(-4, 4, (20, 7)):
+        J = model.jacobian(q)
+        c, s = np.cos(q[3]), np.sin(q[3])
+        assert J[0, 0] == c and J[1, 0] == s
+        assert J[0, 1] == -s and J[1, 1] == c
+        assert J[2, 0] == 0 and J[2, 1] == 0
