@@ -14,6 +14,17 @@ Its arguments are a few named tuples (:class:`uam.solvers.Grid`,
 :class:`State`, :class:`Record`): numba compiles named tuples of arrays as typed
 structures, caches functions that take them (``cache=True``), and their fields are
 read by name.
+
+Inside, what the stage code reads is arranged for few reference counts, the
+cost that dominates a loop of small steps: every array a compiled call receives
+(alone or inside a tuple) is an atomic increment and decrement of its owner's
+count per call. So per member the law becomes a
+:class:`uam.control_law.MemberLaw` (gains as tuples of floats, one system matrix
+per channel), the scratch arrays are one :class:`uam.control_law.Work` structref
+(one reference for fifteen arrays), the plant's limits are tuples of floats, and
+scalars (the reference at a stage, the errors, a channel's values) travel as
+tuples. About 130 counts per step of the PID at rk4 remain, against 460 with
+tuples of arrays throughout (counted with a breakpoint on ``NRT_incref``).
 """
 
 from __future__ import annotations
@@ -24,7 +35,7 @@ import numba
 import numpy as np
 
 from ._kinematics_generated import fkine_nb
-from .control_law import make_work, rhs
+from .control_law import make_work, member_law, rhs
 from .fractional_memory import implicit_step, record_jumps
 from .plant import impulse
 from .realisations import EXACT, major_update
@@ -63,7 +74,7 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
     N = grid.t.shape[0] - 1
     work = make_work(ns, ny)
     exact = chans.i.kind == EXACT or chans.d.kind == EXACT
-    nI = chans.i.A.shape[1]
+    nI = chans.i.S.shape[1] - 1
     dh = np.zeros(3)
     a_n = np.zeros(3)
     h = work.h
@@ -71,19 +82,25 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
     pos = grid.pos
     stepv = grid.stepv
     jump = grid.jump
+    hds = grid.hds
     conv = plant.conv
     L = plant.L
     Q, Uo, H, E, EM, HD, Fo, IS, status_, fail_n = rec
     ynew = work.ynew
+    winv = work.winv
+    F = work.F
+    dblk = work.dblk
+    U0 = work.U0
     for b in range(nb):
         if status_[b] != OK:
             continue
         y = Y[b]
+        ctl = member_law(law, chans, b)
         for j in range(7):
-            work.winv[j] = law.winv[b, j]
+            winv[j] = law.winv[b, j]
         for k in range(3):
-            work.dblk[0, k] = state.dblock[b, 0, k]
-            work.dblk[1, k] = state.dblock[b, 1, k]
+            dblk[0, k] = state.dblock[b, 0, k]
+            dblk[1, k] = state.dblock[b, 1, k]
         for n in range(n0, n1):
             # --- left limit of the error (reference before the step, h before an impulse)
             fkine_nb(conv, y, L, h)
@@ -96,7 +113,7 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
             if law.impulsive and (jump[n, 0] != 0.0 or jump[n, 1] != 0.0
                                   or jump[n, 2] != 0.0):
                 hb0, hb1, hb2 = h[0], h[1], h[2]
-                if not impulse(plant, y, jump[n], law.lam2[b], work):
+                if not impulse(plant, y, jump[n], ctl.lam2, work):
                     status_[b] = SINGULAR
                     fail_n[b] = n
                     break
@@ -114,41 +131,38 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
                 IS[b, n, i] = y[ny - 3 + i]
             # --- major-step memories of the channels (Derivative block)
             dt_prev = t[n] - t[n - 1] if n > 0 else 0.0
-            for i in range(3):
-                work.e[i] = E[b, n, i]
-            major_update(chans.d, b, work.e, y, 7 + 3 * nI, dt_prev, work)
+            major_update(ctl.d_kind, ctl.d_S, (E[b, n, 0], E[b, n, 1], E[b, n, 2]), y,
+                         7 + 3 * nI, dt_prev, work)
             if n == N:
                 # final point: input with the last interval's fractional terms
                 for i in range(3):
-                    work.hd[i] = HD[b, n, i]
-                    work.hdd[i] = grid.hds[ns, n - 1, i]
                     for c in range(2):
-                        work.F[c, i] = mem.Fbar[b, c, i]
-                        Fo[b, n, c, i] = work.F[c, i]
-                work.dstage[0] = 0.0
-                rhs(y, b, law, chans, plant, work, work.K[0])
+                        F[c, i] = mem.Fbar[b, c, i]
+                        Fo[b, n, c, i] = F[c, i]
+                rhs(y, (HD[b, n, 0], HD[b, n, 1], HD[b, n, 2]),
+                    (hds[ns, n - 1, 0], hds[ns, n - 1, 1], hds[ns, n - 1, 2]), 0.0, plant,
+                    ctl, work, work.K[0])
                 for j in range(7):
                     Uo[b, n, j] = work.U[j]
                 break
             if not exact:
-                status = rk_step(y, n, t[n + 1] - t[n], b, grid, law, chans, plant,
-                                 work)
+                status = rk_step(y, n, t[n + 1] - t[n], grid, plant, ctl, work)
             else:
                 # jumps of the error at t_n (reference jump minus the h jump of an impulse)
                 for i in range(3):
                     a_n[i] = jump[n, i] - dh[i]
                 record_jumps(mem, b, n, E[b, n], a_n)
-                status = implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem)
+                status = implicit_step(y, n, n0, b, grid, plant, ctl, work, mem)
                 if status == OK:
                     for c in range(2):
                         for i in range(3):
-                            Fo[b, n, c, i] = work.F[c, i]
+                            Fo[b, n, c, i] = F[c, i]
             if status != OK:
                 status_[b] = status
                 fail_n[b] = n
                 break
             for j in range(7):
-                Uo[b, n, j] = work.U0[j]
+                Uo[b, n, j] = U0[j]
             for k in range(ny):
                 if not (abs(ynew[k]) < STATE_LIMIT):
                     status_[b] = OVERFLOW
@@ -159,6 +173,6 @@ def run_block(n0, n1, grid, plant, law, chans, mem, state, rec):  # pragma: no c
             for k in range(ny):
                 y[k] = ynew[k]
         for k in range(3):
-            state.dblock[b, 0, k] = work.dblk[0, k]
-            state.dblock[b, 1, k] = work.dblk[1, k]
+            state.dblock[b, 0, k] = dblk[0, k]
+            state.dblock[b, 1, k] = dblk[1, k]
     return 0

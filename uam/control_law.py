@@ -8,6 +8,11 @@ the solvers of :mod:`uam.solvers` integrate.
 State layout of ``y``: ``q`` (7), the integral channel's filter states (``3 nI``),
 the derivative channel's (``3 nD``), the lag states (7) and three ISE integrators
 (``e_i^2``).
+
+Structures: :class:`Law` and :class:`Channels` hold the batch (arrays over the
+members, built by the driver); :func:`member_law` takes one member's law out of
+them once per member as a :class:`MemberLaw`; :class:`Work` is the scratch of the
+member's step, a structref made inside the compiled loop (:func:`make_work`).
 """
 
 from __future__ import annotations
@@ -16,8 +21,10 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.experimental import structref
 
-from ._kinematics_generated import fkine_nb, jacobian_nb
+from ._kinematics_generated import fkine_jacobian_nb
 from .ik import pinv_nb
 from .plant import command_to_input, rates
 from .realisations import stage_value
@@ -42,13 +49,15 @@ class Law(NamedTuple):
 
 
 class Channel(NamedTuple):
-    """One channel over the batch: its kind and filter ``(A, B, C, D)`` per member."""
+    """One channel over the batch: its kind and the system matrices of its filters.
+
+    ``S[b]`` is member `b`'s ``[[A, B], [C, D]]`` (``(n + 1, n + 1)``, ``n`` the
+    filter order; ``(1, 1)`` holding ``D`` for a static channel): one array per
+    channel instead of four, so that passing a channel costs one reference count.
+    """
 
     kind: int
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
+    S: np.ndarray
 
 
 class Channels(NamedTuple):
@@ -58,87 +67,139 @@ class Channels(NamedTuple):
     d: Channel
 
 
-class Work(NamedTuple):
-    """Scratch arrays of one member's step (allocated once per kernel call)."""
+def system_matrices(filters: list) -> np.ndarray:
+    """``[[A, B], [C, D]]`` of each :class:`uam.realisations.lti.Filter`, stacked (B, n+1, n+1)."""
+    n = filters[0].nx
+    S = np.zeros((len(filters), n + 1, n + 1))
+    for b, f in enumerate(filters):
+        S[b, :n, :n] = f.A
+        S[b, :n, n] = f.B
+        S[b, n, :n] = f.C
+        S[b, n, n] = f.D
+    return S
 
-    h: np.ndarray  # (3,) end effector
-    J: np.ndarray  # (3, 7)
-    P: np.ndarray  # (7, 3) J#
-    winv: np.ndarray  # (7,) this member's W^-1
-    U: np.ndarray  # (7,) applied input
-    e: np.ndarray  # (3,) error
-    hd: np.ndarray  # (3,) reference at the stage
-    hdd: np.ndarray  # (3,) its smooth derivative
-    F: np.ndarray  # (2, 3) exact fractional terms of the step
-    dblk: np.ndarray  # (2, 3) Derivative-block memory of this member
-    dstage: np.ndarray  # (1,) 1 / (t - T_prev) at this stage, 0 at the major step
-    U0: np.ndarray  # (7,) input of the first stage
-    e0: np.ndarray  # (3,) error of the first stage
-    K: np.ndarray  # (stages, ny) stage slopes
-    ytmp: np.ndarray  # (ny,) stage state
-    ynew: np.ndarray  # (ny,) end of step
-    imp: np.ndarray  # (6, 3) the implicit step's history sums, slopes and residuals
-    chv: np.ndarray  # (2, 3) the channels' values at a stage
+
+class MemberLaw(NamedTuple):
+    """The law of one batch member, as the stage code reads it.
+
+    Gains and the null-space task as tuples of floats (they pass between
+    compiled functions without reference counts); the channels' kinds and this
+    member's system matrices ``[[A, B], [C, D]]`` (views of :attr:`Channel.S`).
+    """
+
+    kp: tuple[float, float, float]
+    ki: tuple[float, float, float]
+    kd: tuple[float, float, float]
+    lam2: float
+    k0: float
+    qt: tuple[float, float, float]
+    i_kind: int
+    i_S: np.ndarray
+    d_kind: int
+    d_S: np.ndarray
+
+
+@numba.njit(cache=True)
+def member_law(law, chans, b):  # pragma: no cover - compiled
+    """The :class:`MemberLaw` of member `b`."""
+    kp = law.kp
+    ki = law.ki
+    kd = law.kd
+    qt = law.qt
+    return MemberLaw((kp[b, 0], kp[b, 1], kp[b, 2]), (ki[b, 0], ki[b, 1], ki[b, 2]),
+                     (kd[b, 0], kd[b, 1], kd[b, 2]), law.lam2[b], law.k0[b],
+                     (qt[b, 0], qt[b, 1], qt[b, 2]), chans.i.kind, chans.i.S[b],
+                     chans.d.kind, chans.d.S[b])
+
+
+@structref.register
+class WorkType(types.StructRef):
+    """numba type of :class:`Work`."""
+
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(t)) for name, t in fields)
+
+
+class Work(structref.StructRefProxy):
+    """Scratch arrays of one member's step (allocated once per kernel call).
+
+    A numba structref: compiled code passes it as one reference (a named tuple
+    of its 15 arrays would be 15 reference counts per call, and the stage code
+    makes several calls per stage). It is made and used only inside the
+    compiled loop (:func:`make_work`), so the cached kernels' signatures do not
+    contain it.
+
+    Fields: ``h`` (3,) end effector; ``J`` (3, 7); ``P`` (7, 3) ``J#``; ``winv``
+    (7,) this member's ``W^-1``; ``U`` (7,) applied input; ``e`` (3,) error;
+    ``F`` (2, 3) exact fractional terms of the step; ``dblk`` (2, 3)
+    Derivative-block memory of this member; ``U0`` (7,), ``e0`` (3,) input and
+    error of the first stage; ``K`` (stages, ny) stage slopes; ``ytmp`` (ny,)
+    stage state; ``ynew`` (ny,) end of step; ``imp`` (6, 3) the implicit step's
+    history sums, slopes and residuals; ``chv`` (3,) scratch of a channel's
+    values.
+    """
+
+
+WORK_FIELDS = ("h", "J", "P", "winv", "U", "e", "F", "dblk", "U0", "e0", "K", "ytmp",
+               "ynew", "imp", "chv")
+structref.define_proxy(Work, WorkType, list(WORK_FIELDS))
 
 
 @numba.njit(cache=True)
 def make_work(ns, ny):  # pragma: no cover - compiled
     """Allocate a :class:`Work` for `ns` stages and `ny` states."""
     return Work(np.empty(3), np.empty((3, 7)), np.empty((7, 3)), np.ones(7), np.empty(7),
-                np.empty(3), np.empty(3), np.empty(3), np.zeros((2, 3)), np.zeros((2, 3)),
-                np.zeros(1), np.empty(7), np.empty(3), np.empty((ns, ny)), np.empty(ny),
-                np.empty(ny), np.zeros((6, 3)), np.zeros((2, 3)))
+                np.empty(3), np.zeros((2, 3)), np.zeros((2, 3)), np.empty(7), np.empty(3),
+                np.empty((ns, ny)), np.empty(ny), np.empty(ny), np.zeros((6, 3)),
+                np.zeros(3))
 
 
 @numba.njit(cache=True, inline="always")
-def rhs(y, b, law, chans, plant, work, dy):  # pragma: no cover - compiled
-    """Right-hand side at ``y`` for member `b`; writes `dy`, ``work.U`` and ``work.e``.
+def rhs(y, hd, hdd, dstage, plant, ctl, work, dy):  # pragma: no cover - compiled
+    """Right-hand side at ``y``; writes `dy`, ``work.U`` and ``work.e``.
 
-    Returns False when ``J W^-1 J^T + lam2 I`` is not positive definite.
+    `hd`, `hdd`: the reference and its smooth derivative at the stage (tuples of
+    3 floats); `dstage`: ``1 / (t - T_prev)`` at the stage (0 at the major step);
+    `ctl`: the member's :class:`MemberLaw`. Returns False when
+    ``J W^-1 J^T + lam2 I`` is not positive definite.
     """
     h = work.h
     J = work.J
     P = work.P
     e = work.e
-    conv = plant.conv
-    L = plant.L
-    fkine_nb(conv, y, L, h)
-    jacobian_nb(conv, y, L, J)
-    winv = work.winv
-    if pinv_nb(J, winv, law.lam2[b], P) < 0.0:
+    fkine_jacobian_nb(plant.conv, y, plant.L, h, J)
+    if pinv_nb(J, work.winv, ctl.lam2, P) < 0.0:
         return False
-    chI = chans.i
-    chD = chans.d
-    nI = chI.A.shape[1]
-    nD = chD.A.shape[1]
-    hd = work.hd
-    hdd = work.hdd
-    dstage = work.dstage[0]
-    for i in range(3):
-        e[i] = hd[i] - h[i]
-    chv = work.chv
-    vI = chv[0]
-    vD = chv[1]
+    e0 = hd[0] - h[0]
+    e1 = hd[1] - h[1]
+    e2 = hd[2] - h[2]
+    e[0] = e0
+    e[1] = e1
+    e[2] = e2
+    ev = (e0, e1, e2)
     F = work.F
-    dblk = work.dblk
-    stage_value(chI, b, e, y, 7, dy, F[0], dblk, dstage, vI)
-    stage_value(chD, b, e, y, 7 + 3 * nI, dy, F[1], dblk, dstage, vD)
-    kp = law.kp
-    ki = law.ki
-    kd = law.kd
-    v0 = hdd[0] + kp[b, 0] * e[0] + ki[b, 0] * vI[0] + kd[b, 0] * vD[0]
-    v1 = hdd[1] + kp[b, 1] * e[1] + ki[b, 1] * vI[1] + kd[b, 1] * vD[1]
-    v2 = hdd[2] + kp[b, 2] * e[2] + ki[b, 2] * vI[2] + kd[b, 2] * vD[2]
+    nI = ctl.i_S.shape[0] - 1
+    nD = ctl.d_S.shape[0] - 1
+    vI = stage_value(ctl.i_kind, ctl.i_S, ev, y, 7, dy, (F[0, 0], F[0, 1], F[0, 2]), work,
+                     dstage)
+    vD = stage_value(ctl.d_kind, ctl.d_S, ev, y, 7 + 3 * nI, dy, (F[1, 0], F[1, 1], F[1, 2]),
+                     work, dstage)
+    kp = ctl.kp
+    ki = ctl.ki
+    kd = ctl.kd
+    v0 = hdd[0] + kp[0] * e0 + ki[0] * vI[0] + kd[0] * vD[0]
+    v1 = hdd[1] + kp[1] * e1 + ki[1] * vI[1] + kd[1] * vD[1]
+    v2 = hdd[2] + kp[2] * e2 + ki[2] * vI[2] + kd[2] * vD[2]
     # null-space home task (uam.ik.home_task): U = U0 + J# (v - J U0),
     # U0 = k0 (qt - q) on theta1..theta3 (T(q)^-1 is the identity there)
     n4 = 0.0
     n5 = 0.0
     n6 = 0.0
-    k0 = law.k0[b]
+    k0 = ctl.k0
     if k0 > 0.0:
-        n4 = k0 * (law.qt[b, 0] - y[4])
-        n5 = k0 * (law.qt[b, 1] - y[5])
-        n6 = k0 * (law.qt[b, 2] - y[6])
+        n4 = k0 * (ctl.qt[0] - y[4])
+        n5 = k0 * (ctl.qt[1] - y[5])
+        n6 = k0 * (ctl.qt[2] - y[6])
         v0 -= J[0, 4] * n4 + J[0, 5] * n5 + J[0, 6] * n6
         v1 -= J[1, 4] * n4 + J[1, 5] * n5 + J[1, 6] * n6
         v2 -= J[2, 4] * n4 + J[2, 5] * n5 + J[2, 6] * n6
@@ -155,8 +216,9 @@ def rhs(y, b, law, chans, plant, work, dy):  # pragma: no cover - compiled
             u += n5
         elif j == 6:
             u += n6
-        U[j] = command_to_input(sat, tau, lag, y, j, u, ia, dy)
-    for i in range(3):
-        dy[ia + 7 + i] = e[i] * e[i]  # ISE integrator states
-    rates(plant, y, U, dy)
+        U[j], dy[ia + j] = command_to_input(u, sat[j], tau[j], lag, y[ia + j])
+    dy[ia + 7] = e0 * e0  # ISE integrator states
+    dy[ia + 8] = e1 * e1
+    dy[ia + 9] = e2 * e2
+    rates(plant, y, U, J[0, 0], J[1, 0], dy)  # J[:2, :2] = R_z(psi)[:2, :2]
     return True

@@ -178,33 +178,49 @@ def record_jumps(mem, b, n, e_n, a_n):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, inline="always")
-def history(mem, b, i, n, n0):  # pragma: no cover - compiled
-    """The history sums of axis `i` at step `n`: far field plus this block's near field."""
+def history(mem, b, n, n0, histI, histD):  # pragma: no cover - compiled
+    """The history sums of the three axes at step `n` into `histI`, `histD` (3,).
+
+    Far field plus this block's near field (``n0``: the block's first step). The
+    near field's four sums (slopes and jumps, both operators) run in one loop
+    with separate accumulators: four independent chains of additions instead of
+    two loops of two, which the processor overlaps (this loop is most of the cost
+    of an exact step).
+    """
     wkI = mem.wkI[b]
     wkD = mem.wkD[b]
     wjI = mem.wjI[b]
     wjD = mem.wjD[b]
-    sig = mem.sig[b, i]
-    jI = mem.jmpI[b, i]
-    jD = mem.jmpD[b, i]
-    sI = mem.farI[b, i, n]
-    sD = mem.farD[b, i, n]
-    for m in range(n0, n):
-        sI += wkI[n - m] * sig[m]
-        sD += wkD[n - m] * sig[m]
-    for m in range(n0, n + 1):
-        sI += wjI[n - m] * jI[m]
-        sD += wjD[n - m] * jD[m]
-    return sI, sD
+    # unsigned indices: numba wraps every signed index for negative values, and
+    # seven such corrections per iteration make this loop spill registers
+    un = np.uint64(n)
+    un0 = np.uint64(n0)
+    for i in range(3):
+        sig = mem.sig[b, i]
+        jI = mem.jmpI[b, i]
+        jD = mem.jmpD[b, i]
+        sI = 0.0
+        sD = 0.0
+        aI = 0.0
+        aD = 0.0
+        for m in range(un0, un):
+            k = un - m
+            sI += wkI[k] * sig[m]
+            sD += wkD[k] * sig[m]
+            aI += wjI[k] * jI[m]
+            aD += wjD[k] * jD[m]
+        histI[i] = mem.farI[b, i, n] + sI + aI + wjI[0] * jI[n]
+        histD[i] = mem.farD[b, i, n] + sD + aD + wjD[0] * jD[n]
 
 
 @numba.njit(cache=True)
-def implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem):  # pragma: no cover
+def implicit_step(y, n, n0, b, grid, plant, ctl, work, mem):  # pragma: no cover
     """Solve the step from ``t_n`` for the slope of the error; the terms end in ``work.F``.
 
     The residual ``r(slope)`` has ``dr/dslope`` in ``[-c, -1]`` (``c``: the
     task-space dynamics without lag or saturation); secant estimate, clamped.
-    Returns :data:`uam.solvers.OK`, :data:`NOCONV` or the failing step's status.
+    `ctl` is member `b`'s :class:`uam.control_law.MemberLaw`. Returns
+    :data:`uam.solvers.OK`, :data:`NOCONV` or the failing step's status.
     """
     dt = grid.t[n + 1] - grid.t[n]
     imp = work.imp  # scratch rows, preallocated (no allocation per step)
@@ -218,31 +234,37 @@ def implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem):  # pragma: n
         res[i] = 0.0
         prev_slope[i] = 0.0
         prev_res[i] = 0.0
+    history(mem, b, n, n0, histI, histD)
+    sig = mem.sig
+    jump = grid.jump
     for i in range(3):
-        histI[i], histD[i] = history(mem, b, i, n, n0)
         # predictor: linear extrapolation of the slope (not across a jump)
-        if n > 1 and grid.jump[n, i] == 0.0 and grid.jump[n - 1, i] == 0.0:
-            slope[i] = 2.0 * mem.sig[b, i, n - 1] - mem.sig[b, i, n - 2]
+        if n > 1 and jump[n, i] == 0.0 and jump[n - 1, i] == 0.0:
+            slope[i] = 2.0 * sig[b, i, n - 1] - sig[b, i, n - 2]
         elif n > 0:
-            slope[i] = mem.sig[b, i, n - 1]
+            slope[i] = sig[b, i, n - 1]
         else:
             slope[i] = 0.0
     F = work.F
     h = work.h
+    wI0 = mem.wkI[b, 0]
+    wD0 = mem.wkD[b, 0]
+    eprev = mem.eprev
+    pos = grid.pos
+    stepv = grid.stepv
     for it in range(MAXIT):
         for i in range(3):
-            F[0, i] = histI[i] + mem.wkI[b, 0] * slope[i]
-            F[1, i] = histD[i] + mem.wkD[b, 0] * slope[i]
-        status = rk_step(y, n, dt, b, grid, law, chans, plant, work)
+            F[0, i] = histI[i] + wI0 * slope[i]
+            F[1, i] = histD[i] + wD0 * slope[i]
+        status = rk_step(y, n, dt, grid, plant, ctl, work)
         if status != OK:
             return status
         fkine_nb(plant.conv, work.ynew, plant.L, h)
         worst = 0.0
         for i in range(3):
-            e_new = grid.pos[n + 1, i] + grid.stepv[n, i] - h[i]
-            r = (e_new - mem.eprev[b, i]) / dt - slope[i]
-            c = 1.0 + (law.ki[b, i] * mem.wkI[b, 0] + law.kd[b, i] * mem.wkD[b, 0]) * (
-                1.0 - 0.5 * law.kp[b, i] * dt)
+            e_new = pos[n + 1, i] + stepv[n, i] - h[i]
+            r = (e_new - eprev[b, i]) / dt - slope[i]
+            c = 1.0 + (ctl.ki[i] * wI0 + ctl.kd[i] * wD0) * (1.0 - 0.5 * ctl.kp[i] * dt)
             drd = -c
             if it > 0 and slope[i] != prev_slope[i]:
                 drd = (r - prev_res[i]) / (slope[i] - prev_slope[i])
@@ -255,7 +277,7 @@ def implicit_step(y, n, n0, b, grid, law, chans, plant, work, mem):  # pragma: n
                 worst = err
         if worst < 1e-13:
             for i in range(3):
-                mem.sig[b, i, n] = slope[i]
+                sig[b, i, n] = slope[i]
                 mem.Fbar[b, 0, i] = F[0, i]
                 mem.Fbar[b, 1, i] = F[1, i]
             return OK

@@ -10,6 +10,11 @@ clamped into its range). The kinematics are the generated kernels of
 Compiled part: :func:`command_to_input` (saturation and lag of one input),
 :func:`rates` (joint limits and ``T(q) U``), :func:`clamp_joints`, :func:`impulse`
 (the configuration jump of an impulsive feed-forward).
+
+The per-input limits and time constants are tuples of floats, not arrays: the
+stage code reads them at every solver stage, and a tuple of floats travels
+between compiled functions without a reference count (each array argument of a
+compiled function costs an atomic increment and decrement per call).
 """
 
 from __future__ import annotations
@@ -33,55 +38,67 @@ class Plant(NamedTuple):
         Index of the kinematics convention in :data:`uam.kinematics.CONVENTIONS`.
     L : numpy.ndarray
         Link lengths ``(l1, l2, l3, lc)``.
-    sat : numpy.ndarray
-        Command limits (7,), ``inf`` for none.
-    tau : numpy.ndarray
-        Lag time constants (7,), 0 for none.
+    sat : tuple of float
+        Command limits (7), ``inf`` for none.
+    tau : tuple of float
+        Lag time constants (7), 0 for none.
     lag : bool
         Whether the lag states exist.
-    jlo, jhi : numpy.ndarray
-        Joint limits of ``theta1..theta3`` (3,).
+    jlo, jhi : tuple of float
+        Joint limits of ``theta1..theta3`` (3).
     """
 
     conv: int
     L: np.ndarray
-    sat: np.ndarray
-    tau: np.ndarray
+    sat: tuple[float, ...]
+    tau: tuple[float, ...]
     lag: bool
-    jlo: np.ndarray
-    jhi: np.ndarray
+    jlo: tuple[float, ...]
+    jhi: tuple[float, ...]
+
+    @classmethod
+    def build(cls, conv: int, L: np.ndarray, sat: np.ndarray, tau: np.ndarray, lag: bool,
+              jlo: np.ndarray, jhi: np.ndarray) -> Plant:
+        """A :class:`Plant` from arrays (the limits become tuples of floats)."""
+        def floats(a):
+            return tuple(float(x) for x in np.asarray(a, dtype=float))
+
+        return cls(int(conv), np.ascontiguousarray(L, dtype=float), floats(sat), floats(tau),
+                   bool(lag), floats(jlo), floats(jhi))
 
 
 @numba.njit(cache=True, inline="always")
-def command_to_input(sat, tau, lag, y, j, u, ia, dy):  # pragma: no cover - compiled
-    """Saturate the command `u` of input `j`; returns the applied input (lag state if any).
+def command_to_input(u, sat_j, tau_j, lag, x_j):  # pragma: no cover - compiled
+    """Saturate the command `u` of one input; returns ``(input, d(lag state)/dt)``.
 
-    `sat`, `tau`, `lag`: the fields of :class:`Plant`.
+    `sat_j`, `tau_j`: the input's limit and lag time constant; `lag`: whether the
+    lag states exist; `x_j`: the input's lag state (ignored without a lag).
     """
-    if u > sat[j]:
-        u = sat[j]
-    elif u < -sat[j]:
-        u = -sat[j]
-    if lag and tau[j] > 0.0:
-        dy[ia + j] = (u - y[ia + j]) / tau[j]
-        return y[ia + j]
-    dy[ia + j] = 0.0
-    return u
+    if u > sat_j:
+        u = sat_j
+    elif u < -sat_j:
+        u = -sat_j
+    if lag and tau_j > 0.0:
+        return x_j, (u - x_j) / tau_j
+    return u, 0.0
 
 
 @numba.njit(cache=True, inline="always")
-def rates(plant, y, U, dy):  # pragma: no cover - compiled
-    """Joint limits on `U`, then ``dy[:7] = T(q) U``."""
+def rates(plant, y, U, cpsi, spsi, dy):  # pragma: no cover - compiled
+    """Joint limits on `U`, then ``dy[:7] = T(q) U``.
+
+    `cpsi`, `spsi`: ``cos(psi)`` and ``sin(psi)`` of ``y``'s yaw. The caller
+    has them already: the first two columns of ``J = dh/dq T(q)`` are those of
+    ``R_z(psi)``, as ``h`` depends on ``xE, yE`` by translation (both conventions).
+    """
     jlo = plant.jlo
     jhi = plant.jhi
     for j in range(4, 7):
         qj = y[j]
         if (qj >= jhi[j - 4] and U[j] > 0.0) or (qj <= jlo[j - 4] and U[j] < 0.0):
             U[j] = 0.0
-    c = math.cos(y[3])
-    s = math.sin(y[3])
-    dy[0] = c * U[0] - s * U[1]
-    dy[1] = s * U[0] + c * U[1]
+    dy[0] = cpsi * U[0] - spsi * U[1]
+    dy[1] = spsi * U[0] + cpsi * U[1]
     for j in range(2, 7):
         dy[j] = U[j]
 

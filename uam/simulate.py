@@ -67,7 +67,7 @@ from fotf.config import get_default, register_default
 
 from . import fractional_memory as fm
 from .closed_loop import Record, State, run_block
-from .control_law import Channel, Channels, Law
+from .control_law import Channel, Channels, Law, system_matrices
 from .controllers import EXACT, FOPIDController, PIDController
 from .fractional_memory import MAXIT, NOCONV
 from .kinematics import CONVENTIONS, INPUT_NAMES, Q_NAMES, UAM
@@ -419,16 +419,8 @@ def _stack_specs(controllers: list) -> dict[str, Any]:
         "kp": np.array([s.kp for s in specs]),
         "ki": np.array([s.ki for s in specs]),
         "kd": np.array([s.kd for s in specs]),
-        "iA": np.array([s.i_filter.A for s in specs]).reshape(len(specs), first.i_filter.nx,
-                                                              first.i_filter.nx),
-        "iB": np.array([s.i_filter.B for s in specs]).reshape(len(specs), -1),
-        "iC": np.array([s.i_filter.C for s in specs]).reshape(len(specs), -1),
-        "iD": np.array([s.i_filter.D for s in specs]),
-        "dA": np.array([s.d_filter.A for s in specs]).reshape(len(specs), first.d_filter.nx,
-                                                              first.d_filter.nx),
-        "dB": np.array([s.d_filter.B for s in specs]).reshape(len(specs), -1),
-        "dC": np.array([s.d_filter.C for s in specs]).reshape(len(specs), -1),
-        "dD": np.array([s.d_filter.D for s in specs]),
+        "iS": system_matrices([s.i_filter for s in specs]),
+        "dS": system_matrices([s.d_filter for s in specs]),
         "lam2": np.array([s.lam2 for s in specs]),
         "winv": np.array([s.winv for s in specs]),
         "null_gain": np.array([s.null_gain for s in specs]),
@@ -619,13 +611,13 @@ def simulate_batch(
             u0[4:] = spec["null_gain"][b] * (null_target[b] - q_init[4:])
             u = np.clip(u0 + Pb @ (v - J @ u0), -sat, sat)
             Y[b, ia:ia + 7] = np.where(tau > 0, u, 0.0)
-    plant = Plant(CONVENTIONS.index(model.convention), model.params.as_array(), sat, tau, lag,
-                  jlo, jhi)
+    plant = Plant.build(CONVENTIONS.index(model.convention), model.params.as_array(), sat, tau,
+                        lag, jlo, jhi)
     law = Law(spec["kp"], spec["ki"], spec["kd"], spec["lam2"], spec["winv"],
               spec["null_gain"], null_target, bool(spec["impulsive"]))
     chans = Channels(
-        Channel(int(spec["i_kind"]), spec["iA"], spec["iB"], spec["iC"], spec["iD"]),
-        Channel(int(spec["d_kind"]), spec["dA"], spec["dB"], spec["dC"], spec["dD"]),
+        Channel(int(spec["i_kind"]), spec["iS"]),
+        Channel(int(spec["d_kind"]), spec["dS"]),
     )
     mem = fm.allocate(B, N, _fractional_weights(spec, N, dt) if exact else None)
     state = State(Y, np.zeros((B, 2, 3)))

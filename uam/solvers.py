@@ -73,11 +73,12 @@ OK, OVERFLOW, SINGULAR = 0, 1, 3
 
 
 @numba.njit(cache=True)
-def rk_step(y, n, dt, b, grid, law, chans, plant, work):  # pragma: no cover - compiled
+def rk_step(y, n, dt, grid, plant, ctl, work):  # pragma: no cover - compiled
     """One step from ``t_n`` into ``work.ynew``; first-stage ``U``, ``e`` into ``U0``, ``e0``.
 
-    Returns :data:`OK`, :data:`OVERFLOW` (a stage state non-finite or above
-    :data:`STATE_LIMIT`) or :data:`SINGULAR` (the pseudoinverse failed).
+    `ctl` is the member's :class:`uam.control_law.MemberLaw`. Returns :data:`OK`,
+    :data:`OVERFLOW` (a stage state non-finite or above :data:`STATE_LIMIT`) or
+    :data:`SINGULAR` (the pseudoinverse failed).
     """
     cs = grid.c
     A = grid.A
@@ -86,9 +87,6 @@ def rk_step(y, n, dt, b, grid, law, chans, plant, work):  # pragma: no cover - c
     stepv = grid.stepv
     K = work.K
     ytmp = work.ytmp
-    hd = work.hd
-    hdd = work.hdd
-    dstage = work.dstage
     ns = cs.shape[0]
     ny = y.shape[0]
     for s in range(ns):
@@ -101,11 +99,10 @@ def rk_step(y, n, dt, b, grid, law, chans, plant, work):  # pragma: no cover - c
             big |= not (abs(acc) < STATE_LIMIT)
         if big:
             return OVERFLOW
-        for i in range(3):
-            hd[i] = hs[s, n, i] + stepv[n, i]
-            hdd[i] = hds[s, n, i]
-        dstage[0] = 1.0 / (cs[s] * dt) if cs[s] > 0.0 else 0.0
-        if not rhs(ytmp, b, law, chans, plant, work, K[s]):
+        hd = (hs[s, n, 0] + stepv[n, 0], hs[s, n, 1] + stepv[n, 1], hs[s, n, 2] + stepv[n, 2])
+        hdd = (hds[s, n, 0], hds[s, n, 1], hds[s, n, 2])
+        dstage = 1.0 / (cs[s] * dt) if cs[s] > 0.0 else 0.0
+        if not rhs(ytmp, hd, hdd, dstage, plant, ctl, work, K[s]):
             return SINGULAR
         if s == 0:
             U = work.U

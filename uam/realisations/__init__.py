@@ -51,33 +51,31 @@ FOPID = {
 
 
 @numba.njit(cache=True, inline="always")
-def stage_value(ch, b, e, y, base, dy, F, dblk, dstage, out):  # pragma: no cover
-    """Values of a channel of member `b` at a stage, 3 axes, into `out` (3,).
+def stage_value(kind, S, e, y, base, dy, F, work, dstage):  # pragma: no cover
+    """Values of a channel at a stage, 3 axes, as a tuple of three floats.
 
-    `e` holds the three errors. Writes the derivatives of the channel's solver
-    states (from ``y[base:]``, axis after axis) into `dy`; `F` holds the
-    channel's exact fractional terms (3,), `dblk` the Derivative-block memory
-    (2, 3) and `dstage` the stage's ``1 / (t - T_prev)``. The three axes are one
-    call so that the channel's arrays are taken out of their structure once per
-    stage (each binding of an array costs a reference count).
+    `kind` and `S` (the member's system matrix ``[[A, B], [C, D]]``) describe
+    the channel, `e` holds the three errors (a tuple). Writes the derivatives of
+    the channel's solver states (from ``y[base:]``, axis after axis) into `dy`;
+    `F` holds the channel's exact fractional terms (a tuple), ``work.dblk`` the
+    Derivative-block memory (2, 3) and `dstage` the stage's ``1 / (t - T_prev)``.
+    Scalars travel as tuples of floats: each array argument of a compiled call
+    costs a reference count, and this runs twice per solver stage.
     """
-    kind = ch.kind
     if kind == LTI:
-        lti.stage(ch, b, e, y, base, dy, out)
-    elif kind == DERIVATIVE_BLOCK:
-        derivative_block.stage(ch, b, e, y, base, dy, dblk, dstage, out)
-    elif kind == HELD_QUOTIENT:
-        held_quotient.stage(ch, b, e, y, base, dy, dblk, out)
-    else:
-        exact_operator.stage(F, out)
+        return lti.stage(S, e, y, base, dy)
+    if kind == DERIVATIVE_BLOCK:
+        return derivative_block.stage(S, e, y, base, dy, work.dblk, dstage)
+    if kind == HELD_QUOTIENT:
+        return held_quotient.stage(S, e, y, base, dy, work.dblk)
+    return exact_operator.stage(F)
 
 
 @numba.njit(cache=True, inline="always")
-def major_update(ch, b, e, y, base, dt_prev, work):  # pragma: no cover - compiled
+def major_update(kind, S, e, y, base, dt_prev, work):  # pragma: no cover - compiled
     """Update of a channel's memory at a major step, 3 axes (``dt_prev = 0`` at the start)."""
-    kind = ch.kind
     if kind == DERIVATIVE_BLOCK or kind == HELD_QUOTIENT:
-        derivative_block.major(ch, b, e, y, base, dt_prev, work.dblk, work.chv[0])
+        derivative_block.major(S, e, y, base, dt_prev, work.dblk)
 
 
 def has_memory(kind: int) -> bool:

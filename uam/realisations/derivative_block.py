@@ -41,20 +41,22 @@ def fopid(c: Any) -> dict[str, Any]:
 
 
 @numba.njit(cache=True, inline="always")
-def major(ch, b, e, y, base, dt_prev, memory, u):  # pragma: no cover - compiled
+def major(S, e, y, base, dt_prev, memory):  # pragma: no cover - compiled
     """At a major step: output ``(u_n - u(T_prev)) / dt_prev`` (0 at the start), 3 axes.
 
-    Then ``T_prev = t_n``: ``memory[1]`` becomes ``u_n``; `u` (3,) is scratch.
+    Then ``T_prev = t_n``: ``memory[1]`` becomes ``u_n``.
     """
-    lti.output(ch, b, e, y, base, u)
+    u = lti.output(S, e, y, base)
     for i in range(3):
         memory[0, i] = 0.0 if dt_prev <= 0.0 else (u[i] - memory[1, i]) / dt_prev
         memory[1, i] = u[i]
 
 
 @numba.njit(cache=True, inline="always")
-def stage(ch, b, e, y, base, dy, memory, dstage, out):  # pragma: no cover - compiled
+def stage(S, e, y, base, dy, memory, dstage):  # pragma: no cover - compiled
     """Outputs at a stage (3 axes); ``dstage = 1 / (t - T_prev)``, 0 at the major step."""
-    lti.stage(ch, b, e, y, base, dy, out)
-    for i in range(3):
-        out[i] = (out[i] - memory[1, i]) * dstage if dstage > 0.0 else memory[0, i]
+    u = lti.stage(S, e, y, base, dy)
+    if dstage > 0.0:
+        return ((u[0] - memory[1, 0]) * dstage, (u[1] - memory[1, 1]) * dstage,
+                (u[2] - memory[1, 2]) * dstage)
+    return memory[0, 0], memory[0, 1], memory[0, 2]

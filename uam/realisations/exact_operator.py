@@ -25,7 +25,6 @@ def fopid(c: Any) -> dict[str, Any]:
 
 
 @numba.njit(cache=True, inline="always")
-def stage(F, out):  # pragma: no cover - compiled
-    """The channel's fractional terms (`F`: its terms of the step, (3,)) into `out`."""
-    for i in range(3):
-        out[i] = F[i]
+def stage(F):  # pragma: no cover - compiled
+    """The channel's fractional terms of the step (`F`: a tuple of 3 floats)."""
+    return F

@@ -33,8 +33,7 @@ major = derivative_block.major
 
 
 @numba.njit(cache=True, inline="always")
-def stage(ch, b, e, y, base, dy, memory, out):  # pragma: no cover - compiled
+def stage(S, e, y, base, dy, memory):  # pragma: no cover - compiled
     """The major step's quotients, 3 axes (the filters' states still advance)."""
-    lti.stage(ch, b, e, y, base, dy, out)
-    for i in range(3):
-        out[i] = memory[0, i]
+    lti.stage(S, e, y, base, dy)
+    return memory[0, 0], memory[0, 1], memory[0, 2]

@@ -98,39 +98,48 @@ def fopid_oustaloup(c: Any) -> dict[str, Any]:
 
 # ---------------------------------------------------------------- compiled
 @numba.njit(cache=True, inline="always")
-def stage(ch, b, e, y, base, dy, out):  # pragma: no cover - compiled
-    """Outputs ``C x + D e`` of member `b`'s filters (3 axes) into `out`; ``x'`` into `dy`.
+def stage(S, e, y, base, dy):  # pragma: no cover - compiled
+    """Outputs ``C x + D e`` of the three axes' filters; writes ``x'`` into `dy`.
 
-    Axis `i`'s states are ``y[base + i n : base + (i + 1) n]`` and `e` holds the
-    three errors. The three axes are done in one call so that the channel's
-    arrays are taken out of their structure once per stage, not once per axis.
+    `S` is the member's system matrix ``[[A, B], [C, D]]``, `e` the three errors
+    (a tuple); axis `i`'s states are ``y[base + i n : base + (i + 1) n]``. The
+    outputs are returned as a tuple of three floats (no array to pass back).
     """
-    A = ch.A
-    B = ch.B
-    C = ch.C
-    n = A.shape[1]
-    d = ch.D[b]
+    n = S.shape[0] - 1
+    d = S[n, n]
+    o0 = 0.0
+    o1 = 0.0
+    o2 = 0.0
     for i in range(3):
         ei = e[i]
         bi = base + i * n
         acc_out = d * ei
         for r in range(n):
-            acc_out += C[b, r] * y[bi + r]
-            acc = B[b, r] * ei
+            acc_out += S[n, r] * y[bi + r]
+            acc = S[r, n] * ei
             for k in range(n):
-                acc += A[b, r, k] * y[bi + k]
+                acc += S[r, k] * y[bi + k]
             dy[bi + r] = acc
-        out[i] = acc_out
+        if i == 0:
+            o0 = acc_out
+        elif i == 1:
+            o1 = acc_out
+        else:
+            o2 = acc_out
+    return o0, o1, o2
 
 
 @numba.njit(cache=True, inline="always")
-def output(ch, b, e, y, base, out):  # pragma: no cover - compiled
-    """Outputs ``C x + D e`` of the three axes into `out` (no state derivative)."""
-    C = ch.C
-    n = C.shape[1]
-    d = ch.D[b]
-    for i in range(3):
-        acc = d * e[i]
-        for r in range(n):
-            acc += C[b, r] * y[base + i * n + r]
-        out[i] = acc
+def output(S, e, y, base):  # pragma: no cover - compiled
+    """Outputs ``C x + D e`` of the three axes (no state derivative), a tuple."""
+    n = S.shape[0] - 1
+    d = S[n, n]
+    o0 = d * e[0]
+    o1 = d * e[1]
+    o2 = d * e[2]
+    for r in range(n):
+        c = S[n, r]
+        o0 += c * y[base + r]
+        o1 += c * y[base + n + r]
+        o2 += c * y[base + 2 * n + r]
+    return o0, o1, o2
