@@ -124,7 +124,7 @@ class Work(structref.StructRefProxy):
     """Scratch arrays of one member's step (allocated once per kernel call).
 
     A numba structref: compiled code passes it as one reference (a named tuple
-    of its 15 arrays would be 15 reference counts per call, and the stage code
+    of its 14 arrays would be 14 reference counts per call, and the stage code
     makes several calls per stage). It is made and used only inside the
     compiled loop (:func:`make_work`), so the cached kernels' signatures do not
     contain it.
@@ -135,13 +135,12 @@ class Work(structref.StructRefProxy):
     Derivative-block memory of this member; ``U0`` (7,), ``e0`` (3,) input and
     error of the first stage; ``K`` (stages, ny) stage slopes; ``ytmp`` (ny,)
     stage state; ``ynew`` (ny,) end of step; ``imp`` (6, 3) the implicit step's
-    history sums, slopes and residuals; ``chv`` (3,) scratch of a channel's
-    values.
+    history sums, slopes and residuals.
     """
 
 
 WORK_FIELDS = ("h", "J", "P", "winv", "U", "e", "F", "dblk", "U0", "e0", "K", "ytmp",
-               "ynew", "imp", "chv")
+               "ynew", "imp")
 structref.define_proxy(Work, WorkType, list(WORK_FIELDS))
 
 
@@ -150,8 +149,7 @@ def make_work(ns, ny):  # pragma: no cover - compiled
     """Allocate a :class:`Work` for `ns` stages and `ny` states."""
     return Work(np.empty(3), np.empty((3, 7)), np.empty((7, 3)), np.ones(7), np.empty(7),
                 np.empty(3), np.zeros((2, 3)), np.zeros((2, 3)), np.empty(7), np.empty(3),
-                np.empty((ns, ny)), np.empty(ny), np.empty(ny), np.zeros((6, 3)),
-                np.zeros(3))
+                np.empty((ns, ny)), np.empty(ny), np.empty(ny), np.zeros((6, 3)))
 
 
 @numba.njit(cache=True, inline="always")
