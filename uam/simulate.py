@@ -497,9 +497,8 @@ def simulate_batch(
 
     This is a convenience, not a speed-up: the cost is the members' own work,
     so a batch takes about as long as the same runs one by one
-    (``benchmarks/bench_uam.py``: 16 exact-FOPID runs of 60 s, 9.3 to 9.7 s
-    batched against 8.2 to 9.3 s separately). See :doc:`/uam_simulation`
-    (Sweeps).
+    (``benchmarks/bench_uam.py``: 16 exact-FOPID runs of 60 s, 5.6 s batched
+    against 6.0 s separately). See :doc:`/uam_simulation` (Sweeps).
 
     Parameters
     ----------
