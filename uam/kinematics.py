@@ -280,23 +280,24 @@ def _module_source() -> str:
                 _joint_source(f"fkine_jacobian_{conv}_nb", symbolic_model(conv)).rstrip("\n"),
                 ""]
     for name in ("fkine", "jacobian"):
-        out += ["", "@numba.njit(cache=True)", f"def {name}_nb(conv, q, L, out):",
-                f'    """``{name}`` of convention ``CONVENTIONS[conv]`` with lengths ``L``."""']
-        for k, conv in enumerate(CONVENTIONS):
-            key = "if" if k == 0 else "elif" if k < len(CONVENTIONS) - 1 else "else"
-            cond = f" conv == {k}" if key != "else" else ""
-            out += [f"    {key}{cond}:",
-                    f"        {name}_{conv}_nb(q, L[0], L[1], L[2], L[3], out)"]
-        out.append("")
-    out += ["", "@numba.njit(cache=True)", "def fkine_jacobian_nb(conv, q, L, h, J):",
-            '    """``fkine`` into `h` and ``jacobian`` into `J` of ``CONVENTIONS[conv]``."""']
+        out += _dispatcher(name, "out",
+                           f"``{name}`` of convention ``CONVENTIONS[conv]`` with lengths ``L``.")
+    out += _dispatcher("fkine_jacobian", "h, J",
+                       "``fkine`` into `h` and ``jacobian`` into `J` of ``CONVENTIONS[conv]``.")
+    return "\n".join(out).replace("\n\n\n\n", "\n\n\n")
+
+
+def _dispatcher(name: str, outs: str, doc: str) -> list[str]:
+    """Source lines of ``<name>_nb(conv, q, L, <outs>)``: ``<name>_<c>_nb`` by index."""
+    lines = ["", "@numba.njit(cache=True)", f"def {name}_nb(conv, q, L, {outs}):",
+             f'    """{doc}"""']
     for k, conv in enumerate(CONVENTIONS):
         key = "if" if k == 0 else "elif" if k < len(CONVENTIONS) - 1 else "else"
         cond = f" conv == {k}" if key != "else" else ""
-        out += [f"    {key}{cond}:",
-                f"        fkine_jacobian_{conv}_nb(q, L[0], L[1], L[2], L[3], h, J)"]
-    out.append("")
-    return "\n".join(out).replace("\n\n\n\n", "\n\n\n")
+        lines += [f"    {key}{cond}:",
+                  f"        {name}_{conv}_nb(q, L[0], L[1], L[2], L[3], {outs})"]
+    lines.append("")
+    return lines
 
 
 def _write_generated_module() -> None:
