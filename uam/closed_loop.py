@@ -21,7 +21,7 @@ cost that dominates a loop of small steps: every array a compiled call receives
 count per call. So per member the law becomes a
 :class:`uam.control_law.MemberLaw` (gains as tuples of floats, one system matrix
 per channel), the scratch arrays are one :class:`uam.control_law.Work` structref
-(one reference for fourteen arrays), the plant's limits are tuples of floats, and
+(one reference for twelve arrays), the plant's limits are tuples of floats, and
 scalars (the reference at a stage, the errors, a channel's values) travel as
 tuples. About 130 counts per step of the PID at rk4 remain, against 460 with
 tuples of arrays throughout (counted with a breakpoint on ``NRT_incref``).

@@ -124,23 +124,21 @@ class Work(structref.StructRefProxy):
     """Scratch arrays of one member's step (allocated once per kernel call).
 
     A numba structref: compiled code passes it as one reference (a named tuple
-    of its 14 arrays would be 14 reference counts per call, and the stage code
+    of its 12 arrays would be 12 reference counts per call, and the stage code
     makes several calls per stage). It is made and used only inside the
     compiled loop (:func:`make_work`), so the cached kernels' signatures do not
     contain it.
 
     Fields: ``h`` (3,) end effector; ``J`` (3, 7); ``P`` (7, 3) ``J#``; ``winv``
-    (7,) this member's ``W^-1``; ``U`` (7,) applied input; ``e`` (3,) error;
-    ``F`` (2, 3) exact fractional terms of the step; ``dblk`` (2, 3)
-    Derivative-block memory of this member; ``U0`` (7,), ``e0`` (3,) input and
-    error of the first stage; ``K`` (stages, ny) stage slopes; ``ytmp`` (ny,)
-    stage state; ``ynew`` (ny,) end of step; ``imp`` (6, 3) the implicit step's
-    history sums, slopes and residuals.
+    (7,) this member's ``W^-1``; ``U`` (7,) applied input; ``F`` (2, 3) exact
+    fractional terms of the step; ``dblk`` (2, 3) Derivative-block memory of
+    this member; ``U0`` (7,) input of the first stage; ``K`` (stages, ny) stage
+    slopes; ``ytmp`` (ny,) stage state; ``ynew`` (ny,) end of step; ``imp``
+    (6, 3) the implicit step's history sums, slopes and residuals.
     """
 
 
-WORK_FIELDS = ("h", "J", "P", "winv", "U", "e", "F", "dblk", "U0", "e0", "K", "ytmp",
-               "ynew", "imp")
+WORK_FIELDS = ("h", "J", "P", "winv", "U", "F", "dblk", "U0", "K", "ytmp", "ynew", "imp")
 structref.define_proxy(Work, WorkType, list(WORK_FIELDS))
 
 
@@ -148,13 +146,13 @@ structref.define_proxy(Work, WorkType, list(WORK_FIELDS))
 def make_work(ns, ny):  # pragma: no cover - compiled
     """Allocate a :class:`Work` for `ns` stages and `ny` states."""
     return Work(np.empty(3), np.empty((3, 7)), np.empty((7, 3)), np.ones(7), np.empty(7),
-                np.empty(3), np.zeros((2, 3)), np.zeros((2, 3)), np.empty(7), np.empty(3),
-                np.empty((ns, ny)), np.empty(ny), np.empty(ny), np.zeros((6, 3)))
+                np.zeros((2, 3)), np.zeros((2, 3)), np.empty(7), np.empty((ns, ny)),
+                np.empty(ny), np.empty(ny), np.zeros((6, 3)))
 
 
 @numba.njit(cache=True, inline="always")
 def rhs(y, hd, hdd, dstage, plant, ctl, work, dy):  # pragma: no cover - compiled
-    """Right-hand side at ``y``; writes `dy`, ``work.U`` and ``work.e``.
+    """Right-hand side at ``y``; writes `dy` and ``work.U``.
 
     `hd`, `hdd`: the reference and its smooth derivative at the stage (tuples of
     3 floats); `dstage`: ``1 / (t - T_prev)`` at the stage (0 at the major step);
@@ -164,16 +162,12 @@ def rhs(y, hd, hdd, dstage, plant, ctl, work, dy):  # pragma: no cover - compile
     h = work.h
     J = work.J
     P = work.P
-    e = work.e
     fkine_jacobian_nb(plant.conv, y, plant.L, h, J)
     if pinv_nb(J, work.winv, ctl.lam2, P) < 0.0:
         return False
     e0 = hd[0] - h[0]
     e1 = hd[1] - h[1]
     e2 = hd[2] - h[2]
-    e[0] = e0
-    e[1] = e1
-    e[2] = e2
     ev = (e0, e1, e2)
     F = work.F
     nI = ctl.i_S.shape[0] - 1

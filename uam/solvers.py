@@ -74,7 +74,7 @@ OK, OVERFLOW, SINGULAR = 0, 1, 3
 
 @numba.njit(cache=True)
 def rk_step(y, n, dt, grid, plant, ctl, work):  # pragma: no cover - compiled
-    """One step from ``t_n`` into ``work.ynew``; first-stage ``U``, ``e`` into ``U0``, ``e0``.
+    """One step from ``t_n`` into ``work.ynew``; the first stage's ``U`` into ``work.U0``.
 
     `ctl` is the member's :class:`uam.control_law.MemberLaw`. Returns :data:`OK`,
     :data:`OVERFLOW` (a stage state non-finite or above :data:`STATE_LIMIT`) or
@@ -106,13 +106,9 @@ def rk_step(y, n, dt, grid, plant, ctl, work):  # pragma: no cover - compiled
             return SINGULAR
         if s == 0:
             U = work.U
-            e = work.e
             U0 = work.U0
-            e0 = work.e0
             for j in range(7):
                 U0[j] = U[j]
-            for i in range(3):
-                e0[i] = e[i]
     bw = grid.b
     ynew = work.ynew
     for k in range(ny):
