@@ -65,10 +65,9 @@ def one_line(G: FOTF) -> str:
     >>> one_line(fotf.fotf("2/(s^1.5 + 1)"))
     '(2)/(s^1.5 + 1)'
     """
-    from fotf.display import _shifted, _terms
+    from fotf.display import fraction_line
 
-    num_o, den_o = _shifted(G.num_orders, G.den_orders)
-    return f"({_terms(G.num, num_o)})/({_terms(G.den, den_o)})"
+    return fraction_line(G.num, G.num_orders, G.den, G.den_orders)
 
 
 @dataclass(frozen=True)

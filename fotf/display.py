@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from numpy.typing import NDArray
 
-__all__: list[str] = []
+__all__ = ["fraction_line"]
 
 
 def _num(x: float) -> str:
@@ -92,3 +92,35 @@ def fraction_latex(
     bottom = _terms(den, den_orders, latex=True)
     tail = f" e^{{-{_latex_num(delay)}\\,s}}" if delay else ""
     return f"$$\\dfrac{{{top}}}{{{bottom}}}{tail}$$"
+
+
+def fraction_line(
+    num: NDArray, num_orders: NDArray, den: NDArray, den_orders: NDArray
+) -> str:
+    """``(num)/(den)`` on one line, as :func:`fotf.fotf` reads it back (no delay).
+
+    Parameters
+    ----------
+    num, den : numpy.ndarray
+        Coefficients of the numerator and denominator terms.
+    num_orders, den_orders : numpy.ndarray
+        Their orders (an FOTF's ``num_orders`` / ``den_orders``); both are shifted
+        by ``s^-m`` first if a numerator order is negative, as in ``str(G)``.
+
+    Returns
+    -------
+    str
+        For example ``"(2)/(s^1.5 + 1)"``.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> from fotf.display import fraction_line
+    >>> G = fotf.fotf("(s^0.5 + 2)/(s^1.5 + 1)")
+    >>> fraction_line(G.num, G.num_orders, G.den, G.den_orders)
+    '(s^0.5 + 2)/(s^1.5 + 1)'
+    >>> fotf.fotf(fraction_line(G.num, G.num_orders, G.den, G.den_orders)) == G
+    True
+    """
+    num_orders, den_orders = _shifted(num_orders, den_orders)
+    return f"({_terms(num, num_orders)})/({_terms(den, den_orders)})"

@@ -626,7 +626,7 @@ def _generic_nb(convention: str) -> tuple[Any, Any]:
 def _kernels(params: UAMParams, convention: str) -> UAMKernels:
     import numba
 
-    from .ik import pinv_nb, resolve_nb
+    from .ik_kernels import pinv_nb, resolve_nb
 
     fk_g, jac_g = _generic_nb(convention)
     l1, l2, l3, lc = (float(v) for v in params.as_array())

@@ -61,8 +61,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fotf.approx import _check_int, _check_positive
-
 from .kinematics import UAM
 from .trajectory import Trajectory
 
@@ -916,8 +914,14 @@ def fit_initial_errors(
         raise ValueError(
             "fit_initial_errors chooses the start itself; do not pass q0 or initial_error"
         )
-    rtol = _check_positive(rtol, "rtol")
-    max_iter = _check_int(max_iter, "max_iter", 0)
+    from .simulate import _positive_real  # loaded by the first run anyway
+
+    rtol = _positive_real(rtol, "rtol")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, numbers.Integral):
+        raise TypeError(f"max_iter must be an integer >= 0, got {max_iter!r}")
+    if max_iter < 0:
+        raise ValueError(f"max_iter must be an integer >= 0, got {max_iter}")
+    max_iter = int(max_iter)
     v = _variant(variant)
     r = run(v, initial_error=(0.0, 1.0, -1.0), **run_options)
     cp = _quadratic(_ise(r.pid))

@@ -185,11 +185,20 @@ class MatignonProof:
         return f"exact Matignon, q = {self.q}: {body}"
 
 
+def _short_rational(x: float, tol: float) -> Fraction:
+    """The best rational with the smallest power-of-two bound on its denominator that is
+    within `tol` of `x` (``Fraction.limit_denominator``, denominators up to 2**40)."""
+    exact = Fraction(x)
+    for bits in range(41):
+        candidate = exact.limit_denominator(2**bits)
+        if abs(candidate - exact) <= tol:
+            return candidate
+    raise ValueError(f"no rational with a denominator <= 2**40 is within {tol:g} of {x!r}")
+
+
 def _rational_orders(orders: Sequence[float], q_float: float) -> tuple[Fraction, list[int]]:
     """Exact exponents of `orders` (read as decimals) for fotf's commensurate order."""
-    from fotf.stability import _rational
-
-    q = _rational(q_float, 1e-12)  # 0.8333333333333334 -> 5/6
+    q = _short_rational(q_float, 1e-12)  # 0.8333333333333334 -> 5/6
     exps = [decimal_rational(o) / q for o in orders]
     bad = [float(o) for o, e in zip(orders, exps, strict=True) if e.denominator != 1]
     if bad:

@@ -72,3 +72,17 @@ def test_irrational_orders_name_the_floating_route():
 def test_improper_is_not_stable():
     proof = exact_matignon(fotf.FOTF([1.0, 1.0], [2.0, 0.0], [1.0, 1.0], [1.0, 0.0]))
     assert proof.stable is False and "improper" in proof.reason
+
+
+def test_commensurate_order_is_read_back_exactly():
+    # the float of p/q (q <= 60) is read back as p/q itself: a fraction a/b != p/q with
+    # b < 2q is at least 1/(2 q^2) > 1e-12 away, so the search stops at p/q
+    from fractions import Fraction
+
+    from analysis.lyapunov.matignon import _short_rational
+
+    for den in range(1, 61):
+        for num in range(1, 2 * den + 1):
+            assert _short_rational(num / den, 1e-12) == Fraction(num, den)
+    with pytest.raises(ValueError, match="within 1e-30"):
+        _short_rational(float(mpmath.pi), 1e-30)

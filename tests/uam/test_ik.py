@@ -13,7 +13,8 @@ import pytest
 
 from fotf.config import get_default
 from uam import UAM, SingularJacobianError, UAMParams
-from uam.ik import _sym3_min_eig, home_task, pinv_nb, resolve, resolve_nb
+from uam.ik import home_task, pinv_nb, resolve, resolve_nb
+from uam.ik_kernels import _sym3_min_eig
 
 PARAMS = UAMParams(l1=0.06, l2=0.21, l3=0.16, lc=0.03)
 

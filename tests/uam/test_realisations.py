@@ -4,6 +4,7 @@ import control
 import numpy as np
 import pytest
 
+import fotf
 from tests.uam.test_paper import KD, KI, KP, LAM, MU, _loop, _oustaloup_ss, _pulse_ise_ss
 from uam import UAM, FOPIDController, PIDController, paper, realisations, simulate
 from uam.controllers import FOPID_REALISATIONS, PID_DERIVATIVES
@@ -47,6 +48,18 @@ def test_filtered_oustaloup_is_the_mapped_oustaloup_product(mu):
         ref = gain * np.prod((s + z) / (s + p))
         assert abs(_response(f, w) - ref) <= 1e-12 * abs(ref)
     assert np.all(np.linalg.eigvals(f.A).real < 0)
+
+
+@pytest.mark.parametrize("mu", [0.3, 0.8])
+def test_filtered_oustaloup_at_large_N_is_fotf_oustaloup(mu):
+    # N -> inf maps p = N s/(s + N) to s: the filter is then fotf's own Oustaloup filter
+    # of s^mu (poles and zeros written by fotf.approx, not by uam)
+    big = 1e12
+    f = filtered_oustaloup(mu, big, BAND, ORDER)
+    H = fotf.oustaloup(mu, band=BAND, order=ORDER)
+    for w in (1e-3, 0.05, 1.0, 30.0, 1e3):
+        ref = complex(H(1j * w))
+        assert abs(_response(f, w) - ref) <= 1e-8 * abs(ref)
 
 
 @pytest.mark.parametrize("mu", [0.3, 0.8])

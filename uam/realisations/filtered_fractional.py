@@ -27,8 +27,26 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from . import lti
+
+
+def _oustaloup_corners(
+    mu: float, band: tuple[float, float], order: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+    """Corner frequencies ``w'_k`` (zeros at ``-w'_k``), ``w_k`` (poles) and gain of
+    Oustaloup's ``p^mu``, ``|mu| < 1``: :func:`fotf.oustaloup`'s (FOMCON) distribution,
+
+    ``w'_k = w_b (w_h/w_b)^((k + N + (1 - mu)/2) / (2N + 1))``,
+    ``w_k = w_b (w_h/w_b)^((k + N + (1 + mu)/2) / (2N + 1))``, ``k = -N..N``,
+    gain ``w_h^mu`` (Oustaloup et al., IEEE Trans. Circuits Syst. I, 2000).
+    """
+    wb, wh = band
+    j = np.arange(2 * order + 1)  # k + N
+    npairs = 2 * order + 1
+    return (wb * (wh / wb) ** ((j + 0.5 * (1 - mu)) / npairs),
+            wb * (wh / wb) ** ((j + 0.5 * (1 + mu)) / npairs), float(wh**mu))
 
 
 def filtered_oustaloup(mu: float, N: float, band: tuple[float, float], order: int) -> lti.Filter:
@@ -37,14 +55,10 @@ def filtered_oustaloup(mu: float, N: float, band: tuple[float, float], order: in
     The sections ``(s + z_k) / (s + p_k)`` in series after the gain ``K`` give
     ``x_k' = -p_k x_k + u_k-1``, ``u_k = u_k-1 + (z_k - p_k) x_k``, ``u_0 = K e``.
     """
-    from fotf.approx import _oustaloup_frac
-
-    base = _oustaloup_frac(mu, band, order)
-    wz = -np.real(np.asarray(base.zeros))
-    wp = -np.real(np.asarray(base.poles))
+    wz, wp, gain = _oustaloup_corners(mu, band, order)
     z = wz * N / (N + wz)
     p = wp * N / (N + wp)
-    K = float(base.gain) * float(np.prod((N + wz) / (N + wp)))
+    K = gain * float(np.prod((N + wz) / (N + wp)))
     n = z.size
     A = np.diag(-p)
     for k in range(n):
