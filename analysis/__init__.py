@@ -4,7 +4,6 @@ Later layers (Lyapunov checks, tuning and parameter sweeps) build on the result
 objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 """
 
-from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from .loop import LoopReport, Margins, axis_loop, loop_report
 from .loopplots import (
     critical_nyquist_plot,
@@ -25,9 +24,6 @@ __all__ = [
     "ReportResult",
     "Section",
     "axis_loop",
-    "exact_bode_plot",
-    "exact_frequency_responses",
-    "exact_nyquist_plot",
     "loop_report",
     "write_report",
     "AxisLoop",

@@ -34,7 +34,6 @@ from uam import paper
 
 from .objectives import (
     PAPER_SCENARIO,
-    Scenario,
     UnstableLoopError,
     _loop_variant_for,
     _simulate,
@@ -344,19 +343,6 @@ def lag_plot(study: LagStudy, ax: Any = None) -> Any:
         a.grid(True, alpha=0.3)
         a.legend()
     return ax
-
-
-def _orders_point(lam: float, mu: float, variant: str = "simulink") -> dict:
-    """ISE per axis (mean) of the full simulation at the paper's gains (sweep task)."""
-    res = _simulate("fopid", check_params("fopid", {"lam": lam, "mu": mu}), variant,
-                    PAPER_SCENARIO)
-    return {"ise": float(np.mean(res.metrics().ise))}
-
-
-def _warm_simulator(variant: str = "simulink") -> None:
-    """One short run: compiles the simulator in this process (a worker initializer)."""
-    _simulate("fopid", check_params("fopid", None), variant,
-              Scenario(step_times=(0.1, 0.2), t_final=0.5))
 
 
 # ------------------------------------------------------------------ Monte Carlo

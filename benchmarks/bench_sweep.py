@@ -23,11 +23,23 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from analysis import objective, sweep
-from analysis.studies import LAM_GRID, _ise_point, _orders_point, _warm_simulator
+from analysis import Scenario, objective, sweep
+from analysis.studies import LAM_GRID, _ise_point
 
 # mu < 1: the simulator's FOPID realisations take mu in [0, 1)
 GRID = {"lam": list(LAM_GRID), "mu": [float(v) for v in np.round(np.linspace(0.04, 0.96, 25), 6)]}
+
+
+def _orders_point(lam: float, mu: float, variant: str = "simulink") -> dict:
+    """ISE per axis (mean) of the full simulation at the paper's gains (sweep task)."""
+    ise = objective("fopid", {"lam": lam, "mu": mu}, evaluate="simulation", variant=variant)
+    return {"ise": float(np.mean(ise))}
+
+
+def _warm_simulator(variant: str = "simulink") -> None:
+    """One short run: compiles the simulator in this process (a worker initializer)."""
+    objective("fopid", None, evaluate="simulation", variant=variant,
+              scenario=Scenario(step_times=(0.1, 0.2), t_final=0.5))
 
 
 def _timed(fun):

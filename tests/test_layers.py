@@ -38,9 +38,24 @@ ROOT = Path(__file__).resolve().parent.parent
 #: the layers, lowest first: a package may import only those before it
 LAYERS = ("fotf", "uam", "analysis")
 
+_ENTRY_RULE = "being removed under issue 19 (entry rule)"
+
 #: allowed exceptions as (rule, description) -> reason. The description is the text
-#: the checker reports for the violation (see ``Violation.key``).
-EXCEPTIONS: dict[tuple[str, str], str] = {}
+#: the checker reports for the violation (see ``Violation.key``); an exception that no
+#: longer occurs fails ``test_exceptions_are_still_needed``, so the list only shrinks.
+EXCEPTIONS: dict[tuple[str, str], str] = {
+    ("private", "analysis.loop imports fotf.parse._to_fotf"): (
+        "its public replacement fotf.as_fotf(x, name) comes with issue 19 (entry rule)"
+    ),
+    # fotf.core imports these inside its methods; they import fotf.core at module level
+    ("deferred cycle", "fotf.core -> fotf.display -> fotf.core"): _ENTRY_RULE,
+    ("deferred cycle", "fotf.core -> fotf.lti -> fotf.core"): _ENTRY_RULE,
+    ("deferred cycle", "fotf.core -> fotf.lti -> fotf.margins -> fotf.core"): _ENTRY_RULE,
+    ("deferred cycle", "fotf.core -> fotf.lti -> fotf.margins -> fotf.parse -> fotf.core"):
+        _ENTRY_RULE,
+    ("deferred cycle", "fotf.core -> fotf.stability -> fotf.core"): _ENTRY_RULE,
+    ("deferred cycle", "fotf.core -> fotf.symbolic -> fotf.core"): _ENTRY_RULE,
+}
 
 
 # --------------------------------------------------------------------------------------

@@ -144,22 +144,6 @@ def routh_conditions(coefficients: list[sp.Expr]) -> list[sp.core.relational.Rel
     return [sp.StrictGreaterThan(sp.factor(r[0]), 0) for r in rows[1 : n + 1]]
 
 
-def _reduce_sign(expr: sp.Expr, known: dict) -> sp.Expr:
-    """Drop factors of known positive sign (under `known` substitutions) from `expr`."""
-    num, den = sp.fraction(sp.factor(expr))
-    kept = sp.Integer(1)
-    for part in (num, den):
-        for fac, mult in sp.factor_list(part)[1]:
-            test = fac.subs(known)
-            if test.is_positive or (mult % 2 == 0 and test.is_nonzero):
-                continue
-            kept *= fac ** (mult % 2)
-        coeff = sp.factor_list(part)[0]
-        if coeff < 0:
-            kept = -kept
-    return kept
-
-
 def _complete_squares(f: sp.Expr, gens: list) -> sp.Expr:
     """Lagrange's completion of squares: an expression equal to `f`, sums of squares shown."""
     f = sp.expand(f)

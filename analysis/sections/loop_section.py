@@ -35,13 +35,10 @@ from analysis.loopspec import AxisLoop, one_line, paper_loops
 from analysis.report import Section, save_figure
 from uam.paper import GAINS
 
-__all__ = ["build", "TITLE", "PAPER_GAINS"]
+__all__ = ["build", "TITLE"]
 
 #: section heading
 TITLE = "Per-axis loop: exact frequency analysis"
-
-#: the paper's gains and orders (its section 4)
-PAPER_GAINS = dict(GAINS)
 
 
 def _biproper_remark(rep: LoopReport) -> str:

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 import fotf
-from analysis.freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from analysis.loop import (
     axis_loop,
     fmt_angle,
@@ -164,42 +163,13 @@ def test_frequency_responses_are_exact():
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
 
 
-def test_deprecated_freqplot_names_delegate_to_fotf():
-    w = np.logspace(-2, 2, 11)
-    with pytest.warns(DeprecationWarning, match="fotf.frequency_response"):
-        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=w, labels=["FO"])
-    assert frd.name == "FO"
-    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
-    with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="labels"):
-        exact_frequency_responses([axis_loop("pid")], labels=["a", "b"])
-    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match=r"systems\[1\]"):
-        exact_frequency_responses(["1/s", None])
-    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match="omega"):
-        exact_frequency_responses("1/s", "x")
-    # frequencies as given, in their order (a list of two is two frequencies)
-    with pytest.warns(DeprecationWarning):
-        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=[2.0, 1.0])
-    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(np.array([2.0, 1.0])), rtol=1e-13)
-    # without omega the old grid: freq.omega_num points in freq.omega_limits
-    with pytest.warns(DeprecationWarning):
-        (frd,) = exact_frequency_responses(axis_loop("pid"))
-    lo, hi = fotf.get_default("freq.omega_limits")
-    assert frd.omega.size == fotf.get_default("freq.omega_num")
-    assert frd.omega[0] == pytest.approx(lo, rel=1e-12)
-    assert frd.omega[-1] == pytest.approx(hi, rel=1e-12)
-    with pytest.warns(DeprecationWarning, match="fotf.nyquist_plot"):
-        nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w, max_curve_magnitude=1e6)
-    xy = nyq.lines[0][0][0].get_xydata()
-    assert np.allclose(xy[:, 0] + 1j * xy[:, 1], _fopid_loop_direct(w), rtol=1e-12)
-
-
 def test_plots_draw_on_given_axes():
     import matplotlib.pyplot as plt
 
     w = np.logspace(-2, 2, 50)
     fig, axs = plt.subplots(2, 1)
-    with pytest.warns(DeprecationWarning, match="fotf.bode_plot"):
-        cplt = exact_bode_plot([axis_loop("pid"), axis_loop("fopid")], omega=w, ax=axs)
+    loops = [fotf.fotf(axis_loop("pid"), name="G1"), fotf.fotf(axis_loop("fopid"), name="G2")]
+    cplt = fotf.bode_plot(loops, omega=w, ax=axs)
     assert cplt.figure is fig
     # magnitude lines carry the exact values
     ydata = cplt.lines[0, 0][1].get_ydata()

@@ -249,3 +249,12 @@ def test_fopid_and_lti_methods_route_to_the_fotf_plots(G):
             np.ravel(via_function.lines)[0][0].get_xydata(),
         )
         plt.close("all")
+
+
+@pytest.mark.parametrize("plot", [fotf.bode_plot, fotf.nyquist_plot])
+def test_plot_keywords_follow_python_control(plot, G):
+    # unknown keywords reach matplotlib as in control.bode_plot/nyquist_plot, whose own
+    # kwargs tests expect AttributeError ("unexpected keyword argument 'nonsense'")
+    with pytest.raises(AttributeError, match="nonsense"):
+        plot(G, OMEGA, nonsense=1)
+    plt.close("all")

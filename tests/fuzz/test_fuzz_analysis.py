@@ -22,16 +22,13 @@ import fotf
 from analysis import (
     Section,
     axis_loop,
-    exact_bode_plot,
-    exact_frequency_responses,
-    exact_nyquist_plot,
     loop_report,
     write_report,
 )
 from analysis.loop import fmt_angle, fmt_value, markdown_table, pseudo_polynomial
 from fotf.parse import FOTFParseError
 from tests.fuzz.harness import assert_clean
-from tests.fuzz.strategies import ANY_SCALAR, vectors
+from tests.fuzz.strategies import ANY_SCALAR
 
 
 def _clean_report(L, name="L"):
@@ -64,8 +61,6 @@ CASES = [
     ("report-none", _clean_report, (None,), ("L",)),
     ("report-zero", _clean_report, (fotf.FOTF([], [], [1.0], [0.0]),), ("L",)),
     ("report-minus-one", _clean_report, (-1,), ("L",)),
-    ("omega-text", exact_frequency_responses, ("1/s", "x"), ("omega",)),
-    ("systems-none", exact_frequency_responses, ([None],), ("systems[0]",)),
     ("fmt-text", fmt_value, ("x",), ("x",)),
     ("angle-none", fmt_angle, (None,), ("x",)),
     ("builders-none", _report_tmp, (None,), ("builders",)),
@@ -85,8 +80,6 @@ CASES = [
     ("report-name-int", _clean_report, ("1/s", 5), ("name",)),
     ("loop-controller", axis_loop, ("lqr",), ("controller",)),
     ("loop-kp-negative", axis_loop, ("pid", -1.0), ("kp",)),
-    ("omega-negative", exact_frequency_responses, ("1/s", [-1.0]), ("omega",)),
-    ("labels-count", exact_frequency_responses, (["1/s"], None, ["a", "b"]), ("labels",)),
 ]
 
 
@@ -103,15 +96,6 @@ def test_report_of_an_existing_file_is_refused_before_any_section(tmp_path):
     out = assert_clean(_report, blocker, [lambda o: built.append(o) or Section("A", "b")],
                        names=("outdir",))
     assert out.raised and built == [] and blocker.read_text() == "keep"
-
-
-@pytest.mark.parametrize("plot", [exact_bode_plot, exact_nyquist_plot])
-def test_plot_keywords_follow_python_control(plot):
-    # unknown keywords reach matplotlib as in control.bode_plot/nyquist_plot, whose own
-    # kwargs tests expect AttributeError ("unexpected keyword argument 'nonsense'")
-    out = assert_clean(plot, "1/(s+1)", nonsense=1, accept=(AttributeError,),
-                       names=("nonsense",))
-    assert out.raised
 
 
 def test_parse_errors_of_a_string_loop_keep_their_caret():
@@ -154,17 +138,6 @@ def test_loop_report(num, den):
         w = 1.0
         S = 1.0 / (1.0 + complex(L(1j * w)))
         assert rep.ms >= abs(S) * (1 - 1e-6) or not np.isfinite(abs(S))
-
-
-@settings(max_examples=40)
-@given(st.one_of(vectors(st.integers(0, 5)),
-                 ANY_SCALAR, st.lists(ANY_SCALAR, max_size=3)))
-def test_frequency_responses(omega):
-    out = assert_clean(exact_frequency_responses, "1/(s^0.5 + 1)", omega, names=("omega",))
-    if not out.raised:
-        frd, = out.value
-        w = np.asarray(frd.omega) if omega is None else np.atleast_1d(np.asarray(omega, float))
-        np.testing.assert_allclose(frd.frdata[0, 0], 1.0 / ((1j * w) ** 0.5 + 1), rtol=1e-12)
 
 
 @settings(max_examples=40)

@@ -76,8 +76,3 @@ def major_update(kind, S, e, y, base, dt_prev, work):  # pragma: no cover - comp
     """Update of a channel's memory at a major step, 3 axes (``dt_prev = 0`` at the start)."""
     if kind == DERIVATIVE_BLOCK or kind == HELD_QUOTIENT:
         derivative_block.major(S, e, y, base, dt_prev, work.dblk)
-
-
-def has_memory(kind: int) -> bool:
-    """Whether channels of `kind` need :func:`major_update`."""
-    return kind in (DERIVATIVE_BLOCK, HELD_QUOTIENT)
