@@ -21,8 +21,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 import fotf
+from fotf import as_fotf
 from fotf.config import get_default
-from fotf.parse import _to_fotf
 
 __all__ = ["exact_frequency_responses", "exact_bode_plot", "exact_nyquist_plot"]
 
@@ -44,7 +44,7 @@ def _named(systems: Any, labels: Sequence[str] | None, replacement: str) -> list
         )
     named = []
     for i, (G, label) in enumerate(zip(items, labels, strict=True)):
-        G = _to_fotf(G, f"systems[{i}]")
+        G = as_fotf(G, f"systems[{i}]")
         named.append(fotf.FOTF(G.num, G.num_orders, G.den, G.den_orders, G.delay, name=label))
     return named
 

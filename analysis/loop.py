@@ -28,8 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import fotf
-from fotf import FOTF, StabilityResult
-from fotf.parse import _to_fotf
+from fotf import FOTF, StabilityResult, as_fotf
 
 __all__ = [
     "Margins",
@@ -357,7 +356,7 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
     >>> rep.closed_loop.stable, rep.ms, rep.w_ms       # Ms = 1/(1 + kd) as omega -> inf
     (True, 0.5, inf)
     """
-    L = _to_fotf(L, "L")
+    L = as_fotf(L, "L")
     if not isinstance(name, str):
         raise TypeError(f"name must be a string, got {name!r}")
     if L.delay:

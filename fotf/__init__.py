@@ -21,10 +21,11 @@ from .approx import (
     to_ss,
 )
 from .config import defaults, get_default, reset_defaults, set_defaults
+from .controllers import FOPID, PID, Controller
+from .convert import as_fotf, fotf
 from .core import FOTF
 from .discretize import DiscretizationInfo, discretize, discretize_ss
 from .fde import FDEResult, solve_fde
-from .fopid import FOPID
 from .freqplot import (
     bode_plot,
     default_frequency_range,
@@ -37,7 +38,7 @@ from .laplace import inverse_laplace_response
 from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
 from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
 from .operator import FractionalOperator
-from .parse import FOTFParseError, fotf, parse
+from .parse import FOTFParseError, parse
 from .stability import StabilityResult, commensurate_order, poles, stability, zeros
 from .symbolic import from_sympy, to_sympy
 from .timeresp import forced_response, impulse_response, step_response
@@ -51,6 +52,7 @@ __all__ = [
     # core
     "FOTF",
     "FOTFParseError",
+    "as_fotf",
     "StabilityResult",
     "commensurate_order",
     "feedback",
@@ -79,7 +81,9 @@ __all__ = [
     "ApproximationErrorData",
     "ApproximationInfo",
     "DiscretizationInfo",
+    "Controller",
     "FOPID",
+    "PID",
     "approximate",
     "approximation_error",
     "carlson",

@@ -17,7 +17,6 @@ fractional powers are never found by root finding; they are known in closed form
 from __future__ import annotations
 
 import math
-import numbers
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -27,9 +26,10 @@ import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validate import _check_band, _check_int, _check_positive, _check_real
 from .config import get_default, register_default
+from .convert import as_fotf
 from .core import FOTF
-from .weights import _check_real
 
 __all__ = [
     "oustaloup",
@@ -168,34 +168,6 @@ def _to_tf(z: _Zpk) -> control.TransferFunction:
 
 
 # --------------------------------------------------------------------- checking
-def _check_band(band: Any) -> tuple[float, float]:
-    band = get_default("approx.band", band)
-    try:
-        lo, hi = (float(b) for b in band)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"band must be a pair (omega_low, omega_high), got {band!r}") from exc
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise ValueError(f"band must satisfy 0 < omega_low < omega_high < inf, got {band!r}")
-    return lo, hi
-
-
-def _check_int(value: Any, name: str, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value}")
-    return int(value)
-
-
-def _check_positive(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a positive real number, got {value!r}")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a finite number > 0, got {value}")
-    return value
-
-
 def _check_stable_minphase(z: _Zpk, what: str) -> None:
     """Raise if a pole or zero is off the open left half-plane (origin excepted)."""
     for name, roots in (("pole", z.poles), ("zero", z.zeros)):
@@ -784,15 +756,6 @@ class ApproximationInfo:
     options: dict = field(default_factory=dict)
 
 
-def _as_fotf(G: Any, name: str = "G") -> FOTF:
-    if isinstance(G, FOTF):
-        return G
-    to_fotf = getattr(G, "to_fotf", None)
-    if callable(to_fotf):
-        return to_fotf()
-    raise TypeError(f"{name} must be a FOTF (or have a to_fotf() method), got {type(G)}")
-
-
 def _side(
     coef: NDArray, orders: NDArray, kernel: Callable[[float], _Zpk], split, wc: float
 ) -> tuple[int, NDArray, dict[float, NDArray]]:
@@ -893,7 +856,7 @@ def _pade_zpk(delay: float, pade_order: int) -> _Zpk:
 def _prepare(
     G: Any, method: Any, band: Any, order: Any, pade_order: Any, options: dict
 ) -> tuple[FOTF, str, tuple[float, float], int, int, dict]:
-    G = _as_fotf(G)
+    G = as_fotf(G, "G")
     method = _check_method(method)
     if method == "carlson" and "omega_c" in options and options["omega_c"] is not None:
         wc = _check_positive(options["omega_c"], "omega_c")
@@ -1327,8 +1290,7 @@ def approximation_error(
     >>> bool(err.max_mag_error_db < 0.1 and err.max_phase_error_deg < 3.0)
     True
     """
-    if not callable(G):
-        raise TypeError(f"G must be callable as G(s) (a FOTF or FOPID), got {type(G)}")
+    G = as_fotf(G, "G")
     if not hasattr(H, "frequency_response"):
         raise TypeError(f"H must be a python-control LTI system, got {type(H)}")
     if (getattr(H, "ninputs", 1), getattr(H, "noutputs", 1)) != (1, 1):

@@ -18,7 +18,6 @@ import math
 import numbers
 from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -589,7 +588,7 @@ class FOTF(FractionalLTI):
 
     def __add__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         if self.is_zero():
@@ -622,7 +621,7 @@ class FOTF(FractionalLTI):
 
     def __sub__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         return self + (-other)
@@ -632,7 +631,7 @@ class FOTF(FractionalLTI):
 
     def __mul__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         if self.is_zero() or other.is_zero():
@@ -645,14 +644,14 @@ class FOTF(FractionalLTI):
 
     def __truediv__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         return _divide(self, other)
 
     def __rtruediv__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         return _divide(other, self)
@@ -744,7 +743,7 @@ class FOTF(FractionalLTI):
         """
         if isinstance(sign, bool) or sign not in (-1, 1):
             raise ValueError(f"sign must be -1 or 1, got {sign!r}")
-        H = _convert(H, "H")
+        H = _operand(H, "H")
         if self.is_zero():
             return self
         if H.is_zero():
@@ -798,7 +797,7 @@ class FOTF(FractionalLTI):
         """
         if not isinstance(rtol, numbers.Real) or not rtol >= 0:
             raise ValueError(f"rtol must be a real number >= 0, got {rtol!r}")
-        other = _convert(other, "other")
+        other = _operand(other, "other")
         if self.num.size != other.num.size or self.den.size != other.den.size:
             return False
         if abs(self.delay - other.delay) > rtol * max(1.0, self.delay, other.delay):
@@ -815,7 +814,7 @@ class FOTF(FractionalLTI):
 
     def __eq__(self, other: object) -> bool:
         try:
-            other_f = _convert(other, "other")
+            other_f = _operand(other, "other")
         except (TypeError, ValueError):
             return NotImplemented
         return self.isclose(other_f, rtol=EQUALITY_RTOL)
@@ -1022,37 +1021,11 @@ def _undelayed(G: FOTF) -> FOTF:
     return FOTF(G.num, G.num_orders, G.den, G.den_orders) if G.delay else G
 
 
-def _from_transfer_function(sys: control.TransferFunction, name: str) -> FOTF:
-    """SISO continuous-time python-control TransferFunction -> FOTF."""
-    if not sys.issiso():
-        raise ValueError(
-            f"{name} must be a SISO TransferFunction, got {sys.noutputs} outputs and "
-            f"{sys.ninputs} inputs"
-        )
-    if control.isdtime(sys, strict=True):
-        raise ValueError(
-            f"{name} must be a continuous-time TransferFunction (dt=0), got dt={sys.dt}"
-        )
-    num = np.asarray(sys.num_array[0, 0], dtype=float)
-    den = np.asarray(sys.den_array[0, 0], dtype=float)
-    return FOTF(num, np.arange(num.size - 1, -1, -1.0), den, np.arange(den.size - 1, -1, -1.0))
+def _operand(x: Any, name: str) -> FOTF:
+    """An operand of ``+ - * /``, ``feedback`` or ``isclose``: :func:`fotf.as_fotf`."""
+    from .convert import as_fotf  # fotf.convert imports this module: import at call time
 
-
-def _convert(x: Any, name: str) -> FOTF:
-    """Convert a known operand (FOTF, real number, SISO TF) to FOTF, else TypeError."""
-    if isinstance(x, FOTF):
-        return x
-    if isinstance(x, control.TransferFunction):
-        return _from_transfer_function(x, name)
-    if isinstance(x, (numbers.Real, np.floating, np.integer)) and not isinstance(x, bool):
-        value = float(x)
-        if not np.isfinite(value):
-            raise ValueError(f"{name} must be finite, got {value}")
-        return FOTF([value], [0.0], [1.0], [0.0])
-    raise TypeError(
-        f"{name} must be an FOTF, a real number or a SISO control.TransferFunction, "
-        f"got {type(x).__name__}"
-    )
+    return as_fotf(x, name)
 
 
 def _as_points(s: Any, name: str) -> NDArray[np.complex128]:

@@ -40,10 +40,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.signal import fftconvolve
 
+from ._validate import _check_int, _check_positive
 from .approx import (
-    _as_fotf,
-    _check_int,
-    _check_positive,
     _fotf_zpk,
     _prepare,
     _split_trunc,
@@ -52,6 +50,7 @@ from .approx import (
     _zpk_to_ss,
 )
 from .config import get_default, register_default
+from .convert import as_fotf
 from .core import _undelayed
 from .weights import _binomial_series
 
@@ -490,7 +489,7 @@ def discretize(
     >>> Sd.fotf_info.band, bool(Sd.fotf_info.error < 0.02)
     ((0.001, 314.1592653589793), True)
     """
-    G = _as_fotf(G)
+    G = as_fotf(G, "G")
     dt = _check_positive(dt, "dt")
     method = get_default("discretize.method", method)
     if method not in METHODS:
@@ -688,7 +687,7 @@ def discretize_ss(
     >>> bool(abs(Sd.frequency_response([1.0]).complex[0] / G(1j) - 1) < 1e-2)
     True
     """
-    G = _as_fotf(G)
+    G = as_fotf(G, "G")
     dt = _check_positive(dt, "dt")
     default_band, default_order = band is None, order is None
     if default_band:

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.signal import fftconvolve
 from scipy.special import gamma as gamma_fn
 
-from .laplace import _check_timepts
+from ._validate import _check_timepts
 
 __all__ = ["FDEResult", "solve_fde"]
 

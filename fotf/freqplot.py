@@ -65,12 +65,12 @@ import control.freqplot as _ct_freqplot
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .approx import _check_int
+from ._validate import _check_int
 from .config import get_default
+from .convert import as_fotf
 from .core import FOTF
 from .margins import _hi_dominance, _lo_dominance
 from .margins import stability_margins as _exact_margins
-from .parse import _to_fotf
 
 __all__ = [
     "bode_plot",
@@ -99,16 +99,8 @@ def _as_list(data: Any) -> tuple[list[Any], bool]:
     if not items:
         raise ValueError("data must hold at least one system, got an empty list")
     for i, item in enumerate(items):
-        if not isinstance(item, control.LTI) and hasattr(item, "to_fotf"):
-            items[i] = item = item.to_fotf()  # a fotf.FOPID
-        if not isinstance(item, control.LTI):
-            where = f"data[{i}]" if was_list else "data"
-            hint = f"; build it with fotf.fotf({item!r})" if isinstance(item, str) else ""
-            raise TypeError(
-                f"{where} must be an FOTF (or FOPID), a python-control system "
-                "(TransferFunction, StateSpace) or a FrequencyResponseData, got "
-                f"{type(item).__name__}{hint}"
-            )
+        if not isinstance(item, control.LTI):  # a string, a number, a controller
+            items[i] = as_fotf(item, f"data[{i}]" if was_list else "data")
     return items, was_list
 
 
@@ -118,7 +110,7 @@ def _as_model(item: Any) -> FOTF | None:
         return item
     if isinstance(item, (control.TransferFunction, control.StateSpace)):
         if item.issiso() and not control.isdtime(item, strict=True):
-            return _to_fotf(item, "data")
+            return as_fotf(item, "data")
     return None
 
 

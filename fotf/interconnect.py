@@ -10,7 +10,8 @@ from __future__ import annotations
 from functools import reduce
 from typing import Any
 
-from .core import FOTF, _convert
+from .convert import as_fotf
+from .core import FOTF
 
 __all__ = ["feedback", "parallel", "series"]
 
@@ -52,7 +53,7 @@ def feedback(G: Any, H: Any = 1, sign: int = -1) -> FOTF:
     ---------
     s^1.5 + 3
     """
-    return _convert(G, "G").feedback(_convert(H, "H"), sign=sign)
+    return as_fotf(G, "G").feedback(as_fotf(H, "H"), sign=sign)
 
 
 def series(*sys: Any) -> FOTF:
@@ -78,7 +79,7 @@ def series(*sys: Any) -> FOTF:
     """
     if not sys:
         raise ValueError("series needs at least one system, got none")
-    systems = [_convert(x, f"sys[{i}]") for i, x in enumerate(sys)]
+    systems = [as_fotf(x, f"sys[{i}]") for i, x in enumerate(sys)]
     return reduce(lambda a, b: a * b, systems)
 
 
@@ -110,5 +111,5 @@ def parallel(*sys: Any) -> FOTF:
     """
     if not sys:
         raise ValueError("parallel needs at least one system, got none")
-    systems = [_convert(x, f"sys[{i}]") for i, x in enumerate(sys)]
+    systems = [as_fotf(x, f"sys[{i}]") for i, x in enumerate(sys)]
     return reduce(lambda a, b: a + b, systems)

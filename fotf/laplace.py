@@ -17,53 +17,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validate import _check_timepts
 from .config import get_default, register_default
+from .convert import as_fotf
 from .core import FOTF, _undelayed
 
 __all__ = ["inverse_laplace_response"]
 
 register_default("laplace.tol", 1e-14)
 register_default("laplace.block_ratio", 8.0)
-#: most time points a response (step/impulse/forced, solve_fde, Laplace inversion)
-#: accepts: the grid solvers keep about 16 work arrays of doubles per point
-register_default("timeresp.max_points", 2_000_000)
-
-#: bytes of work arrays per time point assumed in the refusal message
-_BYTES_PER_POINT = 16 * 8
-
 #: nodes on the circle used for the Laurent coefficients at a pole
 _CIRCLE_NODES = 128
 #: poles closer than this (relative) are treated as one cluster (a multiple pole)
 _CLUSTER_RTOL = 1e-4
 #: at most this many Laurent terms per pole cluster
 _MAX_LAURENT = 12
-
-
-def _check_timepts(timepts: ArrayLike) -> NDArray[np.float64]:
-    if isinstance(timepts, str):
-        raise TypeError(f"timepts must be an array of times, got the string {timepts!r}")
-    t = np.atleast_1d(np.asarray(timepts))
-    if t.ndim != 1:
-        raise ValueError(f"timepts must be one-dimensional, got shape {t.shape}")
-    if t.dtype.kind not in "biuf":
-        raise TypeError(f"timepts must hold real numbers, got dtype {t.dtype}")
-    limit = int(get_default("timeresp.max_points"))
-    if t.size > limit:
-        raise ValueError(
-            f"timepts has {t.size} points, above timeresp.max_points={limit} (fotf.config): "
-            f"the response would need about {t.size * _BYTES_PER_POINT / 2**30:.2g} GiB of "
-            "work arrays; use fewer points (a coarser or shorter grid) or raise the limit"
-        )
-    t = t.astype(float)
-    if t.size == 0:
-        raise ValueError("timepts must not be empty")
-    if not np.all(np.isfinite(t)):
-        raise ValueError("timepts must be finite, got nan or inf")
-    if t[0] < 0:
-        raise ValueError(f"timepts must be >= 0, got a first time of {t[0]}")
-    if np.any(np.diff(t) <= 0):
-        raise ValueError("timepts must be strictly increasing")
-    return t
 
 
 def inverse_laplace_response(
@@ -87,7 +55,7 @@ def inverse_laplace_response(
 
     Parameters
     ----------
-    G : FOTF
+    G : FOTF or any form :func:`fotf.as_fotf` takes
         The system. ``kind="step"`` needs ``G.relative_order() >= 0``;
         ``kind="impulse"`` needs ``G.relative_order() > 0``.
     timepts : array_like
@@ -131,8 +99,7 @@ def inverse_laplace_response(
     >>> bool(np.allclose(y, 1 - np.exp(-t), rtol=0, atol=1e-13))
     True
     """
-    if not isinstance(G, FOTF):
-        raise TypeError(f"G must be an FOTF, got {type(G).__name__}")
+    G = as_fotf(G, "G")
     if kind not in ("step", "impulse"):
         raise ValueError(f"kind must be 'step' or 'impulse', got {kind!r}")
     tol = float(get_default("laplace.tol", tol))

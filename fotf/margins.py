@@ -69,8 +69,8 @@ from numpy.typing import NDArray
 from scipy import integrate, optimize
 
 from .config import get_default, register_default
+from .convert import as_fotf
 from .core import _TINY, FOTF, _undelayed
-from .parse import _to_fotf
 
 __all__ = [
     "stability_margins",
@@ -101,7 +101,7 @@ def _as_fotf(sys: Any, name: str = "L") -> FOTF:
     coefficients such as ``1e200/1e300``. A gain that leaves double range after the
     scaling is refused by name.
     """
-    G = _to_fotf(sys, name)
+    G = as_fotf(sys, name)
     scale = float(np.max(np.abs(G.den)))
     if G.is_zero():
         return G

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.special import rgamma
 
-from .weights import _check_real as _check_finite_real
+from ._validate import _check_real as _check_finite_real
 
 __all__ = ["mittag_leffler", "mittag_leffler_derivative"]
 

@@ -83,9 +83,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 
-from .approx import _check_band, _check_int, _oustaloup_frac
+from ._validate import _check_band, _check_int, _check_real
+from .approx import _oustaloup_frac
 from .config import get_default
-from .weights import _check_real, gl_weights, lubich_weights
+from .weights import gl_weights, lubich_weights
 
 __all__ = ["FractionalOperator", "direct_convolution"]
 

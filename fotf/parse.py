@@ -1,4 +1,4 @@
-"""The :func:`fotf` factory and a small parser for transfer-function strings.
+"""A small parser for transfer-function strings (:func:`parse`); :func:`fotf.fotf` calls it.
 
 Grammar (recursive descent, no ``eval``)::
 
@@ -18,21 +18,17 @@ back as well.
 from __future__ import annotations
 
 import math
-import numbers
 import re
 from dataclasses import dataclass
 from typing import Any
 
-import control
-import numpy as np
-
 from .config import get_default, register_default
-from .core import FOTF, _convert, _from_transfer_function
+from .core import FOTF
 
 #: deepest nesting of parentheses, exp(...) and unary signs the parser accepts
 register_default("parse.max_depth", 100)
 
-__all__ = ["FOTFParseError", "fotf", "parse"]
+__all__ = ["FOTFParseError", "parse"]
 
 
 class FOTFParseError(ValueError):
@@ -325,83 +321,3 @@ def parse(text: str) -> FOTF:
     if not joined.strip():
         raise FOTFParseError("empty expression", joined, 0)
     return _Parser(joined).parse()
-
-
-def fotf(x: Any, *, name: str | None = None) -> FOTF:
-    """Create an FOTF from a string, a system or a number.
-
-    Parameters
-    ----------
-    x : str, FOTF, control.TransferFunction, control.StateSpace or float
-        * a string in ``s`` (see :func:`fotf.parse`): ``^`` or ``**`` for powers with
-          any real exponent, implicit multiplication (``2s``), parentheses, unary
-          minus and a delay factor ``exp(-tau*s)``; ``"s"`` gives the Laplace
-          variable so that ``s = fotf("s"); 1/(s**0.5 + 1)`` works;
-        * a SISO continuous-time python-control ``TransferFunction`` or
-          ``StateSpace`` (integer orders);
-        * a real number (a static gain);
-        * an :class:`FOTF` (returned unchanged unless `name` is given).
-    name : str, optional
-        System name, as python-control's ``tf(..., name=...)``; a named copy is
-        returned (default: python-control's ``"sys[k]"`` for a new system).
-
-    Returns
-    -------
-    FOTF
-        The normalised system.
-
-    Raises
-    ------
-    FOTFParseError
-        For a string that does not parse (a ``ValueError`` with the position).
-    ValueError
-        For a MIMO or discrete-time python-control system, or a non-finite number.
-    TypeError
-        For any other type.
-
-    Examples
-    --------
-    >>> import control
-    >>> from fotf import fotf
-    >>> print(fotf("(s^0.5+1)/(2s^1.3+0.5)"))
-      s^0.5 + 1
-    -------------
-    2 s^1.3 + 0.5
-    >>> s = fotf("s")
-    >>> print(1 / (s**0.5 + 1))
-        1
-    ---------
-    s^0.5 + 1
-    >>> print(fotf(control.tf([1], [1, 2])))
-      1
-    -----
-    s + 2
-    """
-    G = _to_fotf(x, "x")
-    if name is None:
-        return G
-    return FOTF(G.num, G.num_orders, G.den, G.den_orders, G.delay, name=name)
-
-
-def _to_fotf(x: Any, name: str) -> FOTF:
-    """:func:`fotf` with error messages naming the argument `name`."""
-    if isinstance(x, FOTF):
-        return x
-    if isinstance(x, str):
-        return parse(x)
-    if isinstance(x, control.TransferFunction):
-        return _from_transfer_function(x, name)
-    if isinstance(x, control.StateSpace):
-        if not x.issiso():
-            raise ValueError(
-                f"{name} must be a SISO system, got {x.noutputs} outputs and {x.ninputs} inputs"
-            )
-        if control.isdtime(x, strict=True):
-            raise ValueError(f"{name} must be a continuous-time system (dt=0), got dt={x.dt}")
-        return _from_transfer_function(control.ss2tf(x), name)
-    if isinstance(x, (numbers.Real, np.floating, np.integer)) and not isinstance(x, bool):
-        return _convert(x, name)
-    raise TypeError(
-        f"{name} must be a string, an FOTF, a SISO control.TransferFunction or StateSpace, "
-        f"or a real number, got {type(x).__name__}"
-    )

@@ -32,7 +32,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .config import get_default, register_default
-from .core import FOTF, _convert, _snap_orders
+from .convert import as_fotf
+from .core import FOTF, _snap_orders
 
 __all__ = ["StabilityResult", "commensurate_order", "poles", "stability", "zeros"]
 
@@ -135,7 +136,7 @@ def commensurate_order(G: Any, tol: float | None = None) -> float:
     >>> commensurate_order(fotf("1/(s^2 + 1)"))
     1.0
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     return _commensurate(G.orders(), tol, None).q
 
 
@@ -335,7 +336,7 @@ def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     >>> poles(fotf("1/(s^0.5 - 1)"))       # w = 1 -> s = 1
     array([1.+0.j])
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     roots_w, info = _w_roots(G, "den", tol)
     return _map_to_s(roots_w, info.q)
 
@@ -363,7 +364,7 @@ def zeros(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     >>> zeros(fotf("(s^0.5 - 2)/(s + 1)")).real.round(9).tolist()
     [4.0]
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     roots_w, info = _w_roots(G, "num", tol)
     return _map_to_s(roots_w, info.q)
 
@@ -453,7 +454,7 @@ def stability(
     >>> stability(fotf("1/s^0.5")).reason
     'not asymptotically stable: pole at s=0'
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     boundary_tol = float(get_default("stability.boundary_tol", boundary_tol))
     if not boundary_tol >= 0:
         raise ValueError(f"boundary_tol must be >= 0, got {boundary_tol}")

@@ -14,7 +14,8 @@ from typing import Any
 import numpy as np
 import sympy
 
-from .core import FOTF, _convert
+from .convert import as_fotf
+from .core import FOTF
 from .stability import _rational
 
 __all__ = ["from_sympy", "to_sympy"]
@@ -71,7 +72,7 @@ def to_sympy(G: Any, s: sympy.Symbol | None = None) -> sympy.Expr:
     >>> to_sympy(fotf("exp(-0.5*s)*2/(s^0.1 + 1)"))
     2*exp(-s/2)/(s**(1/10) + 1)
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     if s is None:
         s = sympy.Symbol("s")
     if not isinstance(s, sympy.Symbol):
@@ -132,7 +133,7 @@ def _build(e: sympy.Expr, s: sympy.Symbol, whole: sympy.Expr) -> FOTF:
         value = complex(sympy.N(e, 17))
         if value.imag != 0:
             raise ValueError(f"expr must be real; the term {e} of {whole} is complex")
-        return _convert(value.real, "expr")
+        return as_fotf(value.real, "expr")
     if isinstance(e, sympy.Add):
         terms = [_build(a, s, whole) for a in e.args]
         out = terms[0]

@@ -54,7 +54,8 @@ from scipy.special import gamma as gamma_fn
 
 from .approx import approximate
 from .config import get_default
-from .core import FOTF, _from_transfer_function, _undelayed
+from .convert import as_fotf
+from .core import FOTF, _undelayed
 from .laplace import _check_timepts as _check_times
 from .laplace import inverse_laplace_response
 from .stability import _commensurate
@@ -70,18 +71,6 @@ _MAX_TERMS = 5000
 
 
 # ---------------------------------------------------------------- validation
-def _as_system(G: Any) -> FOTF:
-    if isinstance(G, FOTF):
-        return G
-    if hasattr(G, "to_fotf"):
-        return G.to_fotf()
-    if isinstance(G, control.TransferFunction) and G.ninputs == 1 and G.noutputs == 1:
-        return _from_transfer_function(G, "G")
-    raise TypeError(
-        f"G must be an FOTF (or a SISO control.TransferFunction), got {type(G).__name__}"
-    )
-
-
 def _check_timepts(timepts: Any) -> NDArray[np.float64]:
     t = _check_times(timepts)  # real, finite, >= 0, strictly increasing
     if t.size < 2:
@@ -567,7 +556,7 @@ def _response(
     order: int | None,
     approx_options: dict[str, Any] | None,
 ) -> control.TimeResponseData:
-    sys = _as_system(G)
+    sys = as_fotf(G, "G")
     t = _check_timepts(timepts)
     method = _check_method(method, kind, sys, t)
     if order is not None and method not in ("flmm", "gl"):

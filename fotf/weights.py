@@ -27,6 +27,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._validate import _check_real
+
 __all__ = ["gl_weights", "lubich_weights"]
 
 #: roots of q(z) for the BDF generating functions delta(z) = (1 - z) q(z)
@@ -35,16 +37,6 @@ _BDF_Q = {
     2: (1.5, np.array([3.0 + 0.0j])),
     3: (11.0 / 6.0, (7.0 + np.array([1j, -1j]) * math.sqrt(39.0)) / 4.0),
 }
-
-
-def _check_real(value: Any, name: str) -> float:
-    """A finite real number, else TypeError/ValueError naming the argument."""
-    if not isinstance(value, numbers.Real) or isinstance(value, bool):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value}")
-    return value
 
 
 def _check_n(n: Any) -> int:

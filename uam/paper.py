@@ -61,7 +61,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fotf.approx import _check_int, _check_positive
+from fotf._validate import _check_int, _check_positive
 
 from .kinematics import UAM
 from .trajectory import Trajectory

@@ -219,11 +219,21 @@ def test_fractional_power_of_monomials():
 
 def test_unsupported_operands_raise_typeerror():
     G = fotf.fotf("1/(s+1)")
-    for other in ["abc", [1, 2], 1j, None]:
+    for other in [[1, 2], 1j, None]:
         with pytest.raises(TypeError):
             G + other
         with pytest.raises(TypeError):
             other * G
+
+
+def test_string_operands_are_systems():
+    # issue 19's entry rule: an operand is anything fotf.as_fotf takes, strings too
+    G = fotf.fotf("1/(s+1)")
+    s = 2j
+    assert (G * "s^0.5")(s) == pytest.approx(s**0.5 / (s + 1), rel=1e-14)
+    assert ("s^0.5" + G)(s) == pytest.approx(s**0.5 + 1 / (s + 1), rel=1e-14)
+    with pytest.raises(fotf.FOTFParseError, match="unknown name 'abc'"):
+        G + "abc"
 
 
 def test_mimo_and_discrete_operands_rejected():

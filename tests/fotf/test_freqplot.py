@@ -133,9 +133,9 @@ def test_frequency_response_grids(G):
 @pytest.mark.parametrize(
     ("data", "kwargs", "exc", "words"),
     [
-        ("1/(s+1)", {}, TypeError, r"fotf.fotf\('1/\(s\+1\)'\)"),
+        ("1/(s+", {}, fotf.FOTFParseError, "expected a number"),  # strings are systems
         ([], {}, ValueError, "at least one system"),
-        ([fotf.fotf("1/s"), 3.0], {}, TypeError, r"data\[1\] must be an FOTF"),
+        ([fotf.fotf("1/s"), None], {}, TypeError, r"data\[1\] must be a string.*NoneType"),
         (fotf.fotf("1/s"), {"omega": [-1.0, 1.0, 2.0]}, ValueError, "omega must hold"),
         (fotf.fotf("1/s"), {"omega_limits": (2.0, 1.0)}, ValueError, "omega_limits"),
     ],

@@ -69,7 +69,9 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="sign must be -1 or 1, got 2"):
         fotf.feedback(G, 1, sign=2)
     with pytest.raises(TypeError, match="H must be"):
-        fotf.feedback(G, "x")
+        fotf.feedback(G, [1.0])
+    with pytest.raises(fotf.FOTFParseError, match="unknown name 'x'"):
+        fotf.feedback(G, "x")  # a string is a system (fotf.as_fotf), and this one is bad
     with pytest.raises(TypeError, match=r"sys\[1\] must be"):
         fotf.series(G, None)
     with pytest.raises(ValueError, match="at least one"):

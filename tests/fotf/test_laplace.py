@@ -144,8 +144,8 @@ def test_bad_arguments():
     G = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])
     with pytest.raises(ValueError, match="kind"):
         inverse_laplace_response(G, [1.0], kind="ramp")
-    with pytest.raises(TypeError, match="FOTF"):
-        inverse_laplace_response("1/(s+1)", [1.0])
+    with pytest.raises(TypeError, match="G must be .*FOTF.*got list"):
+        inverse_laplace_response([1.0], [1.0])
     with pytest.raises(ValueError, match="tol"):
         inverse_laplace_response(G, [1.0], tol=2.0)
     improper = FOTF([1.0, 1.0], [1.5, 0.0], [1.0, 1.0], [0.5, 0.0])

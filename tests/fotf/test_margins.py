@@ -548,7 +548,7 @@ def test_bad_system_errors_name_the_argument(func, name):
         func(ct.tf([1], [1, 1], dt=0.1))
     with pytest.raises(ValueError, match=rf"^{name} must be a SISO system, got 2 outputs"):
         func(ct.ss(-np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2))))
-    with pytest.raises(TypeError, match=rf"^{name} must be a string, an FOTF.*got NoneType"):
+    with pytest.raises(TypeError, match=rf"^{name} must be a string.*an FOTF.*got NoneType"):
         func(None)
 
 

@@ -210,7 +210,12 @@ def test_bad_input():
     with pytest.raises(ValueError, match="proper rational approximation"):
         step_response(FOTF([1.0], [1.0], [1.0, 1.0], [0.5, 0.0]), t, method="approx")
     with pytest.raises(TypeError, match="G must be"):
-        step_response("1/(s+1)", t)
+        step_response([1.0], t)
+    # issue 19: a string is a system here as in every fotf function (fotf.as_fotf)
+    first_order = FOTF([1.0], [0.0], [1.0, 1.0], [1.0, 0.0])
+    np.testing.assert_array_equal(
+        step_response("1/(s+1)", t).outputs, step_response(first_order, t).outputs
+    )
 
 
 def test_exported_from_package():
