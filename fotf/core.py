@@ -899,7 +899,7 @@ class FOTF(FractionalLTI):
         return zeros(self, tol=tol)
 
     def stability(self, tol: float | None = None) -> StabilityResult:
-        """Matignon stability test with the deciding conditions exposed.
+        """Stability test (Matignon's, or the argument principle) with its conditions.
 
         See :func:`fotf.stability`.
 
@@ -925,7 +925,7 @@ class FOTF(FractionalLTI):
         return stability(self, tol=tol)
 
     def is_stable(self, tol: float | None = None) -> bool:
-        """Bounded-input bounded-output stability by Matignon's theorem.
+        """Bounded-input bounded-output stability (see :func:`fotf.stability`).
 
         Parameters
         ----------
@@ -936,7 +936,14 @@ class FOTF(FractionalLTI):
         -------
         bool
             ``True`` if every root ``w`` of the denominator in ``w = s^q``
-            satisfies ``|arg w| > q pi / 2``.
+            satisfies ``|arg w| > q pi / 2`` (or, without a commensurate order,
+            the argument principle counts no zero in ``Re s >= 0``).
+
+        Raises
+        ------
+        ValueError
+            If the test is undecided (:attr:`fotf.StabilityResult.stable` is
+            ``None``), with the reason.
 
         Examples
         --------
@@ -944,7 +951,7 @@ class FOTF(FractionalLTI):
         >>> fotf("1/(s^2.1 + 1)").is_stable()
         False
         """
-        return self.stability(tol=tol).stable
+        return bool(self.stability(tol=tol))
 
     # --------------------------------------------------------------- symbolic
     def to_sympy(self, s: Any = None) -> Any:

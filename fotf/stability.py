@@ -65,6 +65,10 @@ class _Commensurate:
     max_error: float
 
 
+class _DegreeError(ValueError):
+    """The commensurate order gives a polynomial above ``stability.max_degree``."""
+
+
 def _commensurate(orders: NDArray, tol: float | None, max_degree: int | None) -> _Commensurate:
     tol = float(get_default("stability.commensurate_tol", tol))
     if not tol > 0 or not math.isfinite(tol):
@@ -85,7 +89,7 @@ def _commensurate(orders: NDArray, tol: float | None, max_degree: int | None) ->
     q = float(_snap_orders(np.array([q]))[0])  # 2.1/3 is 0.7, not 0.7000000000000001
     degree = max(abs(o) for o in nonzero) / q
     if degree > max_degree + 0.5:
-        raise ValueError(
+        raise _DegreeError(
             f"the commensurate order q={q:.6g} of the orders {nonzero} (tol={tol}) gives a "
             f"polynomial of degree {round(degree)} in w = s^q, more than "
             f"stability.max_degree={max_degree}; raise tol or max_degree"
@@ -304,6 +308,112 @@ def _map_to_s(roots_w: NDArray, q: float) -> NDArray[np.complex128]:
     return np.sort_complex(np.concatenate([s, -mag_cut + 0j]))
 
 
+#: looser commensurate tolerances tried for Newton starting points, loosest first
+_START_TOLS = (1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5)
+#: largest polynomial degree used for starting points
+_START_MAX_DEGREE = 400
+#: a located root's last Newton correction is at most this times ``max(1, |s|)``
+LOCATED_RTOL = 1e-10
+
+
+def _pseudo_values(coef: NDArray, orders: NDArray, s: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """``P(s)``, ``P'(s)`` (principal branch) and ``sum |c_k s^o_k|`` at points ``s != 0``."""
+    log_s = np.log(s)
+    val = np.zeros(s.shape, dtype=complex)
+    der = np.zeros(s.shape, dtype=complex)
+    mag = np.zeros(s.shape)
+    for c, o in zip(coef, orders, strict=True):
+        term = c * np.exp(o * log_s) if o else np.full(s.shape, c, dtype=complex)
+        val += term
+        mag += np.abs(term)
+        if o:
+            der += o * term / s
+    return val, der, mag
+
+
+def _newton(coef: NDArray, orders: NDArray, s: NDArray) -> tuple[NDArray, NDArray]:
+    """Newton's iteration on the principal sheet; returns (roots, converged)."""
+    s = s.astype(complex).copy()
+    done = np.zeros(s.shape, dtype=bool)
+    for _ in range(100):
+        with np.errstate(all="ignore"):
+            val, der, mag = _pseudo_values(coef, orders, s)
+            step = val / der
+        step = np.where(np.isfinite(step), step, 0.5 * s)
+        big = np.abs(step) > 0.5 * np.abs(s)
+        step = np.where(big, step * 0.5 * np.abs(s) / np.abs(step), step)
+        small = np.abs(step) <= 1e-3 * LOCATED_RTOL * np.maximum(1.0, np.abs(s))
+        at_noise = np.abs(val) <= 64 * np.finfo(float).eps * mag
+        s = s - np.where(done, 0.0, step)
+        done |= small | (at_noise & (np.abs(step) <= LOCATED_RTOL * np.maximum(1.0, np.abs(s))))
+        s = np.where(s == 0, 1e-300, s)
+        if np.all(done):
+            break
+    return s, done
+
+
+def _located_roots(coef: NDArray, orders: NDArray, what: str) -> NDArray[np.complex128]:
+    """All zeros of ``sum c_k s^o_k`` on the principal sheet, found and certified complete.
+
+    The number of zeros in the cut plane ``|arg s| < pi`` is counted by the argument
+    principle (:func:`fotf.winding.sector_zero_count` with ``theta = pi``); starting
+    points come from the roots of polynomials in ``w = s^q`` for orders rounded to
+    multiples of a coarser commensurate order, polished by Newton's iteration on the
+    exact pseudo-polynomial; the result is returned only when the distinct converged
+    roots are as many as the count. A factor ``s^m`` (``m > 0``) gives one root at 0.
+    """
+    from .winding import _Terms, sector_zero_count
+
+    low = float(np.min(orders))
+    orders = orders - low
+    origin = np.zeros(1 if low > 0 else 0, dtype=complex)
+    terms = _Terms.make(coef, orders)
+    total = sector_zero_count(terms, math.pi, boundary_tol=1e-12)
+    if total.count is None:
+        raise ValueError(
+            f"G: the zeros of its {what} (orders {orders.tolist()}, no commensurate order "
+            f"within stability.max_degree) cannot be counted: {total.reason}"
+        )
+    if total.count == 0:
+        return origin
+    for tol in _START_TOLS:
+        try:
+            info = _commensurate(orders, tol, _START_MAX_DEGREE)
+        except _DegreeError:
+            continue
+        c, p = _sparse_poly(coef, orders, 0.0, info.q)
+        w = _roots(c, p, what)
+        w = w[w != 0]
+        arg = np.clip(np.angle(w) / info.q, -np.pi + 1e-9, np.pi - 1e-9)
+        starts = np.abs(w) ** (1.0 / info.q) * np.exp(1j * arg)
+        roots, ok = _newton(coef, orders, starts)
+        roots = roots[ok & (np.abs(np.angle(roots)) < np.pi)]
+        distinct: list[complex] = []
+        for r in roots[np.argsort(-np.abs(roots.imag))]:
+            if all(abs(r - d) > 1e-6 * max(1.0, abs(d)) for d in distinct):
+                distinct.append(complex(r))
+        if len(distinct) == total.count:
+            found = np.array(distinct)
+            # real coefficients: snap conjugate partners' tiny imaginary parts
+            found = np.where(np.abs(found.imag) <= 1e-14 * np.abs(found), found.real, found)
+            return np.sort_complex(np.concatenate([found, origin]))
+    raise ValueError(
+        f"G: its {what} has {total.count} zeros on the principal sheet (argument "
+        f"principle) but Newton's iteration from {len(_START_TOLS)} sets of starting "
+        "points did not locate all of them (multiple or clustered roots?); no poles are "
+        "returned rather than an incomplete list"
+    )
+
+
+def _fallback_roots(G: FOTF, which: str) -> NDArray[np.complex128]:
+    shift = -min(0.0, float(G.num_orders.min())) if G.num.size else 0.0
+    if which == "den":
+        return _located_roots(G.den, G.den_orders + shift, "denominator")
+    if G.is_zero():
+        return np.zeros(0, dtype=complex)
+    return _located_roots(G.num, G.num_orders + shift, "numerator")
+
+
 def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     """Poles of ``G`` on the principal Riemann sheet.
 
@@ -336,7 +446,10 @@ def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     array([1.+0.j])
     """
     G = _convert(G, "G")
-    roots_w, info = _w_roots(G, "den", tol)
+    try:
+        roots_w, info = _w_roots(G, "den", tol)
+    except _DegreeError:
+        return _fallback_roots(G, "den")
     return _map_to_s(roots_w, info.q)
 
 
@@ -364,7 +477,10 @@ def zeros(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     [4.0]
     """
     G = _convert(G, "G")
-    roots_w, info = _w_roots(G, "num", tol)
+    try:
+        roots_w, info = _w_roots(G, "num", tol)
+    except _DegreeError:
+        return _fallback_roots(G, "num")
     return _map_to_s(roots_w, info.q)
 
 
@@ -372,25 +488,38 @@ def zeros(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
 class StabilityResult:
     """Outcome of :func:`stability` and the conditions deciding it.
 
-    Created by :func:`stability`; ``bool(result)`` is ``result.stable``.
+    Created by :func:`stability` (and :meth:`fotf.FeedbackSystem.stability`);
+    ``bool(result)`` is ``result.stable``, and raises ``ValueError`` (with the
+    reason) when the verdict is undecided.
 
     Parameters
     ----------
-    stable : bool
-        ``True`` if ``G`` is BIBO (asymptotically) stable.
+    stable : bool or None
+        ``True`` if ``G`` is BIBO (asymptotically) stable, ``False`` if not,
+        ``None`` if the test could not decide within its budget (`reason` says why).
     q : float
-        Commensurate order used.
+        Commensurate order used (``nan`` when the argument principle decided
+        without one).
     roots_w : ndarray of complex
-        Roots of the denominator polynomial in ``w = s^q``.
+        Roots of the denominator polynomial in ``w = s^q`` (empty without ``q``).
     critical_arg : float
-        ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg``.
+        ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg`` (``nan``
+        without ``q``).
     min_margin : float
-        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots); negative
-        means unstable.
+        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots, ``nan``
+        without ``q``); negative means unstable.
     reason : str
         Plain-language explanation.
     approximated : bool, optional
-        Whether some order had to be approximated by a multiple of ``q``.
+        Whether some order had to be approximated by a multiple of ``q`` (for the
+        ``roots_w``; the verdict is then the argument principle's on the exact
+        orders).
+    method : {"matignon", "argument principle"}, optional
+        Which test decided.
+    rhp_zeros : int or None, optional
+        Number of zeros of the characteristic function with ``Re s > 0`` on the
+        principal sheet, when the argument principle counted them (``None``
+        otherwise, or when a zero lies on the imaginary axis).
 
     Examples
     --------
@@ -398,33 +527,87 @@ class StabilityResult:
     >>> res = fotf("1/(s^0.8 + 2)").stability()
     >>> res.roots_w, round(res.min_margin, 6)       # w = -2, margin pi - 0.4 pi
     (array([-2.+0.j]), 1.884956)
+    >>> res = fotf("1/(s^1.4142135 + 2*s^0.5 + 1)").stability()
+    >>> res.stable, res.method, res.rhp_zeros
+    (True, 'argument principle', 0)
     """
 
-    stable: bool
+    stable: bool | None
     q: float
     roots_w: NDArray[np.complex128] = field(repr=False)
     critical_arg: float
     min_margin: float
     reason: str
     approximated: bool = False
+    method: str = "matignon"
+    rhp_zeros: int | None = None
+
+    @property
+    def decided(self) -> bool:
+        """Whether the test reached a verdict (``stable`` is not ``None``)."""
+        return self.stable is not None
 
     def __bool__(self) -> bool:
+        if self.stable is None:
+            raise ValueError(f"stability undecided: {self.reason}")
         return self.stable
+
+
+def winding_verdict(
+    coef: NDArray, orders: NDArray, delays: NDArray | None, boundary_tol: float
+) -> tuple[bool | None, int | None, str]:
+    """Stability of ``sum c_k s^o_k e^{-tau_k s}`` (orders >= 0) by the argument principle.
+
+    Returns ``(stable, rhp_zeros, reason)``: ``stable`` is ``None`` when the count
+    cannot be certified; a zero on the imaginary axis (within `boundary_tol`)
+    gives ``False`` with ``rhp_zeros=None``. See :mod:`fotf.winding`.
+    """
+    from .winding import _Terms, sector_zero_count
+
+    res = sector_zero_count(_Terms.make(coef, orders, delays), math.pi / 2,
+                            boundary_tol=boundary_tol)
+    if res.boundary is not None:
+        where = "s = 0" if res.boundary == 0 else f"s = +-{res.boundary:.6g}j"
+        return False, None, (
+            f"not asymptotically stable: the characteristic function has a zero on the "
+            f"imaginary axis near {where} ({res.reason})"
+        )
+    if res.count is None:
+        return None, None, f"undecided: {res.reason}"
+    if res.count:
+        return False, res.count, f"unstable (argument principle): {res.reason}"
+    return True, 0, f"stable (argument principle): {res.reason}"
 
 
 def stability(
     G: Any, tol: float | None = None, boundary_tol: float | None = None
 ) -> StabilityResult:
-    r"""Matignon's stability test for a commensurate-order system.
+    r"""Stability of a fractional system: Matignon's test, or the argument principle.
 
-    ``G`` is BIBO stable iff it is proper and every root ``w`` of its denominator,
-    written as a polynomial in ``w = s^q``, satisfies ``|arg w| > q pi / 2``
-    (D. Matignon, "Stability results for fractional differential equations with
-    applications to control processing", Computational Engineering in Systems
-    Applications, IMACS/IEEE-SMC, 1996). A root ``w = 0`` (a pole at ``s = 0``)
-    or a root within `boundary_tol` of the boundary ``|arg w| = q pi / 2`` means
-    the system is not asymptotically stable. An improper system
-    (``relative_order() < 0``) is not BIBO stable either.
+    ``G`` is BIBO stable iff it is proper and its denominator ``D(s)`` (times
+    ``s^m`` if the normalised numerator has orders ``-m < 0``) has no zero in
+    ``Re s >= 0`` on the principal sheet.
+
+    When the orders are commensurate (exact multiples of ``q`` with a polynomial
+    degree within ``stability.max_degree``) this is Matignon's test: every root
+    ``w`` of ``D`` written as a polynomial in ``w = s^q`` satisfies ``|arg w| > q
+    pi / 2`` (D. Matignon, "Stability results for fractional differential equations
+    with applications to control processing", Computational Engineering in Systems
+    Applications, IMACS/IEEE-SMC, 1996). A root ``w = 0`` (a pole at ``s = 0``) or
+    a root within `boundary_tol` of the boundary ``|arg w| = q pi / 2`` means the
+    system is not asymptotically stable.
+
+    Otherwise (orders that are not multiples of a short rational within `tol`, or a
+    degree above ``stability.max_degree``) the zeros of ``D`` in the closed right
+    half plane are counted by the argument principle on the exact orders (the
+    frequency-domain test of C. Hwang and Y.-C. Cheng, Automatica 42, 2006, with a
+    certified phase grid; see :mod:`fotf.winding`): ``method="argument
+    principle"``, ``rhp_zeros`` the count. If the count cannot be certified within
+    ``stability.winding_max_points`` the verdict is undecided (``stable=None``). A
+    zero with ``|D(j w)|`` at most `boundary_tol` times the size of its terms counts
+    as one on the imaginary axis (not asymptotically stable).
+
+    An improper system (``relative_order() < 0``) is not BIBO stable either.
 
     Parameters
     ----------
@@ -432,17 +615,19 @@ def stability(
         The system.
     tol : float, optional
         Tolerance of the commensurate order (see :func:`commensurate_order`);
-        orders that are not multiples of a short rational (e.g. ``sqrt(2)``) are
-        approximated within it and the `reason` says so.
+        orders that need approximation within it are decided on their exact values
+        by the argument principle, and the `reason` says so.
     boundary_tol : float, optional
         Roots with ``| |arg w| - q pi/2 | <= boundary_tol`` count as on the
-        boundary (default ``stability.boundary_tol``).
+        boundary (default ``stability.boundary_tol``); the same relative tolerance
+        applies to ``|D(j w)|`` in the argument principle.
 
     Returns
     -------
     StabilityResult
-        ``.stable``, ``.q``, ``.roots_w``, ``.critical_arg``, ``.min_margin``,
-        ``.reason``, ``.approximated``.
+        ``.stable`` (``None`` if undecided), ``.q``, ``.roots_w``,
+        ``.critical_arg``, ``.min_margin``, ``.reason``, ``.approximated``,
+        ``.method``, ``.rhp_zeros``.
 
     Examples
     --------
@@ -452,23 +637,34 @@ def stability(
     (True, 0.1)
     >>> stability(fotf("1/s^0.5")).reason
     'not asymptotically stable: pole at s=0'
+    >>> stability(fotf("1/(s^1.4142135 - 2*s^0.5 + 1)")).rhp_zeros
+    2
     """
     G = _convert(G, "G")
     boundary_tol = float(get_default("stability.boundary_tol", boundary_tol))
     if not boundary_tol >= 0:
         raise ValueError(f"boundary_tol must be >= 0, got {boundary_tol}")
-    roots_w, info = _w_roots(G, "den", tol)
+    try:
+        roots_w, info = _w_roots(G, "den", tol)
+    except _DegreeError as exc:
+        return _stability_by_winding(G, boundary_tol, f"; no commensurate order ({exc})")
     q = info.q
     crit = q * np.pi / 2
     margins = np.abs(np.angle(roots_w)) - crit
     min_margin = float(margins.min()) if margins.size else float("inf")
-    note = ""
-    if info.approximated:
-        note = (
-            f"; orders approximated by multiples of q={q:.6g} within "
-            f"{info.max_error:.2g} (tol={get_default('stability.commensurate_tol', tol)})"
-        )
     at_origin = roots_w == 0
+    if info.approximated and not np.any(at_origin) and G.relative_order() >= 0:
+        note = (
+            f"; orders approximated by multiples of q={q:.6g} within {info.max_error:.2g} "
+            f"(tol={get_default('stability.commensurate_tol', tol)}) for roots_w only: the "
+            "verdict is the argument principle's on the exact orders"
+        )
+        exact = _stability_by_winding(G, boundary_tol, note)
+        return StabilityResult(
+            stable=exact.stable, q=q, roots_w=roots_w, critical_arg=float(crit),
+            min_margin=min_margin, reason=exact.reason, approximated=True,
+            method=exact.method, rhp_zeros=exact.rhp_zeros,
+        )
     stable = False
     if np.any(at_origin):
         reason = "not asymptotically stable: pole at s=0"
@@ -498,6 +694,26 @@ def stability(
         roots_w=roots_w,
         critical_arg=float(crit),
         min_margin=min_margin,
-        reason=reason + note,
+        reason=reason,
         approximated=info.approximated,
+    )
+
+
+def _stability_by_winding(G: FOTF, boundary_tol: float, note: str) -> StabilityResult:
+    """The argument-principle verdict on the exact denominator of `G`."""
+    nan = float("nan")
+    empty = np.zeros(0, dtype=complex)
+    shift = -min(0.0, float(G.num_orders.min())) if G.num.size else 0.0
+    if shift > 0:
+        stable: bool | None = False
+        count = None
+        reason = "not asymptotically stable: pole at s=0"
+    elif G.relative_order() < 0:
+        stable, count = False, None
+        reason = f"not BIBO stable: improper (relative order {G.relative_order():.6g} < 0)"
+    else:
+        stable, count, reason = winding_verdict(G.den, G.den_orders, None, boundary_tol)
+    return StabilityResult(
+        stable=stable, q=nan, roots_w=empty, critical_arg=nan, min_margin=nan,
+        reason=reason + note, method="argument principle", rhp_zeros=count,
     )

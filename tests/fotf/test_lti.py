@@ -312,10 +312,11 @@ def test_sympy_round_trip_of_a_named_system(G):
 
 
 def test_default_grid_without_poles_for_incommensurate_orders():
-    # G.poles() refuses here, so python-control's default grid does too; fotf's does not
+    # no commensurate order within max_degree: G.poles() locates the roots on the
+    # principal sheet instead, so python-control's default grid works too
     G = fotf.fotf("1/(s^1.41421356 + s^0.3 + 1)")
-    with pytest.raises(ValueError, match="max_degree"):
-        control.frequency_response(G)
+    pc = control.frequency_response(G)
+    assert np.allclose(pc.frdata[0, 0], G(1j * pc.omega), rtol=1e-13, atol=0)
     resp = fotf.frequency_response(G)
     w = resp.omega
     ref = 1 / ((1j * w) ** 1.41421356 + (1j * w) ** 0.3 + 1)

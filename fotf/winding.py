@@ -1,0 +1,248 @@
+r"""Zeros of a fractional (delay) characteristic function by the argument principle.
+
+The characteristic functions here are *quasi pseudo-polynomials*
+
+.. math:: P(s) = \sum_k c_k\, s^{o_k} e^{-\tau_k s}, \qquad o_k \ge 0,\ \tau_k \ge 0,
+
+evaluated on the principal sheet (``-pi < arg s <= pi``), with one delay-free term
+``c_0 s^{o_0}`` of the highest order (retarded type). The number of zeros in the
+sector ``|arg s| < theta`` (``theta = pi/2``: the open right half plane; ``theta =
+pi``: the whole cut plane, for delay-free ``P``) is the winding number of ``P``
+along the boundary of the sector cut off at a radius ``R`` beyond every zero:
+
+* by the conjugate symmetry of ``P`` (real ``c_k``) the two rays contribute twice
+  the phase increase ``Delta`` of ``P(r e^{j theta})`` for ``r`` from 0 to ``R``;
+* on the arc, ``R`` is chosen so that ``|c_0| R^{o_0} >= 2 sum_{k>0} |c_k| R^{o_k}``
+  (``|e^{-tau s}| <= 1`` for ``Re s >= 0``): the arc carries no zero and ``P =
+  c_0 s^{o_0} (1 + eps)`` with ``|eps| <= 1/2``, so its phase change is exactly
+  ``2 theta o_0 + 2 arg(1 + eps(R e^{j theta}))`` (the high-frequency asymptote in
+  closed form);
+
+hence ``N = (theta o_0 + arg(1 + eps) - Delta) / pi``. This is the frequency-domain
+test of C. Hwang and Y.-C. Cheng, "A numerical algorithm for stability testing of
+fractional delay systems", Automatica 42 (2006) 825-831, made error-bounded:
+``Delta`` is the sum of the principal increments ``arg(P(b)/P(a))`` between grid
+points, and each interval ``[a, b]`` is refined until the variation bound
+
+.. math:: \sup_{r \in [a, b]} |P(r e^{j\theta}) - P(a e^{j\theta})| \le
+          \sum_k |c_k| \Big[(b^{o_k} - a^{o_k}) + \tau_k \frac{b^{o_k+1} - a^{o_k+1}}{o_k + 1}\Big]
+
+(the integral of ``|dP/dr|``) plus the rounding error of the computed ``P(a)`` is
+below ``|P(a)|``: then ``P`` cannot reach 0 on the interval, and the principal
+increment is the true one. The intermediate rounding errors cancel in the sum, so the
+count is exact up to the rounding of the two end values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .config import get_default, register_default
+
+register_default("stability.winding_max_points", 400_000)
+
+_EPS = float(np.finfo(float).eps)
+
+
+@dataclass(frozen=True)
+class _Terms:
+    """``sum c_k s^o_k exp(-tau_k s)`` with the leading (highest-order) term first."""
+
+    coef: NDArray[np.float64]
+    orders: NDArray[np.float64]
+    delays: NDArray[np.float64]
+
+    @staticmethod
+    def make(coef: NDArray, orders: NDArray, delays: NDArray | None = None) -> _Terms:
+        coef = np.asarray(coef, dtype=float)
+        orders = np.asarray(orders, dtype=float)
+        delays = np.zeros(coef.shape) if delays is None else np.asarray(delays, dtype=float)
+        keep = coef != 0
+        coef, orders, delays = coef[keep], orders[keep], delays[keep]
+        idx = np.lexsort((delays, -orders))
+        return _Terms(coef[idx], orders[idx], delays[idx])
+
+    def on_ray(self, r: NDArray, theta: float) -> tuple[NDArray, NDArray, NDArray]:
+        """``P(r e^{j theta})``, the magnitude sum ``sum |c_k| r^o_k`` and the error bound."""
+        out = np.zeros(r.shape, dtype=complex)
+        mag = np.zeros(r.shape)
+        err = np.zeros(r.shape)
+        pos = r > 0
+        log_r = np.log(np.where(pos, r, 1.0))
+        z = 1j if theta == math.pi / 2 else complex(math.cos(theta), math.sin(theta))
+        for c, o, tau in zip(self.coef, self.orders, self.delays, strict=True):
+            size = np.where(pos, np.exp(o * log_r), 1.0) if o else np.ones(r.shape)
+            if o:
+                size = np.where(pos, size, 0.0)
+            phase = o * theta - (tau * r * z.imag if tau else 0.0)
+            decay = np.exp(-tau * r * z.real) if tau else 1.0
+            term = c * size * decay * np.exp(1j * phase)
+            out += term
+            mag += abs(c) * size
+            # exp(o log r) and the phase o theta - tau r sin(theta): relative errors
+            # of a few eps times the size of their arguments
+            err += abs(c) * size * (4.0 + o * np.abs(log_r) + tau * r + o)
+        return out, mag, 16 * _EPS * err + 16 * _EPS * mag
+
+    def variation(self, a: NDArray, b: NDArray) -> NDArray:
+        """Bound on ``|P(r e^{j theta}) - P(a e^{j theta})|`` for ``r`` in ``[a, b]``."""
+        out = np.zeros(a.shape)
+        pos = a > 0
+        ratio = np.log(np.where(pos, b / np.where(pos, a, 1.0), 1.0))
+        for c, o, tau in zip(self.coef, self.orders, self.delays, strict=True):
+            if o:
+                # b^o - a^o without cancellation: a^o expm1(o log(b/a)); a = 0: b^o
+                grow = np.where(pos, a**o * np.expm1(o * ratio), b**o)
+                out += abs(c) * grow
+            if tau:
+                p = o + 1
+                grow1 = np.where(pos, a**p * np.expm1(p * ratio), b**p)
+                out += abs(c) * tau * grow1 / p
+        return out * (1 + 1e-9)
+
+
+@dataclass(frozen=True)
+class SectorCount:
+    """Zeros of a characteristic function in a sector, by the argument principle.
+
+    Parameters
+    ----------
+    count : int or None
+        Number of zeros with ``|arg s| < theta`` (with multiplicity), or ``None``
+        when a zero lies on the boundary or the count could not be certified.
+    boundary : float or None
+        ``|s|`` of a zero found on (within the tolerance of) the ray ``arg s =
+        theta``, or ``None``.
+    radius : float
+        The radius beyond which no zero lies.
+    points : int
+        Grid points used on the ray.
+    reason : str
+        Why the count is what it is (or why it is undecided).
+    """
+
+    count: int | None
+    boundary: float | None
+    radius: float
+    points: int
+    reason: str
+
+
+def _root_radius(terms: _Terms) -> float:
+    """Smallest ``R`` with ``|c_0| R^{o_0} >= 2 sum_{k>0} |c_k| R^{o_k}`` (bisection in log R)."""
+    c0, o0 = abs(terms.coef[0]), terms.orders[0]
+    rest_c, rest_o = np.abs(terms.coef[1:]), terms.orders[1:]
+    if rest_c.size == 0:
+        return 1.0
+
+    def f(log_r: float) -> float:
+        # log of lead/(2 rest) in a form that does not overflow
+        logs = np.log(rest_c) + rest_o * log_r
+        m = float(np.max(logs))
+        return math.log(c0) + o0 * log_r - math.log(2.0) - m - math.log(np.sum(np.exp(logs - m)))
+
+    lo, hi = -50.0, 50.0
+    while f(hi) < 0:
+        hi *= 2
+        if hi > 1e5:
+            raise ValueError("the characteristic function's zeros exceed any representable radius")
+    if f(lo) >= 0:
+        return math.exp(lo)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if f(mid) >= 0:
+            hi = mid
+        else:
+            lo = mid
+        if hi - lo < 1e-12:
+            break
+    return math.exp(hi) * (1 + 1e-9)
+
+
+def sector_zero_count(
+    terms: _Terms,
+    theta: float,
+    *,
+    boundary_tol: float,
+    max_points: int | None = None,
+) -> SectorCount:
+    """Certified number of zeros of ``P`` in ``|arg s| < theta`` (module docstring).
+
+    The grid on the ray starts at 64 log-spaced points per decade up to the root
+    radius and is refined (bisection of every interval whose variation bound is not
+    below ``|P(a)|`` minus its rounding error) until every interval passes. A grid
+    value with ``|P| <= boundary_tol * sum |c_k| r^{o_k}`` is a zero on the ray (to
+    that tolerance); a grid that needs more than `max_points` points (default
+    ``stability.winding_max_points``) or intervals narrower than rounding leaves the
+    count undecided.
+    """
+    max_points = int(get_default("stability.winding_max_points", max_points))
+    if terms.delays[0] != 0 or (terms.orders.size > 1 and terms.orders[1] >= terms.orders[0]):
+        return SectorCount(
+            None, None, math.nan, 0,
+            "the highest-order term of the characteristic function is not unique and "
+            "delay-free (a neutral-type or improper loop): its zeros are not confined to "
+            "a bounded region and this test does not decide it",
+        )
+    if theta > math.pi / 2 and np.any(terms.delays):
+        raise ValueError("internal: a delay term is only bounded in the right half plane")
+    radius = _root_radius(terms)
+    p0, mag0, err0 = terms.on_ray(np.array([0.0]), theta)
+    if abs(p0[0]) <= max(err0[0], boundary_tol * mag0[0]):
+        return SectorCount(None, 0.0, radius, 1, "a zero at s = 0")
+    decades = max(1.0, math.log10(radius) + 12)
+    r = np.concatenate([[0.0], np.geomspace(radius * 1e-12, radius, int(64 * decades) + 1)])
+    for _round in range(400):
+        val, mag, err = terms.on_ray(r, theta)
+        near = np.abs(val) <= np.maximum(err, boundary_tol * mag)
+        if np.any(near):
+            k = int(np.argmin(np.abs(val) / np.where(mag > 0, mag, 1.0)))
+            return SectorCount(
+                None, float(r[k]), radius, r.size,
+                f"a zero on the ray arg s = {theta:.6g} near |s| = {r[k]:.6g} "
+                f"(|P| = {abs(val[k]):.3g}, at most boundary_tol={boundary_tol:g} of the "
+                "size of its terms)",
+            )
+        bound = terms.variation(r[:-1], r[1:])
+        bad = bound >= np.abs(val[:-1]) - err[:-1]
+        if not np.any(bad):
+            inc = np.angle(val[1:] / val[:-1])
+            delta = float(np.sum(inc))
+            lead = terms.coef[0] * np.exp(1j * terms.orders[0] * theta) * radius ** terms.orders[0]
+            one_eps = val[-1] / lead
+            n_float = (theta * terms.orders[0] + float(np.angle(one_eps)) - delta) / math.pi
+            n = round(n_float)
+            # the rounding errors of the two end values and of arg(1 + eps)
+            slack = 4 * (err[0] / abs(val[0]) + err[-1] / abs(val[-1])) / math.pi + 1e-9
+            if abs(n_float - n) > max(slack, 1e-6) or slack > 0.1:
+                return SectorCount(
+                    None, None, radius, r.size,
+                    f"the winding number {n_float:.6g} is not an integer within its error "
+                    f"bound {slack:.2g} (loss of precision)",
+                )
+            return SectorCount(
+                int(n), None, radius, r.size,
+                f"{n} zero(s) with |arg s| < {theta:.6g}: winding on {r.size} points, "
+                f"every step certified, no zero beyond |s| = {radius:.6g}",
+            )
+        a, b = r[:-1][bad], r[1:][bad]
+        if np.any((b - a) <= 8 * _EPS * b):
+            k = int(np.flatnonzero((b - a) <= 8 * _EPS * b)[0])
+            return SectorCount(
+                None, None, radius, r.size,
+                f"the phase step near |s| = {a[k]:.6g} cannot be certified at double "
+                "precision (a zero within rounding of the ray?)",
+            )
+        mids = np.where(a == 0, b / 16, np.where(b > 1.5 * a, np.sqrt(a * b), 0.5 * (a + b)))
+        if r.size + mids.size > max_points:
+            return SectorCount(
+                None, None, radius, r.size,
+                f"certifying the winding needs more than stability.winding_max_points="
+                f"{max_points} grid points (fotf.config); raise the limit",
+            )
+        r = np.sort(np.concatenate([r, mids]))
+    return SectorCount(None, None, radius, r.size, "refinement did not finish in 400 rounds")
