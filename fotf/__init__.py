@@ -24,6 +24,7 @@ from .config import defaults, get_default, reset_defaults, set_defaults
 from .core import FOTF
 from .discretize import DiscretizationInfo, discretize, discretize_ss
 from .fde import FDEResult, solve_fde
+from .feedback_system import FeedbackSystem
 from .fopid import FOPID
 from .freqplot import (
     bode_plot,
@@ -51,6 +52,7 @@ __all__ = [
     # core
     "FOTF",
     "FOTFParseError",
+    "FeedbackSystem",
     "StabilityResult",
     "commensurate_order",
     "feedback",

@@ -26,6 +26,7 @@ from . import display as _display
 from .lti import FractionalLTI
 
 if TYPE_CHECKING:  # pragma: no cover
+    from .feedback_system import FeedbackSystem
     from .stability import StabilityResult
 
 __all__ = ["FOTF"]
@@ -712,7 +713,7 @@ class FOTF(FractionalLTI):
         )
 
     # ----------------------------------------------------------- connections
-    def feedback(self, H: Any = 1, sign: int = -1) -> FOTF:
+    def feedback(self, H: Any = 1, sign: int = -1) -> FOTF | FeedbackSystem:
         """Closed loop ``G / (1 - sign G H)``, feedback path `H`.
 
         Parameters
@@ -724,15 +725,17 @@ class FOTF(FractionalLTI):
 
         Returns
         -------
-        FOTF
-            The closed loop, numerator ``n_G d_H`` and denominator
-            ``d_G d_H - sign n_G n_H``.
+        FOTF or FeedbackSystem
+            Without a delay in ``G H``: the closed loop as an FOTF, numerator
+            ``n_G d_H`` and denominator ``d_G d_H - sign n_G n_H``. With a delay
+            (the closed loop is not a fractional transfer function times one
+            exponential): a :class:`fotf.FeedbackSystem` that keeps the structure
+            and evaluates it exactly.
 
         Raises
         ------
         ValueError
-            If the loop ``G H`` has a delay (the closed loop is not a fractional
-            transfer function times one exponential) or `sign` is not +-1.
+            If `sign` is not +-1 or the loop is identically -1 (algebraic loop).
 
         Examples
         --------
@@ -750,11 +753,9 @@ class FOTF(FractionalLTI):
         if H.is_zero():
             return self
         if self.delay + H.delay != 0.0:
-            raise ValueError(
-                "cannot close a loop with a delay exactly: the loop G*H has delay "
-                f"{self.delay + H.delay} (G: {self.delay}, H: {H.delay}); approximate the "
-                "delay first"
-            )
+            from .feedback_system import FeedbackSystem
+
+            return FeedbackSystem(self, H, sign=sign)
 
         def close(nG: _Terms, dG: _Terms, nH: _Terms, dH: _Terms) -> tuple[_Terms, _Terms]:
             nn = _mul_terms(*nG, *nH)

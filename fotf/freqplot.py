@@ -68,6 +68,7 @@ from numpy.typing import ArrayLike
 from .approx import _check_int
 from .config import get_default
 from .core import FOTF
+from .lti import FractionalLTI
 from .margins import _hi_dominance, _lo_dominance
 from .margins import stability_margins as _exact_margins
 from .parse import _to_fotf
@@ -120,6 +121,15 @@ def _as_model(item: Any) -> FOTF | None:
         if item.issiso() and not control.isdtime(item, strict=True):
             return _to_fotf(item, "data")
     return None
+
+
+def _structure_parts(item: Any) -> list[FOTF]:
+    """The FOTFs of a :class:`fotf.FeedbackSystem` (its grid covers theirs), else ``[]``."""
+    from .feedback_system import FeedbackSystem
+
+    if isinstance(item, FeedbackSystem):
+        return [item.G, item.H, item.loop]
+    return []
 
 
 def _check_omega(omega: Any) -> np.ndarray:
@@ -213,7 +223,8 @@ def default_frequency_range(
     cap_lo, cap_hi = get_default("freq.omega_limits")
     for item in items:
         G = _as_model(item)
-        if G is not None:
+        parts = [G] if G is not None else _structure_parts(item)
+        for G in parts:
             feats = _fotf_features(G, eps)
             bare = []  # features that still need the periphery on both sides
             if G.delay:
@@ -226,7 +237,7 @@ def default_frequency_range(
             for f in bare:
                 log_lo.append(math.log10(f) - fpd)
                 log_hi.append(math.log10(f) + fpd)
-        else:
+        if not parts:
             if isinstance(item, control.FrequencyResponseData):
                 w = item.omega
             else:  # python-control's own default (discrete time: up to pi/dt)
@@ -271,7 +282,7 @@ def _grid(
 
 def _response(item: Any, grid: np.ndarray | None, given: bool, squeeze: Any = None) -> Any:
     """One system's response on `grid`; an FRD keeps its own frequencies."""
-    if isinstance(item, FOTF):
+    if isinstance(item, FractionalLTI):  # an FOTF or a FeedbackSystem: exact values
         return item.frequency_response(grid, squeeze=squeeze, name=item.name)
     if isinstance(item, control.FrequencyResponseData):
         return item

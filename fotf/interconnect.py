@@ -2,7 +2,8 @@
 
 Each function accepts :class:`~fotf.FOTF`, real numbers and SISO continuous-time
 ``control.TransferFunction`` objects and returns an :class:`~fotf.FOTF` with like
-terms combined and common factors cancelled.
+terms combined and common factors cancelled (:func:`feedback` of a loop with a
+delay returns a :class:`~fotf.FeedbackSystem`).
 """
 
 from __future__ import annotations
@@ -11,11 +12,12 @@ from functools import reduce
 from typing import Any
 
 from .core import FOTF, _convert
+from .feedback_system import FeedbackSystem
 
 __all__ = ["feedback", "parallel", "series"]
 
 
-def feedback(G: Any, H: Any = 1, sign: int = -1) -> FOTF:
+def feedback(G: Any, H: Any = 1, sign: int = -1) -> FOTF | FeedbackSystem:
     """Feedback connection ``G / (1 - sign G H)``.
 
     Parameters
@@ -29,15 +31,17 @@ def feedback(G: Any, H: Any = 1, sign: int = -1) -> FOTF:
 
     Returns
     -------
-    FOTF
-        The closed loop, numerator ``n_G d_H`` and denominator
-        ``d_G d_H - sign n_G n_H``.
+    FOTF or FeedbackSystem
+        Without a delay in the loop ``G H``: the closed loop as an FOTF, numerator
+        ``n_G d_H`` and denominator ``d_G d_H - sign n_G n_H``. With a delay: a
+        :class:`fotf.FeedbackSystem`, the exact closed loop kept as a structure
+        (pointwise evaluation, argument-principle stability, time responses by
+        numerical Laplace inversion).
 
     Raises
     ------
     ValueError
-        If the loop has a delay (not representable exactly), ``1 - sign G H`` is
-        identically zero, or `sign` is not +-1.
+        If ``1 - sign G H`` is identically zero or `sign` is not +-1.
 
     See Also
     --------
@@ -51,6 +55,9 @@ def feedback(G: Any, H: Any = 1, sign: int = -1) -> FOTF:
         1
     ---------
     s^1.5 + 3
+    >>> T = fotf.feedback(G * fotf.fotf("exp(-0.2*s)"))
+    >>> type(T).__name__, T.is_stable()
+    ('FeedbackSystem', True)
     """
     return _convert(G, "G").feedback(_convert(H, "H"), sign=sign)
 

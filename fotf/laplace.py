@@ -367,3 +367,95 @@ def _exp_sum(t: NDArray, s: NDArray, coef: NDArray) -> NDArray[np.float64]:
             offsets = np.exp(np.outer(s, dt * np.arange(_GROUP)))
             return np.real(head @ offsets).ravel()[:n]
     return np.real(np.exp(np.outer(t, s)) @ coef)
+
+
+# ------------------------------------------------ de Hoog (functions with delays)
+register_default("laplace.dehoog_tol", 1e-6)
+
+#: the two de Hoog orders whose difference estimates the error (2M + 1 samples each)
+_DEHOOG_ORDERS = (30, 40)
+#: the damping target of the Fourier series (its discretisation error)
+_DEHOOG_EPS = 1e-12
+#: times per block of the vectorised quotient-difference table (memory ~ 50 kB each)
+_DEHOOG_BLOCK = 256
+
+
+def _dehoog(F: Any, t: NDArray[np.float64], M: int) -> NDArray[np.float64]:
+    """de Hoog, Knight and Stokes' accelerated Fourier series at times ``t > 0``.
+
+    One window ``T = 2 t`` per time (as mpmath's ``invertlaplace(method="dehoog")``);
+    the quotient-difference table and the continued fraction are vectorised over the
+    times. `F` must be analytic for ``Re s > 0``.
+    """
+    period = 2.0 * t
+    gamma = -math.log(_DEHOOG_EPS) / (2.0 * period)
+    k = np.arange(2 * M + 1)
+    p = gamma[:, None] + 1j * math.pi * k[None, :] / period[:, None]
+    fp = np.asarray(F(p), dtype=complex).reshape(p.shape)
+    n = t.size
+    e = np.zeros((n, 2 * M + 1, M + 1), dtype=complex)
+    q = np.zeros((n, 2 * M, M), dtype=complex)
+    with np.errstate(all="ignore"):
+        q[:, 0, 0] = fp[:, 1] / (fp[:, 0] / 2)
+        q[:, 1:, 0] = fp[:, 2:] / fp[:, 1:-1]
+        for r in range(1, M + 1):
+            mr = 2 * (M - r) + 1
+            e[:, :mr, r] = q[:, 1 : mr + 1, r - 1] - q[:, :mr, r - 1] + e[:, 1 : mr + 1, r - 1]
+            if r != M:
+                mq = 2 * (M - r - 1) + 3
+                q[:, :mq, r] = q[:, 1 : mq + 1, r - 1] * e[:, 1 : mq + 1, r] / e[:, :mq, r]
+        d = np.zeros((n, 2 * M + 1), dtype=complex)
+        d[:, 0] = fp[:, 0] / 2
+        d[:, 1::2] = -q[:, 0, :]
+        d[:, 2::2] = -e[:, 0, 1:]
+        z = np.exp(1j * math.pi * t / period)
+        a_prev, a_cur = np.zeros(n, dtype=complex), d[:, 0].copy()
+        b_prev, b_cur = np.ones(n, dtype=complex), np.ones(n, dtype=complex)
+        for i in range(1, 2 * M):
+            a_prev, a_cur = a_cur, a_cur + d[:, i] * a_prev * z
+            b_prev, b_cur = b_cur, b_cur + d[:, i] * b_prev * z
+        # the improved remainder of the continued fraction
+        half = (1 + (d[:, 2 * M - 1] - d[:, 2 * M]) * z) / 2
+        rem = half * (np.sqrt(1 + d[:, 2 * M] * z / half) - 1)
+        a_cur = a_cur + rem * a_prev
+        b_cur = b_cur + rem * b_prev
+        return np.exp(gamma * t) / period * (a_cur / b_cur).real
+
+
+def invert_checked(
+    F: Any, tau: NDArray[np.float64], scale: float, what: str, tol: float | None = None
+) -> NDArray[np.float64]:
+    r"""``L^{-1}[F](tau)`` for ``tau > 0`` by de Hoog's method, with a checked error.
+
+    For transforms that are not a fractional transfer function (a closed loop with a
+    delay, whose poles are infinitely many), evaluated on vertical lines ``Re s =
+    gamma > 0`` only: F. R. de Hoog, J. H. Knight and A. N. Stokes, "An improved
+    method for numerical inversion of Laplace transforms", SIAM J. Sci. Stat.
+    Comput. 3 (1982) 357-366. `F` must be analytic in ``Re s > 0`` (the inverse
+    decays or stays bounded). The result of order 40 is returned if it agrees with
+    the result of order 30 within ``tol * max(1, scale)`` at every time (default
+    ``laplace.dehoog_tol``, 1e-6); otherwise ``ValueError`` names the first such
+    time. Where the response is smooth the error is about ``1e-12`` (the damping
+    of the Fourier series); within about ``1e-3`` of a kink (a jump of a
+    derivative, at multiples of a delay) it grows to ``1e-7 .. 1e-6``, and the
+    difference of the two orders is of the size of that error.
+    """
+    tol = float(get_default("laplace.dehoog_tol", tol))
+    low = np.empty(tau.shape)
+    high = np.empty(tau.shape)
+    for i in range(0, tau.size, _DEHOOG_BLOCK):
+        block = slice(i, i + _DEHOOG_BLOCK)
+        low[block] = _dehoog(F, tau[block], _DEHOOG_ORDERS[0])
+        high[block] = _dehoog(F, tau[block], _DEHOOG_ORDERS[1])
+    err = np.abs(high - low)
+    bound = tol * max(1.0, scale)
+    if not (np.all(np.isfinite(high)) and np.all(err <= bound)):
+        bad = ~np.isfinite(high) | (err > bound)
+        k = int(np.flatnonzero(bad)[0])
+        raise ValueError(
+            f"{what}: the numerical Laplace inversion (de Hoog) does not reach its "
+            f"tolerance laplace.dehoog_tol={tol:g} (fotf.config) at t = {tau[k]:.6g} "
+            f"after the delay (error estimate {err[k]:.3g}, {int(np.sum(bad))} of "
+            f"{tau.size} times); loosen the tolerance or avoid that time"
+        )
+    return high

@@ -32,7 +32,7 @@ import sympy as sp
 from numpy.typing import NDArray
 
 from .exact import is_positive_definite
-from .matignon import MatignonProof, _bibo, _prove, pseudo_polynomial_exact
+from .matignon import MatignonProof, _bibo, _prove, pseudo_polynomial_exact, refuse_delay_loop
 
 __all__ = ["Certificate", "certify", "pseudo_state"]
 
@@ -223,6 +223,7 @@ def certify(T: Any = None, *, loop: Any = None) -> Certificate:
     if loop is not None:
         L = fotf.fotf(loop)
         T = L.feedback(1)
+    refuse_delay_loop(T, "T" if loop is None else "loop")
     T = fotf.fotf(T)
     A, q, c = _companion(T)
     Af = np.array([[float(v) for v in r] for r in A])

@@ -202,6 +202,23 @@ def _rational_orders(orders: Sequence[float], q_float: float) -> tuple[Fraction,
     return q, [int(e) for e in exps]
 
 
+#: why the pseudo-state, Matignon and LMI routes refuse a loop with a delay
+DELAY_REFUSAL = (
+    "the Lyapunov / Matignon / LMI route needs a commensurate pseudo-polynomial, and a "
+    "closed loop with a delay has the quasi-polynomial d(s) + n(s) exp(-tau s) "
+    "(infinitely many poles, no finite pseudo-state D^q x = A x); decide its stability "
+    "with T.stability() (the argument principle on the exact loop)"
+)
+
+
+def refuse_delay_loop(x: Any, name: str) -> None:
+    """``ValueError`` (:data:`DELAY_REFUSAL`) if `x` is a closed loop with a delay."""
+    import fotf
+
+    if isinstance(x, fotf.FeedbackSystem):
+        raise ValueError(f"{name}: {DELAY_REFUSAL}")
+
+
 def pseudo_polynomial_exact(G: Any) -> tuple[Fraction, tuple[Fraction, ...]]:
     """The characteristic polynomial of `G` in ``w = s^q``, with exact coefficients.
 
@@ -239,6 +256,7 @@ def pseudo_polynomial_exact(G: Any) -> tuple[Fraction, tuple[Fraction, ...]]:
     """
     import fotf
 
+    refuse_delay_loop(G, "G")
     G = fotf.fotf(G)
     orders = list(G.den_orders) + list(G.num_orders)
     shift = max(0.0, -min(orders)) if orders else 0.0
@@ -516,6 +534,7 @@ def exact_matignon(G: Any) -> MatignonProof:
     """
     import fotf
 
+    refuse_delay_loop(G, "G")
     G = fotf.fotf(G)
     q, coef = pseudo_polynomial_exact(G)
     return _bibo(_prove(coef, q), G)

@@ -54,10 +54,12 @@ def test_delays_in_connections():
     D = FOTF([1.0], [0.0], [1.0], [0.0], delay=0.3)
     G = fotf.fotf("1/(s^0.5+1)")
     assert fotf.series(D, G, D).delay == pytest.approx(0.6)
-    with pytest.raises(ValueError, match="loop"):
-        fotf.feedback(D * G)
-    with pytest.raises(ValueError, match="loop"):
-        fotf.feedback(G, D)
+    # a loop with a delay is kept as a structure, evaluated exactly
+    s = np.array([0.3 + 2j, 1.5j, 4.0])
+    for T, g, h in ((fotf.feedback(D * G), D * G, 1.0), (fotf.feedback(G, D), G, D)):
+        assert isinstance(T, fotf.FeedbackSystem)
+        gv, hv = g(s), (h(s) if isinstance(h, FOTF) else h)
+        assert np.allclose(T(s), gv / (1 + gv * hv), rtol=1e-14, atol=0)
     with pytest.raises(ValueError, match="different delays"):
         fotf.parallel(D * G, G)
     # a zero feedback path leaves G (and its delay) unchanged
