@@ -339,9 +339,9 @@ def _newton(coef: NDArray, orders: NDArray, s: NDArray) -> tuple[NDArray, NDArra
         with np.errstate(all="ignore"):
             val, der, mag = _pseudo_values(coef, orders, s)
             step = val / der
-        step = np.where(np.isfinite(step), step, 0.5 * s)
-        big = np.abs(step) > 0.5 * np.abs(s)
-        step = np.where(big, step * 0.5 * np.abs(s) / np.abs(step), step)
+            step = np.where(np.isfinite(step), step, 0.5 * s)
+            big = np.abs(step) > 0.5 * np.abs(s)
+            step = np.where(big, step * 0.5 * np.abs(s) / np.abs(step), step)
         small = np.abs(step) <= 1e-3 * LOCATED_RTOL * np.maximum(1.0, np.abs(s))
         at_noise = np.abs(val) <= 64 * np.finfo(float).eps * mag
         s = s - np.where(done, 0.0, step)
@@ -362,12 +362,12 @@ def _located_roots(coef: NDArray, orders: NDArray, what: str) -> NDArray[np.comp
     exact pseudo-polynomial; the result is returned only when the distinct converged
     roots are as many as the count. A factor ``s^m`` (``m > 0``) gives one root at 0.
     """
-    from .winding import _Terms, sector_zero_count
+    from .winding import QuasiPolynomial, sector_zero_count
 
     low = float(np.min(orders))
     orders = orders - low
     origin = np.zeros(1 if low > 0 else 0, dtype=complex)
-    terms = _Terms.make(coef, orders)
+    terms = QuasiPolynomial.from_terms(coef, orders)
     total = sector_zero_count(terms, math.pi, boundary_tol=1e-12)
     if total.count is None:
         raise ValueError(
@@ -562,9 +562,9 @@ def winding_verdict(
     cannot be certified; a zero on the imaginary axis (within `boundary_tol`)
     gives ``False`` with ``rhp_zeros=None``. See :mod:`fotf.winding`.
     """
-    from .winding import _Terms, sector_zero_count
+    from .winding import QuasiPolynomial, sector_zero_count
 
-    res = sector_zero_count(_Terms.make(coef, orders, delays), math.pi / 2,
+    res = sector_zero_count(QuasiPolynomial.from_terms(coef, orders, delays), math.pi / 2,
                             boundary_tol=boundary_tol)
     if res.boundary is not None:
         where = "s = 0" if res.boundary == 0 else f"s = +-{res.boundary:.6g}j"
@@ -611,8 +611,9 @@ def stability(
 
     Parameters
     ----------
-    G : FOTF, control.TransferFunction or float
-        The system.
+    G : FOTF, control.TransferFunction, float or FeedbackSystem
+        The system (a :class:`fotf.FeedbackSystem` is decided by its own
+        :meth:`~fotf.FeedbackSystem.stability`).
     tol : float, optional
         Tolerance of the commensurate order (see :func:`commensurate_order`);
         orders that need approximation within it are decided on their exact values
@@ -640,6 +641,10 @@ def stability(
     >>> stability(fotf("1/(s^1.4142135 - 2*s^0.5 + 1)")).rhp_zeros
     2
     """
+    from .feedback_system import FeedbackSystem
+
+    if isinstance(G, FeedbackSystem):
+        return G.stability(boundary_tol)
     G = _convert(G, "G")
     boundary_tol = float(get_default("stability.boundary_tol", boundary_tol))
     if not boundary_tol >= 0:

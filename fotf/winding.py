@@ -39,9 +39,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .config import get_default, register_default
+
+__all__ = ["QuasiPolynomial", "SectorCount", "sector_zero_count"]
 
 register_default("stability.winding_max_points", 400_000)
 
@@ -49,22 +51,81 @@ _EPS = float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True)
-class _Terms:
-    """``sum c_k s^o_k exp(-tau_k s)`` with the leading (highest-order) term first."""
+class QuasiPolynomial:
+    """``P(s) = sum_k c_k s^{o_k} exp(-tau_k s)``, highest order first.
+
+    Build it with :meth:`from_terms` (which merges equal ``(o_k, tau_k)`` pairs,
+    drops zero coefficients and sorts).
+
+    Parameters
+    ----------
+    coef : ndarray
+        Real coefficients ``c_k``.
+    orders : ndarray
+        Orders ``o_k >= 0``.
+    delays : ndarray
+        Delays ``tau_k >= 0``.
+
+    Examples
+    --------
+    >>> from fotf.winding import QuasiPolynomial
+    >>> P = QuasiPolynomial.from_terms([1.0, 2.0, 1.0], [1.5, 0.0, 0.0], [0.0, 1.0, 1.0])
+    >>> P.coef.tolist(), P.orders.tolist(), P.delays.tolist()
+    ([1.0, 3.0], [1.5, 0.0], [0.0, 1.0])
+    """
 
     coef: NDArray[np.float64]
     orders: NDArray[np.float64]
     delays: NDArray[np.float64]
 
-    @staticmethod
-    def make(coef: NDArray, orders: NDArray, delays: NDArray | None = None) -> _Terms:
-        coef = np.asarray(coef, dtype=float)
-        orders = np.asarray(orders, dtype=float)
-        delays = np.zeros(coef.shape) if delays is None else np.asarray(delays, dtype=float)
-        keep = coef != 0
-        coef, orders, delays = coef[keep], orders[keep], delays[keep]
-        idx = np.lexsort((delays, -orders))
-        return _Terms(coef[idx], orders[idx], delays[idx])
+    @classmethod
+    def from_terms(
+        cls, coef: ArrayLike, orders: ArrayLike, delays: ArrayLike | None = None
+    ) -> QuasiPolynomial:
+        """The normalised quasi-polynomial of the given terms.
+
+        Parameters
+        ----------
+        coef, orders : array_like
+            Coefficients and orders (``>= 0``), same length.
+        delays : array_like, optional
+            Delays (``>= 0``; default all zero).
+
+        Returns
+        -------
+        QuasiPolynomial
+            Terms with equal order and delay merged, zeros dropped, sorted by
+            decreasing order (then increasing delay).
+
+        Examples
+        --------
+        >>> from fotf.winding import QuasiPolynomial
+        >>> QuasiPolynomial.from_terms([1.0, -1.0, 2.0], [1.0, 1.0, 0.0]).orders.tolist()
+        [0.0]
+        """
+        c = np.asarray(coef, dtype=float).ravel()
+        o = np.asarray(orders, dtype=float).ravel()
+        d = np.zeros(c.shape) if delays is None else np.asarray(delays, dtype=float).ravel()
+        if not (c.shape == o.shape == d.shape):
+            raise ValueError(
+                f"coef, orders and delays must have the same length, got {c.size}, "
+                f"{o.size} and {d.size}"
+            )
+        if not (np.all(np.isfinite(c)) and np.all(o >= 0) and np.all(d >= 0)):
+            raise ValueError(
+                "coef must be finite and orders and delays finite and >= 0, got "
+                f"coef={c.tolist()}, orders={o.tolist()}, delays={d.tolist()}"
+            )
+        merged: dict[tuple[float, float], float] = {}
+        for ck, ok, dk in zip(c, o, d, strict=True):
+            key = (round(float(ok), 12), round(float(dk), 12))
+            merged[key] = merged.get(key, 0.0) + float(ck)
+        keys = sorted((k for k, v in merged.items() if v != 0.0), key=lambda k: (-k[0], k[1]))
+        return cls(
+            np.array([merged[k] for k in keys]),
+            np.array([k[0] for k in keys]),
+            np.array([k[1] for k in keys]),
+        )
 
     def on_ray(self, r: NDArray, theta: float) -> tuple[NDArray, NDArray, NDArray]:
         """``P(r e^{j theta})``, the magnitude sum ``sum |c_k| r^o_k`` and the error bound."""
@@ -132,7 +193,7 @@ class SectorCount:
     reason: str
 
 
-def _root_radius(terms: _Terms) -> float:
+def _root_radius(terms: QuasiPolynomial) -> float:
     """Smallest ``R`` with ``|c_0| R^{o_0} >= 2 sum_{k>0} |c_k| R^{o_k}`` (bisection in log R)."""
     c0, o0 = abs(terms.coef[0]), terms.orders[0]
     rest_c, rest_o = np.abs(terms.coef[1:]), terms.orders[1:]
@@ -164,13 +225,18 @@ def _root_radius(terms: _Terms) -> float:
 
 
 def sector_zero_count(
-    terms: _Terms,
+    terms: QuasiPolynomial,
     theta: float,
     *,
     boundary_tol: float,
     max_points: int | None = None,
 ) -> SectorCount:
     """Certified number of zeros of ``P`` in ``|arg s| < theta`` (module docstring).
+
+    C. Hwang and Y.-C. Cheng, "A numerical algorithm for stability testing of
+    fractional delay systems", Automatica 42 (2006) 825-831: the winding of the
+    exact value along the ray with the high-frequency asymptote in closed form;
+    here each phase step is certified by a variation bound.
 
     The grid on the ray starts at 64 log-spaced points per decade up to the root
     radius and is refined (bisection of every interval whose variation bound is not
@@ -179,8 +245,37 @@ def sector_zero_count(
     that tolerance); a grid that needs more than `max_points` points (default
     ``stability.winding_max_points``) or intervals narrower than rounding leaves the
     count undecided.
+
+    Parameters
+    ----------
+    terms : QuasiPolynomial
+        The characteristic function (empty terms are refused).
+    theta : float
+        Half-angle of the sector, in ``(0, pi]``; ``theta > pi/2`` needs
+        delay-free terms.
+    boundary_tol : float
+        Relative size of ``|P|`` below which a grid value is a zero on the ray.
+    max_points : int, optional
+        Budget of grid points (default ``stability.winding_max_points``).
+
+    Returns
+    -------
+    SectorCount
+        The count (``None`` if undecided) and the reason.
+
+    Examples
+    --------
+    >>> import math
+    >>> from fotf.winding import QuasiPolynomial, sector_zero_count
+    >>> P = QuasiPolynomial.from_terms([1.0, 2.0], [1.0, 0.0], [0.0, 1.0])  # s + 2 e^-s
+    >>> sector_zero_count(P, math.pi / 2, boundary_tol=1e-12).count    # 2 > pi/2
+    2
     """
     max_points = int(get_default("stability.winding_max_points", max_points))
+    if terms.coef.size == 0:
+        raise ValueError("terms must hold at least one non-zero term (P is identically 0)")
+    if not 0 < theta <= math.pi:
+        raise ValueError(f"theta must be in (0, pi], got {theta}")
     if terms.delays[0] != 0 or (terms.orders.size > 1 and terms.orders[1] >= terms.orders[0]):
         return SectorCount(
             None, None, math.nan, 0,
@@ -197,6 +292,12 @@ def sector_zero_count(
     decades = max(1.0, math.log10(radius) + 12)
     r = np.concatenate([[0.0], np.geomspace(radius * 1e-12, radius, int(64 * decades) + 1)])
     for _round in range(400):
+        if r.size > max_points:
+            return SectorCount(
+                None, None, radius, r.size,
+                f"certifying the winding needs more than stability.winding_max_points="
+                f"{max_points} grid points (fotf.config); raise the limit",
+            )
         val, mag, err = terms.on_ray(r, theta)
         near = np.abs(val) <= np.maximum(err, boundary_tol * mag)
         if np.any(near):
@@ -238,11 +339,5 @@ def sector_zero_count(
                 "precision (a zero within rounding of the ray?)",
             )
         mids = np.where(a == 0, b / 16, np.where(b > 1.5 * a, np.sqrt(a * b), 0.5 * (a + b)))
-        if r.size + mids.size > max_points:
-            return SectorCount(
-                None, None, radius, r.size,
-                f"certifying the winding needs more than stability.winding_max_points="
-                f"{max_points} grid points (fotf.config); raise the limit",
-            )
         r = np.sort(np.concatenate([r, mids]))
     return SectorCount(None, None, radius, r.size, "refinement did not finish in 400 rounds")

@@ -76,3 +76,17 @@ def test_irrational_orders_refused_with_the_route_that_applies():
     with pytest.raises(ValueError, match="use fotf.stability"):
         certify(G)
     assert fotf.stability(G).stable  # the floating-point route does apply
+
+
+def test_a_loop_with_a_delay_is_refused_with_the_reason():
+    """No pseudo-state for d(s) + n(s) exp(-tau s): every route says why (issue 18)."""
+    import fotf
+    from analysis.lyapunov import exact_matignon, pseudo_polynomial_exact, pseudo_state
+
+    L = fotf.fotf("(3 + 0.1*s^-0.1 + s^0.8)*exp(-0.2*s)/(s^1.5+1)")
+    T = fotf.feedback(L)
+    assert isinstance(T, fotf.FeedbackSystem) and T.is_stable()
+    for call in (lambda: certify(T), lambda: certify(loop=L), lambda: exact_matignon(T),
+                 lambda: pseudo_polynomial_exact(T), lambda: pseudo_state(T)):
+        with pytest.raises(ValueError, match="closed loop with a delay .* T.stability()"):
+            call()
