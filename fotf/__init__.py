@@ -26,6 +26,7 @@ from .convert import as_fotf, fotf
 from .core import FOTF
 from .discretize import DiscretizationInfo, discretize, discretize_ss
 from .fde import FDEResult, solve_fde
+from .feedback_system import FeedbackSystem
 from .freqplot import (
     bode_plot,
     default_frequency_range,
@@ -53,6 +54,7 @@ __all__ = [
     "FOTF",
     "FOTFParseError",
     "as_fotf",
+    "FeedbackSystem",
     "StabilityResult",
     "commensurate_order",
     "feedback",
