@@ -40,17 +40,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.signal import fftconvolve
 
-from .approx import (
-    _as_fotf,
-    _check_int,
-    _check_positive,
-    _fotf_zpk,
-    _prepare,
-    _split_trunc,
-    _symmetrise,
-    _Zpk,
-    _zpk_to_ss,
-)
+from .approx_realize import _zpk_to_ss
+from .approx_system import _as_fotf, _fotf_zpk, _prepare
+from .approx_zpk import _check_int, _check_positive, _split_trunc, _symmetrise, _Zpk
 from .config import get_default, register_default
 from .core import _undelayed
 from .weights import _binomial_series

@@ -10,7 +10,7 @@ import control
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .approx import approximate
+from .approx_system import approximate
 from .core import FOTF
 
 __all__ = ["FOPID"]

@@ -65,7 +65,7 @@ import control.freqplot as _ct_freqplot
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .approx import _check_int
+from .approx_zpk import _check_int
 from .config import get_default
 from .core import FOTF
 from .margins import _hi_dominance, _lo_dominance

@@ -83,7 +83,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 
-from .approx import _check_band, _check_int, _oustaloup_frac
+from .approx_methods import _oustaloup_frac
+from .approx_zpk import _check_band, _check_int
 from .config import get_default
 from .weights import _check_real, gl_weights, lubich_weights
 

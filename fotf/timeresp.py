@@ -52,7 +52,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 from scipy.special import gamma as gamma_fn
 
-from .approx import approximate
+from .approx_system import approximate
 from .config import get_default
 from .core import FOTF, _from_transfer_function, _undelayed
 from .laplace import _check_timepts as _check_times
