@@ -23,7 +23,12 @@ from .approx_methods import (
     refined_oustaloup,
 )
 from .approx_realize import _approx_method, _to_ss_method, to_ss
-from .approx_system import approximate
+from .approx_system import (
+    PolynomialFormWarning,
+    ZpkApproximation,
+    approximate,
+    approximate_zpk,
+)
 from .approx_zpk import _check_int, _check_positive
 
 __all__ = [
@@ -33,6 +38,9 @@ __all__ = [
     "matsuda",
     "carlson",
     "approximate",
+    "approximate_zpk",
+    "PolynomialFormWarning",
+    "ZpkApproximation",
     "to_ss",
     "approximation_error",
     "ApproximationErrorData",

@@ -11,12 +11,14 @@ found by root finding; they are known in closed form.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import control
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .approx_methods import (
     _METHODS,
@@ -37,10 +39,47 @@ from .approx_zpk import (
     _Zpk,
     _zpk,
 )
-from .config import get_default
+from .config import get_default, register_default
 from .core import FOTF
 
-__all__ = ["approximate"]
+__all__ = ["approximate", "approximate_zpk", "PolynomialFormWarning", "ZpkApproximation"]
+
+#: largest ratio ``||A||_F / max |pole|`` of python-control's state-space form
+#: ``control.ss(H)`` of an approximation's polynomials accepted without a warning.
+#: The matrix exponential that simulates it is backward stable relative to
+#: ``||A||``, so round-off acts like a perturbation of relative size
+#: ``2.2e-16 * ratio`` on the dynamics. Simulated step responses of Oustaloup loops
+#: were off by 3e-5 at a ratio of 3e15, 6e-5 at 1e18, 2e-3 at 2e20 and by 1e168 at
+#: 1e25 (the FOPID loop of issue 19)
+register_default("approx.max_tf_scale", 1e17)
+#: largest relative difference, in the band, between the polynomial form of an
+#: approximation and the poles/zeros/gain it was built from
+register_default("approx.tf_rtol", 1e-8)
+
+
+class PolynomialFormWarning(RuntimeWarning):
+    """The polynomial form of an approximation has lost accuracy.
+
+    Raised by :func:`fotf.approximate` when the :class:`control.TransferFunction`
+    it returns (polynomial coefficients) no longer represents the poles, zeros and
+    gain it was built from to ``"approx.tf_rtol"`` in the band, or when
+    python-control's state-space form of those polynomials is so ill-conditioned
+    (``"approx.max_tf_scale"``) that simulating it, e.g. by
+    :func:`control.step_response`, can be wrong in every digit. The remedy is named
+    in the message: :func:`fotf.to_ss` (a cascade of sections),
+    :func:`fotf.approximate_zpk`, or ``fotf.step_response(G, t, method="approx")``.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import fotf
+    >>> T = fotf.feedback(fotf.fotf("(3 + 0.1*s^-0.1 + s^0.8)/s"))
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     H = fotf.approximate(T)
+    >>> caught[0].category.__name__
+    'PolynomialFormWarning'
+    """
 
 
 def _as_fotf(G: Any, name: str = "G") -> FOTF:
@@ -236,8 +275,150 @@ def approximate(
     G, method, band, order, pade_order, options = _prepare(
         G, method, band, order, pade_order, options
     )
-    H = _to_tf(_fotf_zpk(G, method, band, order, pade_order, options))
+    z = _fotf_zpk(G, method, band, order, pade_order, options)
+    H = _to_tf(z)
     H.fotf_info = ApproximationInfo(
         method, band, order, pade_order if G.delay > 0 else None, options
     )
+    _check_polynomial_form(H, z, band)
     return H
+
+
+def _check_polynomial_form(H: control.TransferFunction, z: _Zpk, band: tuple[float, float]):
+    """Warn (:class:`PolynomialFormWarning`) if `H`'s polynomials misrepresent `z`.
+
+    Two checks: the frequency response of the coefficients against the product of
+    the factors on 200 log-spaced points of the band (``"approx.tf_rtol"``), and the
+    scale ``||A||_F / max |pole|`` of ``control.ss(H)``, the realisation
+    python-control simulates (``"approx.max_tf_scale"``): the matrix exponential is
+    backward stable relative to ``||A||`` (N. J. Higham, "The scaling and squaring
+    method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26(4),
+    1179-1193, 2005), so its round-off perturbs the dynamics by about
+    ``eps * ||A|| / max |pole|``.
+    """
+    problem = _polynomial_form_problem(H, z, band)
+    if problem is not None:
+        warnings.warn(
+            f"approximate(): the degree-{z.poles.size} TransferFunction {problem}. "
+            "Use fotf.approximate_zpk(...) or simulate fotf.to_ss(G) (cascade of sections), "
+            "or call fotf.step_response(G, t, method='approx') instead",
+            PolynomialFormWarning,
+            stacklevel=3,
+        )
+
+
+def _polynomial_form_problem(
+    H: control.TransferFunction, z: _Zpk, band: tuple[float, float]
+) -> str | None:
+    """What is wrong with the polynomial form `H` of `z` (``None``: nothing)."""
+    if z.poles.size == 0:
+        return None
+    w = np.geomspace(band[0], band[1], 200)
+    ref = z(1j * w)
+    with np.errstate(all="ignore"):
+        got = np.asarray(H(1j * w), dtype=complex).ravel()
+        rel = float(np.max(np.abs(got - ref) / np.abs(ref)))
+    rtol = float(get_default("approx.tf_rtol"))
+    if not rel <= rtol:
+        return (
+            f"differs from the poles/zeros/gain it was built from by {rel:.2g} (relative) "
+            f"in the band, above approx.tf_rtol={rtol:g} (fotf.config)"
+        )
+    if z.zeros.size > z.poles.size:
+        return None  # improper: python-control has no state-space form to simulate
+    nonzero = np.abs(z.poles)[z.poles != 0]
+    if nonzero.size == 0:
+        return None  # only poles at the origin: the companion form is exact
+    A = np.asarray(control.ss(H).A, dtype=float)
+    ratio = float(np.linalg.norm(A)) / float(np.max(nonzero))
+    limit = float(get_default("approx.max_tf_scale"))
+    if not ratio <= limit:
+        return (
+            f"has a state-space form (control.ss) with ||A|| = {ratio:.2g} x its largest "
+            f"pole, above approx.max_tf_scale={limit:g} (fotf.config): simulating it "
+            "(control.step_response, forced_response) perturbs its dynamics by up to "
+            f"{ratio * np.finfo(float).eps:.1g} (relative) and can be wrong in every digit"
+        )
+    return None
+
+
+@dataclass(frozen=True)
+class ZpkApproximation:
+    """Poles, zeros and gain of a rational approximation (well-conditioned form).
+
+    ``H(s) = gain * prod(s - zeros) / prod(s - poles)``, the form every
+    approximation is built in; unlike the polynomial coefficients of the
+    :class:`control.TransferFunction` of :func:`approximate` it stays accurate at
+    any degree.
+
+    Parameters
+    ----------
+    zeros, poles : ndarray of complex
+        Zeros and poles (complex ones in conjugate pairs).
+    gain : float
+        Leading gain.
+    info : ApproximationInfo
+        How the approximation was made.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> z = fotf.approximate_zpk(fotf.fotf("1/(s^0.5 + 1)"), band=(1e-2, 1e2), order=2)
+    >>> z.poles.size, z.to_ss().nstates
+    (5, 5)
+    """
+
+    zeros: NDArray[np.complex128]
+    poles: NDArray[np.complex128]
+    gain: float
+    info: ApproximationInfo
+
+    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """Evaluate the approximation at complex `s` (product of the factors)."""
+        return _zpk(self.zeros, self.poles, self.gain)(np.asarray(s, dtype=complex))
+
+    def to_ss(self) -> control.StateSpace:
+        """Cascade-of-sections realisation (see :func:`fotf.to_ss`)."""
+        from .approx_realize import _zpk_to_ss
+
+        return _zpk_to_ss(_zpk(self.zeros, self.poles, self.gain))
+
+
+def approximate_zpk(
+    G: Any,
+    method: str | None = None,
+    band: tuple[float, float] | None = None,
+    order: int | None = None,
+    pade_order: int | None = None,
+    **options: Any,
+) -> ZpkApproximation:
+    """The approximation of :func:`approximate` as poles, zeros and gain.
+
+    Parameters
+    ----------
+    G : FOTF or FOPID
+        The system.
+    method, band, order, pade_order, **options
+        As in :func:`approximate`.
+
+    Returns
+    -------
+    ZpkApproximation
+        Zeros, poles, gain and the :class:`ApproximationInfo`; never multiplied out
+        into polynomials, so no :class:`PolynomialFormWarning` applies.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import fotf
+    >>> G = fotf.fotf("1/(s^1.5 + 1)")
+    >>> z = fotf.approximate_zpk(G, band=(1e-3, 1e3), order=5)
+    >>> bool(abs(z(1j) / G(1j) - 1) < 1e-2)
+    True
+    """
+    G, method, band, order, pade_order, options = _prepare(
+        G, method, band, order, pade_order, options
+    )
+    z = _fotf_zpk(G, method, band, order, pade_order, options)
+    info = ApproximationInfo(method, band, order, pade_order if G.delay > 0 else None, options)
+    return ZpkApproximation(z.zeros.copy(), z.poles.copy(), float(z.gain), info)

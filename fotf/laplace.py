@@ -263,7 +263,13 @@ def _pole_clusters(G0: FOTF, F: Any, rational: bool) -> list[tuple[complex, NDAr
         # d_k = (1/2 pi i) contour integral of F(s) (s - c)^(k-1) ds
         scaled = np.array([np.mean(values * np.exp(1j * kk * theta)) for kk in k])
         size = np.abs(scaled)
-        keep = size > 1e-12 * size.max()
+        # round-off of the circle values bounds what the coefficients can resolve: a
+        # nearly cancelled pole (residue 1e-5 under values of size 1) must not take
+        # that noise for a non-terminating series
+        noise = 64 * np.finfo(float).eps * float(np.max(np.abs(values)))
+        keep = size > max(1e-12 * size.max(), noise)
+        if not np.any(keep):
+            continue  # a removable singularity: the pole cancels (to round-off)
         last = int(np.max(np.flatnonzero(keep))) + 1
         if last > _MAX_LAURENT:
             raise ValueError(

@@ -17,17 +17,31 @@ r"""Time responses of fractional transfer functions.
     Numerical inverse Laplace transform of ``G(s)/s`` or ``G(s)`` by
     :func:`fotf.laplace.inverse_laplace_response` (step and impulse only, any
     time points).
+``"lti"``
+    Proper rational ``G`` (integer orders): exact simulation of a cascade of
+    first/second-order sections realised from its poles, zeros and gain, by the
+    matrix exponential, on any increasing times. The forced response takes the
+    input linear between samples (first-order hold), as
+    :func:`control.forced_response`; the impulse response of a biproper ``G``
+    leaves out ``D delta(t)`` with a ``UserWarning``, as
+    :func:`control.impulse_response`.
 ``"approx"``
-    A rational approximation :func:`fotf.approximate` simulated by python-control
-    (step and impulse responses at times that are not a uniform grid from 0 by
-    exact matrix-exponential propagation of its state).
+    The rational approximation of :func:`fotf.approximate_zpk` (default
+    ``"oustaloup"``), simulated like ``"lti"`` from its poles, zeros and gain -
+    never from the polynomial coefficients, which python-control cannot simulate
+    at high degree (see :class:`fotf.PolynomialFormWarning`).
 ``"auto"``
-    Step and impulse responses: ``"laplace"`` whenever it applies (relative order
-    ``>= 0`` for a step, ``> 0`` for an impulse, denominator orders commensurate
-    with a pseudo-polynomial degree within ``"stability.max_degree"``): it is
-    exact to about ``1e-14`` on any time points, coarse grids included, like
-    python-control's responses of rational systems. Otherwise ``"flmm"`` (order 3)
-    on a uniform grid from 0. Forced responses: ``"flmm"``.
+    ``"lti"`` for a proper rational ``G`` (step, impulse and forced responses).
+    Otherwise, step and impulse responses: ``"laplace"`` whenever it applies
+    (relative order ``>= 0`` for a step, ``> 0`` for an impulse, denominator
+    orders commensurate with a pseudo-polynomial degree within
+    ``"stability.max_degree"``): it is exact to about ``1e-14`` on any time
+    points, coarse grids included, like python-control's responses of rational
+    systems. Otherwise (and for forced responses) ``"flmm"`` (order 3) on grids
+    refined internally (``h / 2, h / 4, ...``, the input linear between the
+    user's samples) until two successive refinements agree to ``"timeresp.rtol"``
+    (1e-6) of ``max |y|`` at the user's points; past ``"timeresp.max_points"``
+    internal points it refuses (``ValueError`` naming both knobs).
 
 Grid methods (``"flmm"``, ``"gl"``) need ``timepts`` uniform, and for step and
 impulse responses starting at 0 (a forced response starts at rest at
@@ -52,17 +66,22 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 from scipy.special import gamma as gamma_fn
 
-from .approx_system import approximate
-from .config import get_default
+from .approx_system import _fotf_zpk, _prepare
+from .config import get_default, register_default
 from .core import FOTF, _from_transfer_function, _undelayed
 from .laplace import _check_timepts as _check_times
 from .laplace import inverse_laplace_response
 from .stability import _commensurate
+from .timeresp_lti import _is_rational, _rational_zpk, check_finite, lti_forced, lti_step_impulse
 from .weights import lubich_weights
 
 __all__ = ["step_response", "impulse_response", "forced_response"]
 
-_METHODS = ("auto", "flmm", "gl", "laplace", "approx")
+_METHODS = ("auto", "lti", "flmm", "gl", "laplace", "approx")
+
+#: relative accuracy (of max |y|) the default ("auto") grid solution of a fractional
+#: system reaches on the user's time points, by internal refinement of the grid
+register_default("timeresp.rtol", 1e-6)
 #: exponents closer than this are merged in the series at s = infinity
 _EXP_TOL = 1e-9
 #: at most this many exponents in the start expansion
@@ -117,6 +136,8 @@ def _check_method(method: Any, kind: str, G: FOTF, t: NDArray[np.float64]) -> st
     if method not in _METHODS:
         raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
     if method == "auto":
+        if _is_rational(G) and G.relative_order() >= 0:
+            return "lti"
         if kind == "forced":
             return "flmm"
         if _laplace_applies(G, kind):
@@ -124,6 +145,11 @@ def _check_method(method: Any, kind: str, G: FOTF, t: NDArray[np.float64]) -> st
         h = _uniform_step(t)
         on_grid = h is not None and (not G.delay or _delay_steps(G, h) is not None)
         return "flmm" if on_grid else "laplace"
+    if method == "lti" and not (_is_rational(G) and G.relative_order() >= 0):
+        raise ValueError(
+            "method 'lti' needs a proper rational G (nonnegative integer orders, relative "
+            f"order >= 0), got orders {list(G.num_orders)} / {list(G.den_orders)}"
+        )
     if method == "laplace" and kind == "forced":
         raise ValueError("method 'laplace' supports step and impulse responses, not forced")
     return method
@@ -474,88 +500,116 @@ def _laplace(G: FOTF, t: NDArray[np.float64], kind: str) -> NDArray[np.float64]:
     return y
 
 
-def _approx_system(G: FOTF, options: dict[str, Any] | None) -> control.TransferFunction:
+def _approx_zpk(G: FOTF, options: dict[str, Any] | None):
+    """Poles, zeros and gain of the rational approximation of the undelayed `G`."""
     opts = dict(options or {})
-    opts.setdefault("method", "oustaloup")
-    return approximate(_undelayed(G), **opts)
+    method = opts.pop("method", "oustaloup")
+    band, order = opts.pop("band", None), opts.pop("order", None)
+    pade_order = opts.pop("pade_order", None)
+    args = _prepare(_undelayed(G), method, band, order, pade_order, opts)
+    return _fotf_zpk(*args)
 
 
 def _approx(
     G: FOTF, t: NDArray[np.float64], kind: str, u: NDArray | None, options: dict | None
 ) -> NDArray[np.float64]:
-    H = _approx_system(G, options)
-    num = np.trim_zeros(np.atleast_1d(np.squeeze(H.num[0][0])), "f")
-    den = np.trim_zeros(np.atleast_1d(np.squeeze(H.den[0][0])), "f")
-    if num.size > den.size:
+    """Simulate the approximation as a cascade of sections (never its polynomials)."""
+    z = _approx_zpk(G, options)
+    if z.zeros.size > z.poles.size:
         raise ValueError(
-            f"method 'approx' needs a proper rational approximation for python-control, "
-            f"got numerator degree {num.size - 1} > denominator degree {den.size - 1} "
-            f"(G has relative order {G.relative_order():g}); use method='flmm'"
+            f"method 'approx' needs a proper rational approximation, got {z.zeros.size} "
+            f"zeros and {z.poles.size} poles (G has relative order {G.relative_order():g}); "
+            "use method='flmm'"
         )
+    return _shifted_lti(G, z, t, kind, u, "the approximation of G")
+
+
+def _shifted_lti(
+    G: FOTF, z, t: NDArray[np.float64], kind: str, u: NDArray | None, what: str
+) -> NDArray[np.float64]:
+    """Exact simulation of the rational `z`, shifted by the delay of `G`."""
     if kind == "forced":
         assert u is not None
-        d = np.diff(t)
-        if np.max(np.abs(d - d.mean())) > 1e-9 * d.mean():
-            raise ValueError(
-                "method 'approx' simulates forced responses with control.forced_response, "
-                "which needs uniformly spaced timepts; got steps from "
-                f"{d.min():.6g} to {d.max():.6g}"
-            )
-        return np.asarray(control.forced_response(H, t, u).outputs, dtype=float)
+        return check_finite(lti_forced(z, t - t[0], u, what), what)
     y = np.zeros_like(t)
     mask = t >= G.delay
-    ts = t[mask] - G.delay
-    if ts.size == 0:
-        return y
-    if ts.size >= 2 and ts[0] == 0.0 and _uniform_step(ts) is not None:
-        fun = control.step_response if kind == "step" else control.impulse_response
-        y[mask] = np.asarray(fun(H, ts).outputs, dtype=float)
-    else:
-        y[mask] = _lti_response_at(H, ts, kind)
-    return y
-
-
-def _lti_response_at(
-    H: control.TransferFunction, ts: NDArray[np.float64], kind: str
-) -> NDArray[np.float64]:
-    """Step or impulse response of a rational `H` at any increasing times ``>= 0``.
-
-    Exact propagation of the state with the matrix exponential (for the step, of
-    the state augmented by the constant input); on a uniform stretch one
-    exponential serves every step. As in python-control, the impulse response
-    leaves out the Dirac part ``D delta(t)``.
-    """
-    from scipy.linalg import expm
-
-    S = control.ss(H)
-    A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (S.A, S.B, S.C, S.D))
-    n = A.shape[0] if A.size else 0
-    if kind == "step":
-        M = np.zeros((n + 1, n + 1))
-        M[:n, :n], M[:n, n:] = A.reshape(n, n), B.reshape(n, 1)
-        x = np.zeros(n + 1)
-        x[n] = 1.0
-        out_row = np.concatenate([C.reshape(-1)[:n], D.reshape(-1)[:1]])
-    else:
-        if n == 0:
-            return np.zeros(ts.size)
-        M, x, out_row = A, B.reshape(n).copy(), C.reshape(n)
-    h = np.diff(ts)
-    uniform = h.size > 0 and np.max(np.abs(h - h.mean())) <= 1e-9 * h.mean()
-    Ph = expm(M * h.mean()) if uniform else None
-    x = expm(M * ts[0]) @ x
-    out = np.empty(ts.size)
-    out[0] = out_row @ x
-    for k in range(1, ts.size):
-        x = (Ph if uniform else expm(M * h[k - 1])) @ x
-        out[k] = out_row @ x
-    return out
+    if np.any(mask):
+        # a Dirac part D delta(t) is dropped with a warning (as python-control) when G
+        # has one; that of an approximation of a strictly proper G is an artefact
+        y[mask] = lti_step_impulse(z, t[mask] - G.delay, kind, what, G.relative_order() <= 0)
+    return check_finite(y, what)
 
 
 def _delay_steps(G: FOTF, h: float) -> int | None:
     m = G.delay / h
     k = round(m)
     return int(k) if abs(m - k) <= 1e-6 * max(1.0, m) else None
+
+
+def _grid_response(
+    sys: FOTF, t: NDArray[np.float64], kind: str, u: NDArray | None, method: str, p: int
+) -> NDArray[np.float64]:
+    """Grid method (``"flmm"`` order `p`, ``"gl"``) on the user's grid `t`."""
+    # a forced response starts at rest at timepts[0], as in control.forced_response
+    # (time invariance: solve on t - t[0]); step and impulse start at t = 0
+    h = _grid_step(t - t[0] if kind == "forced" else t, method)
+    m = _delay_steps(sys, h) if sys.delay else 0
+    if m is None:
+        if kind != "forced":
+            raise ValueError(
+                f"delay {sys.delay} is not a multiple of the step {h:.6g}; grid "
+                "methods shift step/impulse responses only by whole steps (use "
+                "method='laplace')"
+            )
+        # the delayed input, linearly interpolated between the samples
+        u, m = np.interp(t - sys.delay, t, u, left=0.0), 0
+    y = np.zeros(t.size)
+    if m < t.size:  # exact shift of the undelayed response by m steps
+        y[m:] = _grid_solve(
+            _undelayed(sys), h, t.size - m, kind, p, None if u is None else u[: t.size - m]
+        )
+    return y
+
+
+def _refined_grid(
+    sys: FOTF, t: NDArray[np.float64], kind: str, u: NDArray | None
+) -> NDArray[np.float64]:
+    """``"flmm"`` (order 3) on ever finer grids until the user's points are accurate.
+
+    The grid step ``h`` of `t` is divided by ``m = 1, 2, 4, ...``; the input is
+    linear between the user's samples (as in :func:`control.forced_response`). The
+    change between two successive refinements estimates the error of the coarser
+    one; the finer solution is returned once that change is at most
+    ``"timeresp.rtol"`` times ``max |y|``. Past ``"timeresp.max_points"`` internal
+    points the response is refused rather than returned less accurate.
+    """
+    rtol = float(get_default("timeresp.rtol"))
+    limit = int(get_default("timeresp.max_points"))
+    t0 = t - t[0] if kind == "forced" else t
+    _grid_step(t0, "flmm")  # uniform from 0: the same refusal as method 'flmm'
+    n = t.size
+
+    def solve(m: int) -> NDArray[np.float64]:
+        tf = np.linspace(t[0], t[-1], (n - 1) * m + 1)
+        uf = None if u is None else np.interp(tf, t, u)
+        return _grid_response(sys, tf, kind, uf, "flmm", 3)[::m]
+
+    m, prev = 1, solve(1)
+    while True:
+        if (n - 1) * 2 * m + 1 > limit:
+            raise ValueError(
+                f"the default {kind} response of this fractional G did not reach "
+                f"timeresp.rtol={rtol:g} within timeresp.max_points={limit} internal points "
+                "(fotf.config); raise either, or pass method='flmm' for the plain grid "
+                "solution on timepts"
+            )
+        cur = solve(2 * m)
+        both = np.isfinite(prev) & np.isfinite(cur)
+        scale = np.max(np.abs(cur[both]), initial=0.0)
+        err = np.max(np.abs(cur[both] - prev[both]), initial=0.0)
+        if err <= rtol * scale or scale == 0.0:
+            return cur
+        m, prev = 2 * m, cur
 
 
 def _response(
@@ -569,7 +623,12 @@ def _response(
 ) -> control.TimeResponseData:
     sys = _as_system(G)
     t = _check_timepts(timepts)
-    method = _check_method(method, kind, sys, t)
+    auto_grid = False
+    if method == "auto" and order is None:
+        method = _check_method(method, kind, sys, t)
+        auto_grid = method == "flmm"
+    else:
+        method = _check_method(method, kind, sys, t)
     if order is not None and method not in ("flmm", "gl"):
         raise ValueError(f"order applies to the grid methods only, not to {method!r}")
     if approx_options is not None and method != "approx":
@@ -585,32 +644,18 @@ def _response(
             raise ValueError(f"U must have the shape of timepts {t.shape}, got {u.shape}")
         if not np.all(np.isfinite(u)):
             raise ValueError("U must be finite, got NaN or inf")
+    if kind == "forced" and sys.delay and method in ("lti", "approx"):
+        u = np.interp(t - sys.delay, t, u, left=0.0)
     if method == "laplace":
         y = _laplace(sys, t, kind)
     elif method == "approx":
-        if kind == "forced" and sys.delay:
-            u = np.interp(t - sys.delay, t, u, left=0.0)
         y = _approx(sys, t, kind, u, approx_options)
+    elif method == "lti":
+        y = _shifted_lti(sys, _rational_zpk(_undelayed(sys)), t, kind, u, "G")
+    elif auto_grid:
+        y = _refined_grid(sys, t, kind, u)
     else:
-        p = _check_order(order, method)
-        # a forced response starts at rest at timepts[0], as in control.forced_response
-        # (time invariance: solve on t - t[0]); step and impulse start at t = 0
-        h = _grid_step(t - t[0] if kind == "forced" else t, method)
-        m = _delay_steps(sys, h) if sys.delay else 0
-        if m is None:
-            if kind != "forced":
-                raise ValueError(
-                    f"delay {sys.delay} is not a multiple of the step {h:.6g}; grid "
-                    "methods shift step/impulse responses only by whole steps (use "
-                    "method='laplace')"
-                )
-            # the delayed input, linearly interpolated between the samples
-            u, m = np.interp(t - sys.delay, t, u, left=0.0), 0
-        y = np.zeros(t.size)
-        if m < t.size:  # exact shift of the undelayed response by m steps
-            y[m:] = _grid_solve(
-                _undelayed(sys), h, t.size - m, kind, p, None if u is None else u[: t.size - m]
-            )
+        y = _grid_response(sys, t, kind, u, method, _check_order(order, method))
     if np.any(np.isnan(y)):
         raise RuntimeError(f"the {method!r} {kind} response produced NaN")
     inputs = None
@@ -646,9 +691,10 @@ def step_response(
     timepts : array_like
         Times ``>= 0``, increasing; uniform and starting at 0 for ``"flmm"`` and
         ``"gl"``; at most ``"timeresp.max_points"`` (2e6, :mod:`fotf.config`) points.
-    method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
-        See the module docstring; ``"auto"`` is ``"laplace"`` where the inversion
-        applies, else ``"flmm"`` (uniform grid from 0).
+    method : {"auto", "lti", "flmm", "gl", "laplace", "approx"}, optional
+        See the module docstring; ``"auto"`` is ``"lti"`` for a proper rational
+        `G`, else ``"laplace"`` where the inversion applies, else ``"flmm"``
+        refined to ``"timeresp.rtol"`` (uniform grid from 0).
     order : {2, 3}, optional
         Order of the ``"flmm"`` method (default 3).
     approx_options : dict, optional
@@ -723,8 +769,10 @@ def impulse_response(
     timepts : array_like
         Times ``>= 0``, increasing; uniform and starting at 0 for grid methods; at
         most ``"timeresp.max_points"`` points.
-    method : {"auto", "flmm", "gl", "laplace", "approx"}, optional
-        ``"auto"`` is ``"laplace"`` where the inversion applies, else ``"flmm"``.
+    method : {"auto", "lti", "flmm", "gl", "laplace", "approx"}, optional
+        ``"auto"`` is ``"lti"`` for a proper rational `G`, else ``"laplace"``
+        where the inversion applies, else ``"flmm"`` refined to
+        ``"timeresp.rtol"``.
     order : {2, 3}, optional
         Order of the ``"flmm"`` method (default 3).
     approx_options : dict, optional
@@ -765,13 +813,17 @@ def forced_response(
     G : FOTF
         The system (proper or not: improper parts use derivative weights).
     timepts : array_like
-        Uniform, increasing times (``"flmm"``, ``"gl"``, ``"approx"``); they may
-        start after 0; at most ``"timeresp.max_points"`` points.
+        Increasing times, uniform for ``"flmm"``, ``"gl"`` and a fractional `G`
+        (any spacing for ``"lti"`` and ``"approx"``); they may start after 0; at
+        most ``"timeresp.max_points"`` points.
     U : array_like
         Input samples at `timepts` (a scalar is a constant input). The system is
         at rest at ``timepts[0]``, as in :func:`control.forced_response`.
-    method : {"auto", "flmm", "gl", "approx"}, optional
-        ``"auto"`` is ``"flmm"``.
+    method : {"auto", "lti", "flmm", "gl", "approx"}, optional
+        ``"auto"`` is ``"lti"`` (exact, input linear between samples) for a proper
+        rational `G`, else ``"flmm"`` on internally refined grids, accurate to
+        ``"timeresp.rtol"`` (1e-6) of ``max |y|`` at `timepts` for the input linear
+        between its samples.
     order : {2, 3}, optional
         Order of ``"flmm"`` (default 3). Order ``p`` holds for inputs that are
         smooth on ``[0, T]`` (a jump at ``t = 0`` is fine: ``u(0)`` and, for
@@ -788,10 +840,12 @@ def forced_response(
     --------
     >>> import numpy as np
     >>> from fotf import FOTF, forced_response
+    >>> from scipy.integrate import cumulative_trapezoid
     >>> G = FOTF([1.0], [0.0], [1.0], [1.0])                  # integrator
-    >>> t = np.linspace(0, 1, 101)
-    >>> r = forced_response(G, t, np.cos(t))
-    >>> bool(np.max(np.abs(r.outputs - np.sin(t))) < 1e-6)
+    >>> t = np.linspace(0, 1, 11)
+    >>> r = forced_response(G, t, np.cos(t))    # input linear between samples
+    >>> trapezoid = cumulative_trapezoid(np.cos(t), t, initial=0.0)
+    >>> bool(np.max(np.abs(r.outputs - trapezoid)) < 1e-14)
     True
     """
     return _response(G, timepts, "forced", U, method, order, approx_options)

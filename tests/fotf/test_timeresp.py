@@ -76,7 +76,7 @@ def test_impulse_response_half_order():
 def test_forced_response_against_inverse_laplace():
     t = grid(10.0, 1e-3)
     u = np.cos(2 * t) + 0.5
-    y = forced_response(HALF, t, u).outputs  # auto = flmm
+    y = forced_response(HALF, t, u, method="flmm").outputs  # the smooth-input solver
     def F(s):
         return (s / (s**2 + 4) + 0.5 / s) / (mp.sqrt(s) + 1)
 
@@ -205,8 +205,8 @@ def test_bad_input():
         step_response(HALF, t, method="laplace", order=2)
     with pytest.raises(ValueError, match="approx_options"):
         step_response(HALF, t, method="flmm", approx_options={"order": 3})
-    with pytest.raises(ValueError, match="uniformly spaced timepts"):
-        forced_response(HALF, [0.0, 0.1, 0.3], np.ones(3), method="approx")
+    with pytest.raises(ValueError, match="method 'lti' needs a proper rational G"):
+        step_response(HALF, t, method="lti")
     with pytest.raises(ValueError, match="proper rational approximation"):
         step_response(FOTF([1.0], [1.0], [1.0, 1.0], [0.5, 0.0]), t, method="approx")
     with pytest.raises(TypeError, match="G must be"):
