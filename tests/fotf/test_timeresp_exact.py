@@ -223,9 +223,9 @@ def test_fractional_forced_on_coarse_grid_meets_rtol():
     exact = 1 - erfcx(np.sqrt(t))
     err = np.max(np.abs(y - exact))
     assert err < 1e-6 * np.max(np.abs(exact))
-    # the plain grid method on the same points is 40x worse: the refinement matters
+    # the plain grid method on the same points is off by 5e-5: the refinement matters
     plain = forced_response(HALF, t, np.ones_like(t), method="flmm").outputs
-    assert np.max(np.abs(plain - exact)) > 10 * err
+    assert np.max(np.abs(plain - exact)) > 1000 * err
 
 
 def test_fractional_forced_ramp_on_coarse_grid_against_talbot():
