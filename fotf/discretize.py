@@ -41,14 +41,9 @@ from numpy.typing import NDArray
 from scipy.signal import fftconvolve
 
 from ._validate import _check_int, _check_positive
-from .approx import (
-    _fotf_zpk,
-    _prepare,
-    _split_trunc,
-    _symmetrise,
-    _Zpk,
-    _zpk_to_ss,
-)
+from .approx_realize import _zpk_to_ss
+from .approx_system import _fotf_zpk, _prepare
+from .approx_zpk import _split_trunc, _symmetrise, _Zpk
 from .config import get_default, register_default
 from .convert import as_fotf
 from .core import _undelayed

@@ -84,7 +84,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
 
 from ._validate import _check_band, _check_int, _check_real
-from .approx import _oustaloup_frac
+from .approx_methods import _oustaloup_frac
 from .config import get_default
 from .weights import gl_weights, lubich_weights
 
