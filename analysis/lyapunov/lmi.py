@@ -31,8 +31,10 @@ exactly symmetric and ``X_i`` exactly skew, and the exact LDL^T of
 depends on ``(cos theta, sin theta)`` linearly, so it is checked at the four
 corners of their rigorous rational enclosure
 (:func:`analysis.lyapunov.exact.cos_sin_interval`): negative definiteness is
-convex, so it then holds at the true angle. ``A`` itself is rationalised the same
-way; the certificate is for that rational matrix, which the result reports.
+convex, so it then holds at the true angle. ``A`` itself is **not** rounded: the
+exact check uses the exact rational value of every given double
+(``fractions.Fraction(float)``), so the certificate is a proof for the matrix as
+given (or for the exact matrix passed as ``A_exact``).
 """
 
 from __future__ import annotations
@@ -46,7 +48,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .exact import cos_sin_interval, dyadic_round, is_positive_definite
+from .exact import cos_sin_interval, dyadic_round, is_positive_definite, to_rational
 
 __all__ = ["LMICertificate", "lmi_certificate"]
 
@@ -132,8 +134,8 @@ def _check_order(q: Any) -> float:
 
 
 def _rational_matrix(M: NDArray) -> list[list[Fraction]]:
-    scale = float(np.abs(M).max()) or 1.0
-    return [[dyadic_round(v, scale) for v in row] for row in M]
+    """The exact rational value of every double of `M` (no rounding)."""
+    return [[to_rational(v) for v in row] for row in M]
 
 
 def _mat_mul(a, b):
@@ -240,8 +242,7 @@ def lmi_certificate(
     A_exact : sequence of sequences of Fraction, optional
         The exact rational matrix the certificate is verified for (e.g. the
         companion matrix :func:`certify` builds from exact coefficients); default
-        the entries of `A` rounded to dyadic rationals ``2^-48`` relative to the
-        largest.
+        the exact rational values of the doubles of `A` (never a rounded copy).
 
     Returns
     -------
@@ -317,7 +318,8 @@ def lmi_certificate(
     max_l = float(np.linalg.eigvalsh(np.array([[float(v) for v in r] for r in L_mid])).max())
     verified = x_ok and l_ok
     if verified:
-        which_a = "the exact A" if A_exact is not None else "the rationalised A"
+        which_a = ("the exact A given as A_exact" if A_exact is not None
+                   else "A as given (the exact rational values of its doubles)")
         reason = (f"verified exactly for {which_a}: the rationalised X passes exact LDL^T "
                   "checks of X > 0 and -L > 0 at the 4 corners of rigorous enclosures of "
                   f"cos/sin of the angle; Matignon margin {proof.min_margin:.4g} rad")

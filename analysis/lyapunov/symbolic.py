@@ -212,10 +212,26 @@ def _assumption_symbols(assumptions: Any, params: tuple) -> dict:
     return out
 
 
-def _sample_value(p: sp.Symbol, dummy: sp.Dummy | None) -> sp.Rational:
-    if dummy is not None and (dummy.is_negative or dummy.is_nonpositive):
-        return sp.Integer(-1)
-    return sp.Integer(1)
+_CANDIDATES = (sp.Integer(1), sp.Integer(-1), sp.Integer(2), sp.Integer(-2), sp.Rational(1, 2),
+               sp.Rational(-1, 2), sp.Integer(0))
+
+
+def _admissible(symbols: Sequence[sp.Symbol], value: sp.Expr) -> bool:
+    """Whether `value` satisfies every assumption of every symbol (``negative=True`` ...)."""
+    for sym in symbols:
+        for fact, want in sym.assumptions0.items():
+            if getattr(value, "is_" + fact, None) is not want:
+                return False
+    return True
+
+
+def _sample_value(p: sp.Symbol, dummy: sp.Dummy | None) -> sp.Rational | None:
+    """A small exact value allowed by `p`'s own assumptions and its sign condition."""
+    syms = [p] if dummy is None else [p, dummy]
+    for v in _CANDIDATES:
+        if _admissible(syms, v):
+            return v
+    return None
 
 
 def _quadratic_matrix(expr: sp.Expr, states: tuple) -> sp.Matrix | None:
@@ -298,29 +314,54 @@ def _rational_vector(v: np.ndarray, denom: int) -> list[sp.Rational]:
     return [sp.Rational(round(float(x) * denom), denom) for x in v]
 
 
-def _witness(expr: sp.Expr, states: tuple, M: sp.Matrix | None, strict: bool) -> list | None:
-    """Exact rational state with expr <= 0 (strict claim) or < 0 (semidefinite claim)."""
-    def bad(val):
-        return val <= 0 if strict else val < 0
+def _refutes(val: sp.Expr, strict: bool) -> bool:
+    """Whether an exact value proves the claim false (``<= 0`` strict, ``< 0`` otherwise).
 
-    def value(pt):
-        return sp.nsimplify(expr.subs(dict(zip(states, pt, strict=True))))
+    Decided by sympy's exact comparison; a value it cannot decide refutes nothing.
+    """
+    if not (val.is_number and val.is_real):
+        return False
+    rel = val <= 0 if strict else val < 0
+    return rel is sp.true
+
+
+def _refutes_at_origin(val: sp.Expr) -> bool:
+    """Whether the value at ``x = 0`` is exactly nonzero (a definite form vanishes there)."""
+    return bool(val.is_number) and val.is_zero is False
+
+
+def _value(expr: sp.Expr, states: tuple, pt: Sequence[sp.Expr]) -> sp.Expr:
+    """`expr` at the state `pt`, substituted exactly (no rounding of small values)."""
+    val = expr.subs(dict(zip(states, pt, strict=True)))
+    return val if isinstance(val, sp.Rational) else sp.expand(val)
+
+
+def _witness(expr: sp.Expr, states: tuple, M: sp.Matrix | None, strict: bool) -> list | None:
+    """Exact admissible state with expr <= 0 (strict claim) or < 0 (semidefinite claim)."""
+    def ok(pt):
+        if not any(pt) or not all(_admissible([x], v) for x, v in zip(states, pt, strict=True)):
+            return False
+        try:
+            return _refutes(_value(expr, states, pt), strict)
+        except (ZeroDivisionError, TypeError):
+            return False
 
     if M is not None:
         if strict and M.det() == 0:
             ns = M.nullspace()
             if ns:
-                v = ns[0]
-                den = sp.ilcm(*[sp.fraction(sp.nsimplify(x))[1] for x in v])
-                pt = [sp.nsimplify(x * den) for x in v]
-                if bad(value(pt)):
+                v = [sp.together(x) for x in ns[0]]
+                dens = [sp.fraction(x)[1] for x in v]
+                den = sp.ilcm(1, *dens) if all(d.is_Integer for d in dens) else sp.Integer(1)
+                pt = [sp.expand(x * den) for x in v]
+                if ok(pt):
                     return pt
         w, vecs = np.linalg.eigh(np.array(M.evalf(30).tolist(), dtype=float))
         v = vecs[:, int(np.argmin(w))]
         v = v / np.abs(v).max()
         for denom in (1, 2, 10, 100, 10**4, 10**8, 10**12):
             pt = _rational_vector(v, denom)
-            if any(pt) and bad(value(pt)):
+            if ok(pt):
                 return pt
     grid = [sp.Integer(0), sp.Integer(1), sp.Integer(-1), sp.Integer(2), sp.Integer(-2),
             sp.Rational(1, 2), sp.Rational(-1, 2), sp.Rational(1, 10), sp.Rational(-1, 10)]
@@ -330,13 +371,8 @@ def _witness(expr: sp.Expr, states: tuple, M: sp.Matrix | None, strict: bool) ->
     if n > 8:
         return None
     for pt in itertools.product(grid, repeat=n):
-        if any(pt):
-            try:
-                val = value(pt)
-            except (ZeroDivisionError, TypeError):
-                continue
-            if val.is_real and bad(val):
-                return list(pt)
+        if ok(pt):
+            return list(pt)
     return None
 
 
@@ -353,9 +389,13 @@ def _claim(expr, states, subs, sample, strict, claim, at_zero):
         verdict = _decide(rels, {})
     elif at_zero != 0:
         verdict = False
-    numeric = expr.subs(sample)
+    numeric = expr.subs(sample) if sample is not None else None
     ce = None
-    if verdict is not False:
+    if numeric is None:
+        # no parameter value allowed by the assumptions to test at: refute nothing
+        if verdict is False:
+            verdict = None
+    elif verdict is not False:
         # an exact point refutes the claim even where Sylvester's conditions could not decide
         if not numeric.free_symbols - set(states):
             Mn = _quadratic_matrix(numeric, states)
@@ -365,13 +405,14 @@ def _claim(expr, states, subs, sample, strict, claim, at_zero):
                 ce = pt
     else:
         Mn = _quadratic_matrix(numeric, states)
-        ce = [sp.Integer(0)] * len(states) if (M is None and at_zero != 0) else _witness(
-            numeric, states, Mn, strict)
+        zero_ok = M is None and at_zero != 0 and _refutes_at_origin(
+            numeric.subs(dict.fromkeys(states, 0)))
+        ce = [sp.Integer(0)] * len(states) if zero_ok else _witness(numeric, states, Mn, strict)
         if ce is None:
             verdict = None  # the conditions fail but no exact point was found: do not guess
     counter = None
     if ce is not None:
-        val = sp.nsimplify(numeric.subs(dict(zip(states, ce, strict=True))))
+        val = _value(numeric, states, ce)
         counter = Counterexample(claim, dict(zip(states, ce, strict=True)),
                                  dict(sample), val)
     return verdict, conds, counter, None if M is None else M.subs(
@@ -452,7 +493,9 @@ def check(
             raise ValueError(f"f and V contain symbols {sorted(map(str, extra))} that are "
                              "neither states nor params")
     subs = _assumption_symbols(assumptions, tuple(params))
-    sample = {p: _sample_value(p, subs.get(p)) for p in params}
+    sample: dict | None = {p: _sample_value(p, subs.get(p)) for p in params}
+    if any(v is None for v in sample.values()):
+        sample = None
     F = sp.Matrix(fx)
     grad = sp.Matrix([sp.diff(V, x) for x in states]).T
     Vdot = sp.factor(sp.cancel(sp.expand((grad * F)[0])))
@@ -464,12 +507,22 @@ def check(
     nsd, c_nsd, ce_nsd, _ = _claim(-Vdot, states, subs, sample, False, _CLAIMS[2],
                                    sp.simplify(Vdot.subs(at_zero)))
     counters = {}
-    for claim, ce, expr in ((_CLAIMS[0], ce_pd, V), (_CLAIMS[1], ce_nd, Vdot),
-                            (_CLAIMS[2], ce_nsd, Vdot)):
+    verdict = {_CLAIMS[0]: pd, _CLAIMS[1]: nd, _CLAIMS[2]: nsd}
+    for claim, ce, expr, strict in ((_CLAIMS[0], ce_pd, V, True), (_CLAIMS[1], ce_nd, -Vdot, True),
+                                    (_CLAIMS[2], ce_nsd, -Vdot, False)):
         if ce is not None:
-            # checked by substitution into V / Vdot themselves
-            value = sp.nsimplify(expr.subs({**ce.state, **ce.params}))
-            counters[claim] = Counterexample(claim, ce.state, ce.params, value)
+            # checked by exact substitution into V / Vdot themselves
+            point = {**ce.state, **ce.params}
+            value = expr.subs(point)
+            value = value if isinstance(value, sp.Rational) else sp.expand(value)
+            at_origin = all(v == 0 for v in ce.state.values())
+            if _refutes_at_origin(value) if at_origin else _refutes(value, strict):
+                counters[claim] = Counterexample(claim, ce.state, ce.params,
+                                                 value if claim == _CLAIMS[0] else -value)
+                continue
+        if verdict[claim] is False:
+            verdict[claim] = None  # a False verdict needs a confirmed exact counterexample
+    pd, nd, nsd = verdict[_CLAIMS[0]], verdict[_CLAIMS[1]], verdict[_CLAIMS[2]]
     if M_D is not None:
         M_D = -M_D
     return LyapunovCheck(

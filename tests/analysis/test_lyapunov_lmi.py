@@ -119,3 +119,17 @@ def test_lmi_itself_is_infeasible_for_unstable_systems():
         assert (_solve(A, q) is not None) is bool(margin > 0), (A, q)
         counts[bool(margin > 0)] += 1
     assert min(counts.values()) >= 5
+
+
+@pytest.mark.parametrize("q", [0.9, 1.0, 1.2, 1.5])
+def test_tiny_entry_is_not_rounded_away(q):
+    # issue 21: det = -1e8 * 2e-7 + 19 = -1 exactly in the doubles given: an eigenvalue
+    # near +1e-8; rounding 2e-7 to 0 used to certify the (stable) rounded copy
+    A = np.array([[-1e8, 1.0], [-19.0, 2e-7]])
+    exact = sp.Matrix([[sp.Rational(Fraction(v)) for v in row] for row in A.tolist()])
+    with mpmath.workdps(60):
+        eig = mpmath.eig(mpmath.matrix([[mpmath.mpf(Fraction(v).numerator) / Fraction(v)
+                                         .denominator for v in row] for row in A.tolist()]))[0]
+    assert max(mpmath.re(e) for e in eig) > 0 and exact.det() < 0
+    cert = lmi_certificate(A, q)
+    assert cert.verified is False and "unstable" in cert.reason

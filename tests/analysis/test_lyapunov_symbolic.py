@@ -94,3 +94,65 @@ def test_non_quadratic_is_refuted_or_undecided_never_guessed():
 def test_bad_input(kwargs, exc, match):
     with pytest.raises(exc, match=match):
         check(**kwargs)
+
+
+# --- issue 21: small exact values stay exact, assumptions are respected, verdicts not errors ---
+
+
+def test_tiny_quartic_term_is_not_a_counterexample():
+    # V = x^2 + y^4/10^40 is positive definite: V(0, 1) = 10^-40 > 0, not 0
+    res = check([-x, -y], x**2 + y**4 / 10**40, [x, y])
+    assert res.positive_definite is not False
+    assert "V positive definite" not in res.counterexamples
+
+
+def test_high_power_vdot_is_not_refuted():
+    # Vdot = -2 x^34 < 0 for x != 0; at x = 1/10 it is -2/10^34, not 0
+    res = check([-x**33], x**2, [x])
+    assert sp.expand(res.Vdot + 2 * x**34) == 0
+    assert res.vdot_negative_definite is not False
+    assert res.vdot_negative_semidefinite is not False
+
+
+def test_tiny_cubic_drift_is_not_refuted():
+    res = check([-x, -y**3 / 10**50], x**2 + y**2, [x, y])
+    assert sp.expand(res.Vdot + 2 * x**2 + 2 * y**4 / 10**50) == 0
+    assert res.vdot_negative_definite is not False
+
+
+def test_counterexample_respects_symbol_assumptions():
+    an = sp.Symbol("a", negative=True)
+    res = check([an * x**3], x**2, [x])
+    # Vdot = 2 a x^4 < 0 for every allowed a: no counterexample may set a > 0
+    assert res.vdot_negative_definite is not False
+    assert res.vdot_negative_semidefinite is not False
+    for ce in res.counterexamples.values():
+        assert all(v < 0 for v in ce.params.values())
+
+
+def test_positive_parameter_counterexample_is_admissible():
+    ap = sp.Symbol("a", positive=True)
+    res = check([ap * x], x**2, [x])      # Vdot = 2 a x^2 > 0: refuted at an allowed a
+    ce = res.counterexamples["Vdot negative semidefinite"]
+    assert res.vdot_negative_semidefinite is False and ce.params[ap] > 0
+    assert (2 * ap * x**2).subs({**ce.state, **ce.params}) > 0
+
+
+def test_zero_field_and_constant_candidate_give_verdicts():
+    res = check([0], x**2, [x])
+    assert res.Vdot == 0
+    assert res.positive_definite is True
+    assert res.vdot_negative_definite is False and res.vdot_negative_semidefinite is True
+    ce = res.counterexamples["Vdot negative definite"]
+    assert ce.state[x] != 0 and ce.value == 0
+    const = check([-x], 1, [x])
+    assert const.positive_definite is False
+    assert const.counterexamples["V positive definite"].state == {x: 0}
+    assert const.counterexamples["V positive definite"].value == 1
+
+
+def test_counterexample_values_are_exact():
+    res = check([y, -x], x**2 + y**2 / 10**30, [x, y])   # Vdot = 2xy (1 - 10^-30): indefinite
+    ce = res.counterexamples["Vdot negative semidefinite"]
+    exact = res.Vdot.subs({**ce.state, **ce.params})
+    assert ce.value == exact and ce.value > 0
