@@ -253,32 +253,58 @@ def _quadratic_steps(g) -> tuple[list[AuditStep], sp.Expr]:
     wpt = dict(zip((e, zi, zd), worst, strict=True))
     violation = diff.subs(wpt).subs(num)
     is_sos = sp.expand(diff - sos) == 0
-    steps.append(AuditStep(
-        "(23)->(26)", "(23) <= (26)", bool(violation <= 0),
-        "the bound has the wrong sign: -c z_d e <= +c/2 (z_d^2 + e^2) for c > 0; "
-        f"(23) - (26) = {sos}" + (" >= 0, zero only for e = z_d = z_i" if is_sos else ""),
-        f"e = {worst[0]}, z_i = {worst[1]}, z_d = {worst[2]}: (23) = "
-        f"{eq23.subs(wpt).subs(num)}, (26) = {eq26.subs(wpt).subs(num)}"))
+    holds26 = bool(violation <= 0)
+    sos_num = sp.expand(sos.subs(num)) if is_sos else None
+    if not holds26:
+        why26 = ("the bound has the wrong sign: -c z_d e <= +c/2 (z_d^2 + e^2) for c > 0; "
+                 f"(23) - (26) = {sos}" + (" >= 0, zero only for e = z_d = z_i" if is_sos
+                                           else ""))
+        ce26 = (f"e = {worst[0]}, z_i = {worst[1]}, z_d = {worst[2]}: (23) = "
+                f"{eq23.subs(wpt).subs(num)}, (26) = {eq26.subs(wpt).subs(num)}")
+    elif sos_num == 0:
+        why26 = (f"(23) - (26) = {sos}, identically 0 at the given gains: the bound holds "
+                 "with equality")
+        ce26 = ""
+    else:
+        holds26 = None
+        why26 = (f"undecided: (23) - (26) = {sos if is_sos else diff} has no violation on the "
+                 "grid {0, 1, -1}^3, which proves nothing")
+        ce26 = ""
+    steps.append(AuditStep("(23)->(26)", "(23) <= (26)", holds26, why26, ce26))
     Kh = kp + kd / 2 * (1 + kp)
     Kzd = kd**2 + kd / 2 * (1 + kp) + ki * kd / 2
     Kzi = ki * kd / 2
     eq27 = -Kh * e**2 - Kzd * zd**2 - Kzi * zi**2
+    k_vals = {"K_h": Kh.subs(num), "K_zd": Kzd.subs(num), "K_zi": Kzi.subs(num)}
+    not_pos = [f"{k} = {v}" for k, v in k_vals.items() if not v > 0]
+    algebra = sp.expand(eq26 - eq27) == 0
     steps.append(AuditStep(
         "(26)->(27)", "collecting terms, with K_h, K_zd, K_zi > 0",
-        sp.expand(eq26 - eq27) == 0 and all(k.is_positive for k in (Kh, Kzd, Kzi)),
-        "sympy expansion of (26) equals (27); the K's are positive for positive gains"))
+        algebra and not not_pos,
+        ("sympy expansion of (26) equals (27)" if algebra else
+         "sympy expansion of (26) differs from (27)")
+        + (f"; at the given gains {', '.join(f'{k} = {v}' for k, v in k_vals.items())}"
+           + (" are all > 0" if not not_pos else f": not all > 0 ({', '.join(not_pos)})")),
+        ", ".join(not_pos)))
     from .symbolic import _claim
 
-    verdict, _, ce, _ = _claim(-eq23.subs(num), (e, zi, zd), {}, {}, False,
-                               "dV_L/dt <= 0", 0)
+    verdict, _, ce, M23 = _claim(-eq23.subs(num), (e, zi, zd), {}, {}, False,
+                                 "dV_L/dt <= 0", 0)
     text = ""
     if ce is not None:
         pts = ", ".join(f"{k} = {v}" for k, v in ce.state.items())
-        text = f"{pts}: (23) = {eq23.subs(num).subs(ce.state)} > 0 (paper's gains)"
+        text = f"{pts}: (23) = {eq23.subs(num).subs(ce.state)} > 0 (given gains)"
+    if verdict is True:
+        why = ("Sylvester's criterion on the matrix of the quadratic form (23): every "
+               "principal minor of -(23) is >= 0, so (23) <= 0 (negative semidefinite)")
+    elif verdict is False:
+        why = ("Sylvester's criterion on the matrix of the quadratic form (23): it is "
+               "not negative semidefinite (a principal minor of -(23) is negative)")
+    else:
+        why = "undecided: Sylvester's criterion on (23) could not be decided exactly"
     steps.append(AuditStep(
         "(23)", "dV_L/dt = (23) <= 0 (what (26)-(27) are meant to show)",
-        verdict, "Sylvester's criterion on the matrix of the quadratic form (23): "
-        "it is indefinite (a principal minor is negative)", text))
+        verdict, why, text))
     return steps, eq23
 
 
@@ -291,17 +317,27 @@ def _conclusion(g, stability, obstruction, indefinite: bool) -> AuditStep:
     vdot = e * edot + ki * zi * sp.diff(zi, T) + kd * zd * sp.diff(zd, T)
     lead = sp.limit(sp.expand(vdot * T ** (1 - 2 * lam)), T, 0)
     t0 = sp.Rational(1, 10**4)
+    gaps = []
+    if indefinite:
+        gaps.append("(23) is indefinite")
+    gaps.append("V_L is not a function of the state (the operators have memory; the "
+                f"pseudo-state has {len(stability.coefficients) - 1} components)")
+    if obstruction.obstructed:
+        gaps.append("no quadratic pseudo-state function exists "
+                    f"({obstruction.reason.split(':')[0]})")
+    verdict = {True: "The loop IS stable", False: "The loop is NOT asymptotically stable",
+               None: "The loop's stability is undecided"}[stability.stable]
+    reason = ("does not follow: " + "; ".join(gaps[:-1]) + ("; and " if len(gaps) > 1 else "")
+              + gaps[-1] + f". {verdict}: {stability.reason}")
+    rel = ">" if lead > 0 else ("=" if lead == 0 else "<")
+    text = (f"along the solution with e(0) = 1, t^(1-2 lambda) dV_L/dt -> {_fmt(lead)} = "
+            f"{float(lead):.4f} {rel} 0 as t -> 0+")
+    if lead > 0:
+        text += (f", so V_L rises at first (dV_L/dt ~ {float(vdot.subs(T, t0)):.1f} at "
+                 "t = 1e-4 from e = 1 - k_p t)")
     return AuditStep(
         "conclusion", "dV_L/dt <= 0, so the loop is Lyapunov stable and (e, z_i, z_d) -> 0",
-        bool(lead <= 0 and not indefinite and not obstruction.obstructed),
-        "does not follow: (23) is indefinite; V_L is not a function of the state (the "
-        "operators have memory; the pseudo-state has "
-        f"{len(stability.coefficients) - 1} components); and no quadratic pseudo-state "
-        f"function exists ({obstruction.reason.split(':')[0]}). The loop IS stable: "
-        f"{stability.reason}",
-        f"along the solution with e(0) = 1, t^(1-2 lambda) dV_L/dt -> {_fmt(lead)} = "
-        f"{float(lead):.4f} > 0 as t -> 0+, so V_L rises at first (dV_L/dt ~ "
-        f"{float(vdot.subs(T, t0)):.1f} at t = 1e-4 from e = 1 - k_p t)")
+        bool(lead <= 0 and not indefinite and not obstruction.obstructed), reason, text)
 
 
 def paper_fopid_audit(gains: dict | None = None) -> FOPIDAudit:

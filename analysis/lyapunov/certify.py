@@ -8,9 +8,11 @@ pseudo-state system ``D^q x = A x``, ``A`` the companion matrix of ``P(w)``,
 still divides every exponent and stays below 2, so the state is as small as
 possible (``1/(s^1.5 + 1)``: ``q = 1.5``, one state). Then:
 
-* **integer order** (``q = 1``): the Lyapunov equation ``A^T P + P A = -Q``,
-  ``Q = I``, solved exactly over the rationals (sympy) and ``P > 0`` checked by
-  exact LDL^T; with exact Matignon (here: the Hurwitz test) on ``P(w)``;
+* **integer order** (``q = 1``): the Lyapunov equation ``A^T P + P A = -I``
+  solved numerically (Bartels-Stewart), the candidate ``P`` made rational and
+  then verified exactly: ``Q = -(A^T P + P A)`` computed over the rationals and
+  ``P > 0``, ``Q > 0`` checked by exact LDL^T (``Q = I`` when the rational ``P`` is
+  the exact solution); with exact Matignon (here: the Hurwitz test) on ``P(w)``;
 * **commensurate fractional order**: exact Matignon
   (:func:`analysis.lyapunov.exact_matignon`) and the LMI certificate
   (:func:`analysis.lyapunov.lmi_certificate`), plus the eigenvector obstruction
@@ -28,10 +30,12 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 import sympy as sp
 from numpy.typing import NDArray
 
-from .exact import is_positive_definite
+from .budget import check_coefficients, check_degree
+from .exact import dyadic_round, is_positive_definite
 from .matignon import MatignonProof, _bibo, _prove, pseudo_polynomial_exact
 
 __all__ = ["Certificate", "certify", "pseudo_state"]
@@ -57,9 +61,10 @@ class Certificate:
     matignon : MatignonProof
         Exact Matignon verdict (min angular margin in ``.min_margin``).
     P : sympy.Matrix or None
-        Integer route: exact solution of ``A^T P + P A = -Q``.
+        Integer route: the verified rational ``P > 0``.
     Q : sympy.Matrix or None
-        Integer route: ``Q = I``.
+        Integer route: ``Q = -(A^T P + P A) > 0``, exact (``I`` when ``P`` is the
+        exact solution of ``A^T P + P A = -I``).
     lmi : LMICertificate or None
         Fractional route: the LMI certificate.
     obstruction : QuadraticObstruction or None
@@ -154,6 +159,8 @@ def _companion(T: Any):
     q0, coef = pseudo_polynomial_exact(T)
     q, c = _largest_order(q0, coef)
     n = len(c) - 1
+    check_degree(n, "the characteristic polynomial (the state dimension)")
+    check_coefficients(c, "coefficient of the characteristic polynomial")
     if n < 1:
         raise ValueError("T has a constant denominator: there is no state to certify")
     lead = c[-1]
@@ -165,21 +172,73 @@ def _companion(T: Any):
     return A, q, c
 
 
-def _lyapunov_exact(A: list[list[Fraction]]) -> sp.Matrix:
+def _snap(v: float) -> Fraction:
+    return Fraction(v).limit_denominator(10**6)
+
+
+def _numerical_lyapunov(Af: NDArray[np.float64]) -> NDArray[np.float64] | None:
+    with np.errstate(all="ignore"):
+        try:
+            P = scipy.linalg.solve_continuous_lyapunov(Af.T, -np.eye(Af.shape[0]))
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+    return (P + P.T) / 2 if np.all(np.isfinite(P)) else None
+
+
+def _candidates(Af: NDArray[np.float64]):
+    """Rational candidates P: the exact solution if it has short denominators, then the
+    dyadic rounding of the numerical solution for the balanced matrix, mapped back."""
+    n = Af.shape[0]
+    P = _numerical_lyapunov(Af)
+    if P is not None:
+        yield [[_snap(P[min(i, j), max(i, j)]) for j in range(n)] for i in range(n)]
+    # A = T B T^-1, T = diag(sc) with powers of 2: P = T^-1 P_B T^-1 exactly
+    B, (sc, _) = scipy.linalg.matrix_balance(Af, permute=False, separate=True)
+    PB = _numerical_lyapunov(B)
+    if PB is None:
+        return
+    scale = float(np.abs(PB).max()) or 1.0
+    t = [Fraction(float(v)) for v in sc]
+    yield [[dyadic_round(PB[min(i, j), max(i, j)], scale) / (t[i] * t[j]) for j in range(n)]
+           for i in range(n)]
+
+
+def _lyapunov_verified(A: list[list[Fraction]]) -> tuple[sp.Matrix | None, sp.Matrix | None, str]:
+    """``P > 0`` with ``A^T P + P A = -Q``, ``Q > 0``: solved numerically, verified exactly.
+
+    The Lyapunov equation ``A^T P + P A = -I`` is solved in floating point by the
+    Bartels-Stewart algorithm (:func:`scipy.linalg.solve_continuous_lyapunov`;
+    R. H. Bartels and G. W. Stewart, Comm. ACM 15(9), 1972). The candidate is
+    made rational: first with short denominators (if that is the exact solution,
+    ``Q = I``), otherwise solved for ``A`` balanced by an exact diagonal similarity
+    of powers of two (:func:`scipy.linalg.matrix_balance`; B. N. Parlett and
+    C. Reinsch, Numer. Math. 13, 1969), rounded to a dyadic grid ``2^-48``
+    relative to its largest entry and mapped back exactly. Then, exactly over the
+    rationals and for the given ``A``, ``Q = -(A^T P + P A)`` is formed and
+    ``P > 0`` and ``Q > 0`` are checked by exact LDL^T
+    (:func:`analysis.lyapunov.exact.is_positive_definite`).
+    """
+    from .lmi import _add, _mat_mul, _neg, _transpose
+
     n = len(A)
-    As = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in r] for r in A])
-    syms = sp.symbols(f"p0:{n * (n + 1) // 2}")
-    P = sp.zeros(n)
-    k = 0
-    for i in range(n):
-        for j in range(i, n):
-            P[i, j] = P[j, i] = syms[k]
-            k += 1
-    eqs = As.T * P + P * As + sp.eye(n)
-    sol = sp.solve([eqs[i, j] for i in range(n) for j in range(i, n)], syms, dict=True)
-    if not sol:
-        raise ValueError("the Lyapunov equation has no unique solution")
-    return P.subs(sol[0])
+    Af = np.array([[float(v) for v in r] for r in A])
+    if not np.all(np.isfinite(Af)):
+        return None, None, "undecided: A overflows floating point, no numerical candidate"
+    AT = _transpose(A)
+    for k, P in enumerate(_candidates(Af)):
+        Q = _neg(_add(_mat_mul(AT, P), _mat_mul(P, A)))
+        identity = all(Q[i][j] == (i == j) for i in range(n) for j in range(n))
+        if k == 0 and not identity:
+            continue  # the short-denominator guess is used only when it is exact
+        if is_positive_definite(P) and (identity or is_positive_definite(Q)):
+            Ps = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in r] for r in P])
+            Qs = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in r] for r in Q])
+            how = ("A^T P + P A = -I holds exactly" if identity else
+                   "the rationalised numerical P gives Q = -(A^T P + P A) exactly")
+            return Ps, Qs, (f"{how}; P > 0 and Q > 0 by exact LDL^T (numerical "
+                            "Bartels-Stewart solve, verified in exact rational arithmetic)")
+    return None, None, ("undecided: the rationalised numerical Lyapunov solution fails the "
+                        "exact check of P > 0 and A^T P + P A < 0 (numerically marginal)")
 
 
 def certify(T: Any = None, *, loop: Any = None) -> Certificate:
@@ -204,7 +263,11 @@ def certify(T: Any = None, *, loop: Any = None) -> Certificate:
     TypeError
         If neither or both of `T` and `loop` are given.
     ValueError
-        If the orders are not short rationals (use :func:`fotf.stability`).
+        If the orders are not short rationals (use :func:`fotf.stability`), or the
+        state dimension or the exact coefficients exceed the budget
+        (``lyapunov.max_degree``, ``lyapunov.max_coefficient_bits``,
+        ``lyapunov.max_lmi_states``; ``analysis.lyapunov.budget``), checked
+        before any work.
 
     Examples
     --------
@@ -231,12 +294,8 @@ def certify(T: Any = None, *, loop: Any = None) -> Certificate:
         if proof.stable is not True:
             return Certificate(T, "lyapunov", 1.0, Af, False, proof,
                                reason=f"refused: {proof.reason}")
-        P = _lyapunov_exact(A)
-        ok = is_positive_definite([[Fraction(int(sp.fraction(v)[0]), int(sp.fraction(v)[1]))
-                                    for v in P.row(i)] for i in range(P.rows)])
-        reason = ("A^T P + P A = -I solved exactly; P > 0 by exact LDL^T" if ok else
-                  "the exact Lyapunov solution P is not positive definite")
-        return Certificate(T, "lyapunov", 1.0, Af, bool(ok), proof, P=P, Q=sp.eye(len(A)),
+        P, Q, reason = _lyapunov_verified(A)
+        return Certificate(T, "lyapunov", 1.0, Af, P is not None, proof, P=P, Q=Q,
                            reason=reason)
     from .impossibility import quadratic_obstruction
     from .lmi import lmi_certificate

@@ -48,6 +48,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fotf.config import get_default
+
+from .budget import check_lmi_states
 from .exact import cos_sin_interval, dyadic_round, is_positive_definite, to_rational
 
 __all__ = ["LMICertificate", "lmi_certificate"]
@@ -211,9 +214,11 @@ def _solve(A: NDArray, q: float) -> tuple[NDArray, NDArray] | None:
         L = cp.bmat([[s * S, c * D], [-c * D, s * S]])
         cons = [Xr >> np.eye(n), (L + L.T) / 2 << -np.eye(2 * n)]
     prob = cp.Problem(cp.Minimize(cp.trace(Xr)), cons)
+    limit = float(get_default("lyapunov.sdp_time_limit"))
+    options = {"CLARABEL": {"time_limit": limit}, "SCS": {"time_limit_secs": limit}}
     for solver in ("CLARABEL", "SCS"):
         try:
-            prob.solve(solver=solver)
+            prob.solve(solver=solver, **options[solver])
         except cp.error.SolverError:
             continue
         if prob.status in ("optimal", "optimal_inaccurate") and Xr.value is not None:
@@ -255,7 +260,11 @@ def lmi_certificate(
     TypeError
         If `A` is not a real numeric matrix or `q` not a real number.
     ValueError
-        If `A` is not square and finite or `q` is outside ``(0, 2)``.
+        If `A` is not square and finite, `q` is outside ``(0, 2)``, or `A` has more
+        than ``lyapunov.max_lmi_states`` rows (``analysis.lyapunov.budget``;
+        checked before any work). Each solver runs at most
+        ``lyapunov.sdp_time_limit`` seconds (its own time limit); past it the
+        answer is "no certificate" with that reason.
 
     Examples
     --------
@@ -271,6 +280,7 @@ def lmi_certificate(
     A = _check_matrix(A)
     q = _check_order(q)
     n = A.shape[0]
+    check_lmi_states(n)
     if q < 1:
         cond = (f"X = X^* > 0 (complex {n}x{n}), A(rX + conj(rX)) + (rX + conj(rX))^T A^T < 0, "
                 f"r = exp(j(1-q)pi/2), q = {q:g} (Farges, Moze & Sabatier 2010)")
@@ -295,8 +305,11 @@ def lmi_certificate(
                               f"no certificate: {proof.reason}", proof)
     sol = _solve(A, q)
     if sol is None:
-        return LMICertificate(A, q, None, False, nan, nan, cond,
-                              "no certificate: the solver found no feasible X", proof)
+        return LMICertificate(
+            A, q, None, False, nan, nan, cond,
+            "no certificate: the solver found no feasible X within the time limit of "
+            f"{get_default('lyapunov.sdp_time_limit'):g} s per solver (the knob fotf.config "
+            "'lyapunov.sdp_time_limit')", proof)
     Xr_f, Xi_f = sol
     Xr_f = (Xr_f + Xr_f.T) / 2
     Xi_f = (Xi_f - Xi_f.T) / 2

@@ -51,6 +51,7 @@ import sympy as sp
 
 from fotf.config import get_default, register_default
 
+from .budget import Deadline, check_coefficients, check_degree
 from .exact import cos_sin_interval, decimal_rational
 
 __all__ = ["MatignonProof", "RootDisc", "exact_matignon", "pseudo_polynomial_exact"]
@@ -348,6 +349,10 @@ def _power(z: tuple[Fraction, Fraction], k: int) -> tuple[Fraction, Fraction]:
     return re, im
 
 
+#: largest N * degree for which the boundary proof forms det(uI - C^N) exactly
+_BOUNDARY_WORK = 400
+
+
 def _on_boundary(core: list[Fraction], q: Fraction, unsure: list) -> bool:
     """Prove that an undecided root lies exactly on the ray arg w = +-q pi/2.
 
@@ -365,6 +370,8 @@ def _on_boundary(core: list[Fraction], q: Fraction, unsure: list) -> bool:
     m, n = q.numerator, q.denominator
     N = 2 * n
     deg = len(core) - 1
+    if N * deg > _BOUNDARY_WORK:
+        return False  # det(uI - C^N) would have huge coefficients: leave it undecided
     C = [[Fraction(0)] * deg for _ in range(deg)]
     for j in range(deg):
         C[0][j] = -core[deg - 1 - j] / core[deg]
@@ -410,6 +417,9 @@ def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
         coef.pop()
     if all(c == 0 for c in coef):
         raise ValueError("the characteristic polynomial is identically zero")
+    check_degree(len(coef) - 1)
+    check_coefficients(coef, "coefficient of P(w)")
+    deadline = Deadline("lyapunov.time_budget")
     zero = 0
     while coef[zero] == 0:
         zero += 1
@@ -430,6 +440,11 @@ def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
             sides = [_side(x, y, rr, cos_i, sin_i) for (x, y), rr in zip(z, r2, strict=True)]
             if all(s is not None for s in sides) or digits == ladder[-1]:
                 break
+            if deadline.expired():
+                return MatignonProof(
+                    None, q, tuple(coef), (), zero, phi, cos_i, sin_i, float("nan"), digits,
+                    f"undecided: {deadline.reason()} at {digits} digits with a root still "
+                    "not separated from the boundary")
         else:
             return MatignonProof(
                 None, q, tuple(coef), (), zero, phi, cos_i, sin_i, float("nan"), digits,
@@ -460,6 +475,11 @@ def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
             f"unstable (proved): the root w = {d.center:.6g} (disc radius {d.radius:.1e}) has "
             f"|arg w| = {d.arg:.6g} < {crit}",
         )
+    if unsure and deadline.expired():
+        return MatignonProof(
+            None, q, tuple(coef), tuple(discs), 0, phi, cos_i, sin_i, min_margin, digits,
+            f"undecided: {deadline.reason()} before the boundary test of w = "
+            f"{unsure[0].center:.6g}")
     if unsure and (q == 1 and _imaginary_axis_root(core) or _on_boundary(core, q, exact_unsure)):
         d = unsure[0]
         return MatignonProof(
@@ -504,7 +524,12 @@ def exact_matignon(G: Any) -> MatignonProof:
     Raises
     ------
     ValueError
-        If the orders are not short rationals (use :func:`fotf.stability`).
+        If the orders are not short rationals (use :func:`fotf.stability`), or the
+        degree of ``P(w)`` or the length of its exact coefficients exceeds the
+        budget (``lyapunov.max_degree``, ``lyapunov.max_coefficient_bits``; see
+        ``analysis.lyapunov.budget``), checked before any work. The root
+        refinement stops after ``lyapunov.time_budget`` seconds with an undecided
+        verdict.
 
     Examples
     --------

@@ -20,8 +20,10 @@ paper's gains (:data:`uam.paper.GAINS`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
+import numpy as np
 import sympy as sp
 
 from .exact import decimal_rational
@@ -224,8 +226,11 @@ def paper_pid(gains: dict | None = None) -> PIDArgument:
 
     Raises
     ------
+    TypeError
+        If a gain is not a real number.
     ValueError
-        If `gains` has other keys.
+        If `gains` has other keys, a gain is not finite, ``kd = -1`` (``1 + kd = 0``)
+        or ``kp = 0`` / ``ki = 0`` (the Lyapunov equation then has no solution).
 
     Examples
     --------
@@ -242,7 +247,21 @@ def paper_pid(gains: dict | None = None) -> PIDArgument:
     for k, v in (gains or {}).items():
         if k not in vals:
             raise ValueError(f"gains keys must be among ['kd', 'ki', 'kp'], got {k!r}")
+        if isinstance(v, bool) or not isinstance(v, int | float | np.integer | np.floating):
+            raise TypeError(f"gains[{k!r}] must be a real number, got {type(v).__name__}")
+        if not math.isfinite(float(v)):
+            raise ValueError(f"gains[{k!r}] must be finite, got {v}")
         vals[k] = v
+    exact = {k: decimal_rational(v) for k, v in vals.items()}
+    if exact["kd"] == -1:
+        raise ValueError("gains['kd'] must not be -1: 1 + kd = 0 makes the loop singular "
+                         "(e' = -(kp e + ki z)/(1 + kd) is undefined)")
+    for k, why in (("kp", "the eigenvalues +-j sqrt(ki/(1 + kd)) sum to 0"),
+                   ("ki", "A has the eigenvalue 0")):
+        if exact[k] == 0:
+            raise ValueError(f"gains[{k!r}] must be nonzero: with {k} = 0 the Lyapunov "
+                             f"equation A^T P + P A = -I has no solution ({why}), so no "
+                             "P_paper exists")
     e, z = sp.symbols("e z")
     kp, ki, kd = sp.symbols("k_p k_i k_d")
     f = [-(kp * e + ki * z) / (1 + kd), e]
@@ -285,10 +304,9 @@ def paper_pid(gains: dict | None = None) -> PIDArgument:
         cases.append(((s1, s2), p_ok, r_ok))
     coincide = all(p is not None and p == r for _, p, r in cases)
     reduced = routh if coincide else conds
-    num = {kp: decimal_rational(vals["kp"]), ki: decimal_rational(vals["ki"]),
-           kd: decimal_rational(vals["kd"])}
-    num = {k: sp.Rational(v.numerator, v.denominator) for k, v in num.items()}
-    P_paper = P.subs(num).applyfunc(sp.nsimplify)
+    num = {sym: sp.Rational(exact[k].numerator, exact[k].denominator)
+           for sym, k in ((kp, "kp"), (ki, "ki"), (kd, "kd"))}
+    P_paper = P.subs(num).applyfunc(sp.cancel)  # exact rationals: nothing is rounded
     return PIDArgument(
         check=res, vector_check=vec, V=V, Vdot=res.Vdot, vdot_matches_paper=bool(matches),
         invariant_set=sol,

@@ -107,3 +107,36 @@ def test_bad_gains():
         paper_fopid_audit({"lam": 1.5})
     with pytest.raises(ValueError, match="gains keys"):
         paper_fopid_audit({"kq": 1.0})
+
+
+# --- issue 21: the K's and (23) judged at the given gains, reasons that match the verdict ---
+
+
+@pytest.mark.parametrize("zero", ["kd", "ki"])
+def test_zero_gain_makes_a_K_vanish(zero):
+    res = paper_fopid_audit({zero: 0})
+    step = next(s for s in res.steps if s.step == "(26)->(27)")
+    # K_zd = kd^2 + kd (1 + kp)/2 + ki kd/2 and K_zi = ki kd/2, computed here
+    g = {**GAINS, zero: 0}
+    k_zd = g["kd"] ** 2 + g["kd"] * (1 + g["kp"]) / 2 + g["ki"] * g["kd"] / 2
+    k_zi = g["ki"] * g["kd"] / 2
+    assert min(k_zd, k_zi) == 0
+    assert step.holds is False and "K_zi = 0" in step.reason
+
+
+def test_kd_zero_step_23_reason_matches_verdict():
+    res = paper_fopid_audit({"kd": 0})
+    step = next(s for s in res.steps if s.step == "(23)")
+    # with kd = 0, (23) is -kp e^2 <= 0: negative semidefinite, not indefinite
+    assert step.holds is True and "indefinite" not in step.reason
+    concl = res.steps[-1]
+    assert "(23) is indefinite" not in concl.reason
+
+
+def test_large_kp_finishes():
+    import time
+
+    t0 = time.monotonic()
+    res = paper_fopid_audit({"kp": 1e6})
+    assert time.monotonic() - t0 < 60
+    assert res.stability.stable is not None

@@ -76,3 +76,71 @@ def test_irrational_orders_refused_with_the_route_that_applies():
     with pytest.raises(ValueError, match="use fotf.stability"):
         certify(G)
     assert fotf.stability(G).stable  # the floating-point route does apply
+
+
+# --- issue 21: size guards before the work, large reasonable cases in seconds ---
+
+
+def _refused_fast(fn, arg, knob):
+    import time
+
+    t0 = time.monotonic()
+    with pytest.raises(ValueError, match=knob):
+        fn(arg)
+    assert time.monotonic() - t0 < 1.0
+
+
+@pytest.mark.parametrize("system", ["1/(s^1000+1)", "1/(s^100.5+1)", "1/(s^0.99+s^0.01+1)"])
+def test_degree_guard_refuses_up_front(system):
+    from analysis.lyapunov import exact_matignon
+
+    _refused_fast(certify, system, "lyapunov.max_degree")
+    _refused_fast(exact_matignon, system, "lyapunov.max_degree")
+
+
+def test_coefficient_guard():
+    _refused_fast(certify, "1/(s + 1e-200)", "lyapunov.max_coefficient_bits")
+
+
+def test_twenty_state_integer_loop_in_seconds():
+    import time
+    from fractions import Fraction
+    from math import comb
+
+    from analysis.lyapunov.exact import is_positive_definite
+
+    t0 = time.monotonic()
+    cert = certify("1/(s+1)^20")
+    assert time.monotonic() - t0 < 10
+    assert cert.certified and cert.route == "lyapunov"
+    # independent exact re-check of the reported P and Q on the companion matrix
+    n = 20
+    A = sp.zeros(n)
+    for j in range(n):
+        A[0, j] = -comb(n, j + 1)
+    for i in range(1, n):
+        A[i, i - 1] = 1
+    P = cert.P
+    assert sp.expand(A.T * P + P * A + cert.Q) == sp.zeros(n)
+
+    def frac(M):
+        return [[Fraction(int(v.p), int(v.q)) for v in M.row(i)] for i in range(n)]
+
+    assert is_positive_definite(frac(P)) and is_positive_definite(frac(cert.Q))
+
+
+def test_sdp_has_a_time_limit():
+    import time
+
+    from fotf.config import reset_defaults, set_defaults
+
+    set_defaults(lyapunov__sdp_time_limit=0.5)
+    try:
+        t0 = time.monotonic()
+        cert = certify("1/(s^0.5+1)^20")
+        took = time.monotonic() - t0
+    finally:
+        reset_defaults()
+    assert took < 15
+    assert cert.matignon.stable is True
+    assert cert.certified is False or cert.lmi.verified

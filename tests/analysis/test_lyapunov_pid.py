@@ -65,3 +65,32 @@ def test_routh_third_order_known_condition():
 def test_unknown_gain_key():
     with pytest.raises(ValueError, match="gains keys"):
         paper_pid({"kx": 1.0})
+
+
+# --- issue 21: P_paper exact at any gains, refusals where no P exists ---
+
+
+def _exact_residual(P, kp, ki, kd):
+    c = 1 + kd
+    A = sp.Matrix([[-kp / c, -ki / c], [1, 0]])
+    return sp.simplify(A.T * P + P * A + sp.eye(2))
+
+
+def test_huge_kp_keeps_P_exact():
+    res = paper_pid({"kp": 1e40})
+    P = res.P_paper
+    g = {k: sp.Rational(str(v)) for k, v in GAINS.items() if k in ("ki", "kd")}
+    assert P[0, 0] != 0 and P.det() != 0
+    assert _exact_residual(P, sp.Integer(10) ** 40, g["ki"], g["kd"]) == sp.zeros(2)
+
+
+@pytest.mark.parametrize("gains, word", [({"kd": -1}, "kd"), ({"kp": 0}, "kp"),
+                                         ({"ki": 0}, "ki"), ({"kp": float("nan")}, "kp")])
+def test_refuses_where_no_P_exists(gains, word):
+    with pytest.raises(ValueError, match=word):
+        paper_pid(gains)
+
+
+def test_rejects_non_numeric_gain():
+    with pytest.raises(TypeError, match="kp"):
+        paper_pid({"kp": "1"})
