@@ -145,7 +145,8 @@ def mittag_leffler(
     -----
     **Supported region and accuracy.** ``0 < alpha <= 2.5``, ``0 < gamma <= 3``,
     ``beta <= 5`` and ``beta >= -2.5`` (``gamma <= 1``), ``-1`` (``gamma <= 2``),
-    ``0.5`` (``gamma <= 3``), any finite `z`. There every returned value is within
+    ``0.5`` (``gamma <= 3``), any finite `z` (for ``gamma != 1``: :math:`|z|^{1/\alpha}
+    \le 250`, see below). There every returned value is within
     :math:`5 \cdot 10^{-11} \max(1, |E|)` of the exact one (verified against mpmath
     on a grid of parameters including the region's edges, with :math:`|z|` up to 200
     and :math:`|z|^{1/\alpha}` up to 250, plus the larger arguments of the test
@@ -153,6 +154,16 @@ def mittag_leffler(
     ``gamma``, ``gamma`` near 3); typically the
     error is about :math:`10^{-14}` relative to the value (absolute, about
     :math:`10^{-16}`, where the value is exponentially small, e.g. :math:`E_1(-30)`).
+    For large :math:`|z|` the value is dominated by the residues
+    :math:`s^{1-\beta} e^{s}/\alpha` at the poles :math:`s^\alpha = z`, whose phase
+    :math:`\mathrm{Im}\, s` is large (``E_2(-x) = cos(sqrt(x))``): for ``gamma = 1``
+    they are formed in extended precision (mpmath, about :math:`\log_{10}|s|` extra
+    digits) from the exact double `z`, so the bound holds for every finite `z`
+    (checked up to :math:`|z| = 10^{300}` for ``alpha = 2``). For integer
+    ``gamma > 1`` the residues come from a double-precision circle rule, whose phase
+    error grows like :math:`|z|^{1/\alpha}` units in the last place: the bound is met
+    for :math:`|z|^{1/\alpha} \le 250` (the verified grid) and degrades
+    proportionally beyond it.
     Outside the region ``ValueError`` is raised instead of returning a value: large
     ``gamma`` makes the poles of the Laplace transform of high order and the contour
     integral cancel catastrophically (``E^{21}_{0.7,15}(0.5)`` came out as -8.3, not
@@ -303,19 +314,17 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
     """Garrappa's inversion of s^(alpha*gamma - beta) / (s^alpha - z)^gamma at t = 1."""
     log_epsilon = _LOG_EPSILON
     theta = math.atan2(z.imag, z.real)
-    az = abs(z)
     # singularities s^alpha = z on the principal sheet: |theta + 2 k pi| < alpha pi
     kmin = math.ceil(-alpha / 2 - theta / (2 * math.pi))
     kmax = math.floor(alpha / 2 - theta / (2 * math.pi))
-    angles = [(theta + 2 * k * math.pi) / alpha for k in range(kmin, kmax + 1)]
-    s_star = [
-        az ** (1 / alpha) * complex(math.cos(a), math.sin(a))
-        for a in angles
-        if abs(a) < math.pi
-    ]
+    branches = [k for k in range(kmin, kmax + 1)
+                if abs((theta + 2 * k * math.pi) / alpha) < math.pi]
+    s_star = [_pole(z, k, alpha) for k in branches]
     phi = [(s.real + abs(s)) / 2 for s in s_star]
     order = sorted(range(len(s_star)), key=lambda i: phi[i])
     s_star = [s_star[i] for i in order if phi[i] > 1e-15]
+    branch_of = {s_star_i: branches[i] for i, s_star_i in zip(
+        [i for i in order if phi[i] > 1e-15], s_star, strict=True)}
     phi = [phi[i] for i in order if phi[i] > 1e-15]
     # for integer gamma the singularities s^alpha = z are poles (of order gamma)
     residues_allowed = float(gamma).is_integer()
@@ -375,7 +384,7 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
         for sj in s_all[j + 1 :]:
             if gamma == 1.0:
                 # residue of e^s s^(alpha - beta) / (s^alpha - z) at s^alpha = z
-                residues += sj ** (1 - beta) * np.exp(sj) / alpha
+                residues += _simple_residue(z, branch_of[sj], alpha, beta)
             else:
                 residues += _residue_on_circle(sj, s_all, z, alpha, beta, gamma)
         result = complex(integral + residues)
@@ -385,6 +394,30 @@ def _lt_inversion(z: complex, alpha: float, beta: float, gamma: float) -> comple
             f"(alpha = {alpha}, beta = {beta}, gamma = {gamma})"
         )
     return result
+
+
+def _pole(z: complex, k: int, alpha: float) -> complex:
+    """The singularity ``s = |z|^(1/alpha) e^{j (arg z + 2 k pi)/alpha}`` (double)."""
+    a = (math.atan2(z.imag, z.real) + 2 * k * math.pi) / alpha
+    return abs(z) ** (1 / alpha) * complex(math.cos(a), math.sin(a))
+
+
+def _simple_residue(z: complex, k: int, alpha: float, beta: float) -> complex:
+    """Residue ``s^(1-beta) e^s / alpha`` at the simple pole ``s^alpha = z`` of branch `k`.
+
+    The pole and the exponential are formed in extended precision (mpmath, with
+    about ``log10 |s|`` extra digits) from the exact double `z`: ``e^s`` has
+    condition number ``|s|``, so in double precision the phase of ``e^{j Im s}``
+    would be off by ``|s|`` units in the last place (5.7e-11 for ``E_2(-10^12)``).
+    """
+    import mpmath
+
+    extra = max(0, int(math.log10(max(abs(z), 1.0)) / alpha)) + 10
+    with mpmath.workdps(17 + extra):
+        zm = mpmath.mpc(z.real, z.imag)
+        log_s = (mpmath.log(abs(zm)) + 1j * (mpmath.arg(zm) + 2 * k * mpmath.pi)) / alpha
+        value = mpmath.exp(log_s * (1 - beta) + mpmath.exp(log_s)) / alpha
+        return complex(value)
 
 
 def _residue_on_circle(

@@ -1,5 +1,7 @@
 """Mittag-Leffler functions against mpmath, closed forms and identities."""
 
+import math
+
 import mpmath as mp
 import numpy as np
 import pytest
@@ -261,3 +263,35 @@ def test_series_does_not_stop_at_a_pole_of_gamma():
     # alpha k + beta = 0 at k = 10 made a term vanish and the sum stop (error 1e-3)
     value = mittag_leffler(0.49, 0.1, -1.0, 1.0)
     assert relerr(value, ml_series(0.49, 0.1, -1.0, 1.0)) <= 1e-14
+
+
+# --- issue 21: the 5e-11 promise for large |z| (the residues' phase in extended precision) ---
+
+
+def _cos_sqrt(x):
+    with mp.workdps(40 + int(math.log10(x))):
+        return float(mp.cos(mp.sqrt(mp.mpf(x))))
+
+
+@pytest.mark.parametrize("x", [1e12, 1e16, 1e20, 3.7e13, 1e300])
+def test_alpha_two_large_negative_argument(x):
+    # E_2(-x) = cos(sqrt(x)) at the exact double x
+    assert abs(float(mittag_leffler(-x, 2.0)) - _cos_sqrt(x)) < 5e-11
+
+
+def test_alpha_two_random_large_arguments():
+    rng = np.random.default_rng(21)
+    for x in 10.0 ** rng.uniform(6, 22, 25):
+        with mp.workdps(60):
+            sq = mp.sqrt(mp.mpf(x))
+            sinc = float(mp.sin(sq) / sq)
+        assert abs(float(mittag_leffler(-x, 2.0)) - _cos_sqrt(x)) < 5e-11
+        # E_{2,2}(-x) = sin(sqrt x)/sqrt x
+        assert abs(float(mittag_leffler(-x, 2.0, 2.0)) - sinc) < 5e-11
+
+
+@pytest.mark.parametrize("y", [1e8, 1e12, 1e15])
+def test_exponential_on_the_imaginary_axis(y):
+    with mp.workdps(40):
+        ref = complex(mp.exp(mp.mpc(0, y)))
+    assert abs(complex(mittag_leffler(1j * y, 1.0)) - ref) < 5e-11
