@@ -56,6 +56,7 @@ the encirclement count of an FOTF's curve is therefore not a stability test (use
 from __future__ import annotations
 
 import contextlib
+import copy
 import math
 from collections.abc import Iterator, Sequence
 from typing import Any
@@ -139,6 +140,22 @@ def _check_limits(omega_limits: Any) -> tuple[float, float]:
             f"omega_limits must be (low, high) with 0 < low < high, got {omega_limits!r}"
         )
     return float(lim[0]), float(lim[1])
+
+
+#: matplotlib's log axes overflow (ticks at 10^decade) past about 10^+-250
+_PLOT_RANGE = (1e-200, 1e200)
+
+
+def _check_plot_range(grid: np.ndarray | None) -> None:
+    """Refuse plot frequencies that matplotlib's log axis cannot draw."""
+    if grid is None or grid.size == 0:
+        return
+    lo, hi = float(np.min(grid)), float(np.max(grid))
+    if lo < _PLOT_RANGE[0] or hi > _PLOT_RANGE[1]:
+        raise ValueError(
+            f"omega / omega_limits of a plot must lie within [{_PLOT_RANGE[0]:g}, "
+            f"{_PLOT_RANGE[1]:g}] rad/s (matplotlib's logarithmic axis overflows beyond), "
+            f"got the range [{lo:g}, {hi:g}]; frequency_response takes any positive range")
 
 
 def _check_num(omega_num: Any) -> int:
@@ -274,6 +291,10 @@ def _response(item: Any, grid: np.ndarray | None, given: bool, squeeze: Any = No
     if isinstance(item, FOTF):
         return item.frequency_response(grid, squeeze=squeeze, name=item.name)
     if isinstance(item, control.FrequencyResponseData):
+        if getattr(item, "sysname", None) is None:
+            # python-control titles and labels plots by sysname, which an FRD may lack
+            item = copy.copy(item)
+            item.sysname = item.name
         return item
     if control.isdtime(item, strict=True) and not given:
         grid = grid[grid < math.pi / item.dt]  # python-control stops at pi/dt
@@ -406,6 +427,7 @@ def bode_plot(
     """
     items, _ = _as_list(data)
     grid, given = _grid(items, omega, omega_limits, omega_num, Hz)
+    _check_plot_range(grid)
     responses = [_response(item, grid, given) for item in items]
     models = {}
     if display_margins:
@@ -474,6 +496,7 @@ def nichols_plot(
     """
     items, _ = _as_list(data)
     grid, given = _grid(items, omega, omega_limits, omega_num, None)
+    _check_plot_range(grid)
     responses = [_response(item, grid, given) for item in items]
     return control.nichols_plot(responses, None, *fmt, ax=ax, label=label, **kwargs)
 
@@ -531,6 +554,7 @@ def nyquist_plot(
     """
     items, _ = _as_list(data)
     grid, given = _grid(items, omega, omega_limits, omega_num, None, fpd=2)
+    _check_plot_range(grid)
     response_kw = {key: kwargs.pop(key) for key in _NYQUIST_RESPONSE_KEYS if key in kwargs}
     response_kw.setdefault("warn_encirclements", False)
     if grid is None:

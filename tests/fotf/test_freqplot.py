@@ -249,3 +249,23 @@ def test_fopid_and_lti_methods_route_to_the_fotf_plots(G):
             np.ravel(via_function.lines)[0][0].get_xydata(),
         )
         plt.close("all")
+
+
+# --- issue 21: an unnamed FRD plots; absurd ranges are refused before matplotlib overflows ---
+
+
+def test_bode_plot_of_an_unnamed_frd():
+    frd = control.frd([1, 0.5], [1.0, 10.0])
+    cplt = fotf.bode_plot(frd)
+    mag = cplt.lines[0, 0][0].get_ydata()
+    assert np.allclose(mag, [1.0, 0.5])
+    assert cplt.lines[0, 0][0].get_label() == frd.name
+    plt.close("all")
+
+
+@pytest.mark.parametrize("plot", [fotf.bode_plot, fotf.nichols_plot, fotf.nyquist_plot])
+def test_plot_refuses_a_range_matplotlib_cannot_draw(plot):
+    G = fotf.fotf("1/(s^0.5 + 1)")
+    with pytest.raises(ValueError, match="omega"):
+        plot(G, omega_limits=(1e-300, 1e300))
+    plt.close("all")
