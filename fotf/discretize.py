@@ -60,6 +60,10 @@ __all__ = ["DiscretizationInfo", "discretize", "discretize_ss"]
 register_default("discretize.method", "tustin_ss")
 register_default("discretize.cfe_order", 5)
 register_default("discretize.series_order", 200)
+#: largest delay in samples (each sample is one state of a dense shift register)
+register_default("discretize.max_delay_steps", 2000)
+#: largest series / Pade order of the direct methods (the FIR has order + 1 taps)
+register_default("discretize.max_order", 100_000)
 register_default("discretize.rtol", 1e-4)
 #: the default discretisation must be this accurate (relative) over its accuracy band
 register_default("discretize.band_rtol", 2e-2)
@@ -530,6 +534,11 @@ def discretize(
         )
     key = "discretize.cfe_order" if method.startswith("cfe") else "discretize.series_order"
     order = _check_int(get_default(key, order), "order", 1)
+    top = int(get_default("discretize.max_order"))
+    if order > top:
+        raise ValueError(
+            f"order must be at most {top} for method {method!r} (the knob fotf.config "
+            f"'discretize.max_order'; the series has order + 1 terms), got {order}")
     Hd = _direct(G, dt, method, order, steps)
     try:
         err_band = _accuracy_band(dt)
@@ -544,6 +553,12 @@ def discretize(
 def _delay_steps(G: Any, dt: float) -> tuple[int, bool]:
     """Delay in whole samples and whether it is (to 1e-9) a whole number of samples."""
     steps = G.delay / dt
+    top = int(get_default("discretize.max_delay_steps"))
+    if not steps <= top:
+        raise ValueError(
+            f"delay / dt = {G.delay:g} / {dt:g} = {steps:.6g} samples exceeds the limit {top} "
+            "(each sample is one state or tap; the knob fotf.config "
+            "'discretize.max_delay_steps'); use a larger dt or a Pade model of the delay")
     whole = abs(steps - round(steps)) <= 1e-9 * max(1.0, steps)
     return round(steps), whole
 

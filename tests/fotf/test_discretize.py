@@ -368,3 +368,36 @@ def test_long_whole_sample_delay_is_a_shift_register():
     w = np.array([0.01, 0.5, 3.0, 30.0])
     np.testing.assert_allclose(_resp(Sd, w), _resp(S0, w) * np.exp(-0.3j * w), rtol=1e-9)
     assert Sd.fotf_info.error == S0.fotf_info.error
+
+
+# --- issue 21: sizes refused up front instead of a MemoryError or a minute-long FIR ---
+
+
+def _refused_fast(call, match):
+    import time
+
+    t0 = time.monotonic()
+    with pytest.raises(ValueError, match=match):
+        call()
+    assert time.monotonic() - t0 < 1.0
+
+
+def test_huge_delay_refused_before_allocating():
+    G = fotf.fotf("exp(-1e6*s)")
+    _refused_fast(lambda: fotf.discretize(G, 0.01), "discretize.max_delay_steps")
+    _refused_fast(lambda: fotf.discretize_ss(G / fotf.fotf("s + 1"), 0.01),
+                  "discretize.max_delay_steps")
+
+
+def test_delay_just_past_the_limit_is_refused():
+    from fotf.config import get_default
+
+    top = get_default("discretize.max_delay_steps")
+    G = fotf.fotf(f"exp(-{(top + 1) * 0.01}*s)")
+    _refused_fast(lambda: fotf.discretize(G, 0.01, method="gl"), "max_delay_steps")
+
+
+def test_huge_series_order_refused():
+    G = fotf.fotf("s^0.5")
+    _refused_fast(lambda: fotf.discretize(G, 0.01, method="gl", order=10**8),
+                  "discretize.max_order")
