@@ -20,6 +20,11 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.signal import fftconvolve
 from scipy.special import gamma as gamma_fn
 
+from .config import get_default, register_default
+
+#: largest number of time steps (each calls f once or more, about 0.3 ms per step)
+register_default("fde.max_steps", 100_000)
+
 from .laplace import _check_timepts
 
 __all__ = ["FDEResult", "solve_fde"]
@@ -234,7 +239,9 @@ def solve_fde(
         numbers (``None``, a string, complex values); the message names the function,
         what it returned and the time.
     ValueError
-        For invalid argument values (each message names the argument).
+        For invalid argument values (each message names the argument), and for
+        more than ``fde.max_steps`` steps (default 100 000, about 30 s; the
+        :mod:`fotf.config` knob), refused before any step is taken.
     RuntimeError
         If the solution becomes non-finite or Newton's method fails to converge.
 
@@ -270,6 +277,12 @@ def solve_fde(
         raise TypeError(f"jac must be callable as jac(t, y), got {type(jac).__name__}")
     alpha_arr = _check_alpha(alpha)
     t, h = _check_grid(timepts)
+    top = int(get_default("fde.max_steps"))
+    if t.size - 1 > top:
+        raise ValueError(
+            f"timepts has {t.size - 1} steps, above the limit {top} (the knob fotf.config "
+            "'fde.max_steps'; each step calls f and costs about 0.3 ms): use fewer time "
+            "points")
     y0_arr = np.asarray(y0)
     if alpha_arr.size == 1 and y0_arr.ndim >= 1 and y0_arr.shape[-1] > 1:
         alpha_arr = np.full(y0_arr.shape[-1], alpha_arr[0])

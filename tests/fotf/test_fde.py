@@ -244,3 +244,17 @@ def test_jac_returning_none_names_jac():
     with pytest.raises(TypeError, match=r"jac\(t, y\) must return real numbers"):
         solve_fde(lambda t, y: -y, 0.5, 1.0, np.linspace(0, 1, 11), method="trapezoidal",
                   jac=lambda t, y: None)
+
+
+def test_step_count_past_the_limit_is_refused_up_front():
+    # issue 21: a 1e6-step grid ran for minutes; it is refused before f is called
+    import time
+
+    from fotf.config import get_default
+
+    calls = []
+    n = get_default("fde.max_steps") + 1
+    t0 = time.monotonic()
+    with pytest.raises(ValueError, match="fde.max_steps"):
+        solve_fde(lambda t, y: calls.append(t) or -y, 0.5, 1.0, np.linspace(0, 1, n + 1))
+    assert time.monotonic() - t0 < 1.0 and not calls
