@@ -5,7 +5,7 @@ objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 """
 
 from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
-from .loop import LoopReport, Margins, axis_loop, loop_report
+from .loop import Loop, LoopReport, Margins, NoCertificate, axis_loop, loop_report
 from .loopplots import (
     critical_nyquist_plot,
     margin_bode_plot,
@@ -20,7 +20,9 @@ from .sweeps import SweepError, sweep
 from .tuning import TuneResult, tune
 
 __all__ = [
+    "Loop",
     "LoopReport",
+    "NoCertificate",
     "Margins",
     "ReportResult",
     "Section",

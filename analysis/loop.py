@@ -23,15 +23,20 @@ import math
 import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 import fotf
-from fotf import FOTF, StabilityResult
-from fotf.parse import _to_fotf
+from fotf import FOPID, FOTF, StabilityResult
 
 __all__ = [
+    "Loop",
+    "NoCertificate",
+    "controller_name",
+    "controller_params",
+    "one_line",
     "Margins",
     "LoopReport",
     "axis_loop",
@@ -469,3 +474,639 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
             term = f"{c:g}" + (f" {power}" if power else "")
         parts.append(term)
     return " + ".join(parts).replace("+ -", "- ")
+
+
+# ------------------------------------------------------------------ the loop object
+def _to_fotf(x: Any, name: str) -> FOTF:
+    """:func:`fotf.fotf` with the error naming the argument `name`."""
+    if isinstance(x, FOTF):
+        return x
+    try:
+        return fotf.fotf(x)
+    except TypeError as err:
+        raise TypeError(f"{name}: {err}") from None
+    except ValueError as err:
+        raise ValueError(f"{name}: {err}") from None
+
+
+def _is_fixed_system(x: Any) -> bool:
+    """A controller given as a fixed system (no parameters): FOTF, string, number, LTI."""
+    import control
+
+    return isinstance(x, (FOTF, str, numbers.Number, control.LTI)) and not isinstance(x, bool)
+
+
+def _controller_fotf(controller: Any) -> FOTF:
+    if _is_fixed_system(controller):
+        return _to_fotf(controller, "controller")
+    try:
+        to_fotf = controller.to_fotf
+    except AttributeError:
+        raise TypeError(
+            "controller must be a controller object (with to_fotf(), e.g. fotf.FOPID) or a "
+            f"fixed system (FOTF, string, number, python-control TF), got "
+            f"{type(controller).__name__}"
+        ) from None
+    return _to_fotf(to_fotf(), "controller.to_fotf()")
+
+
+def _fopid_params(c: FOPID) -> dict[str, float]:
+    if c.lam == 1.0 and c.mu == 1.0:
+        p = {"kp": c.kp, "ki": c.ki, "kd": c.kd}
+    else:
+        p = {"kp": c.kp, "ki": c.ki, "kd": c.kd, "lam": c.lam, "mu": c.mu}
+    if c.N is not None:
+        p["N"] = c.N
+    return p
+
+
+def controller_params(controller: Any) -> dict[str, float]:
+    """The free parameters of a controller (``{}`` for a fixed system).
+
+    Parameters
+    ----------
+    controller : controller object or fixed system
+        See :class:`Loop`.
+
+    Returns
+    -------
+    dict of str to float
+        ``controller.params``; for a :class:`fotf.FOPID` without that property its
+        gains, and its orders unless it is an integer PID.
+
+    Examples
+    --------
+    >>> from fotf import FOPID
+    >>> from analysis.loop import controller_params
+    >>> controller_params(FOPID.pid(3, 0.1, 1))
+    {'kp': 3.0, 'ki': 0.1, 'kd': 1.0}
+    """
+    if _is_fixed_system(controller):
+        return {}
+    try:
+        return dict(controller.params)
+    except AttributeError:
+        if isinstance(controller, FOPID):  # until fotf.FOPID follows the protocol
+            return _fopid_params(controller)
+        raise TypeError(
+            f"controller {type(controller).__name__} has no params: it is not a "
+            "controller object"
+        ) from None
+
+
+def controller_name(controller: Any) -> str:
+    """Readable name of a controller, e.g. ``"FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8"``.
+
+    Parameters
+    ----------
+    controller : controller object or fixed system
+        See :class:`Loop`.
+
+    Returns
+    -------
+    str
+        ``controller.name``; for a :class:`fotf.FOPID` without it, the family and
+        its parameters; for a fixed system ``C = (num)/(den)``.
+
+    Examples
+    --------
+    >>> from fotf import FOPID
+    >>> from analysis.loop import controller_name
+    >>> controller_name(FOPID(3, 0.1, 1, 0.1, 0.8))
+    'FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8'
+    >>> controller_name("2")
+    'C = (2)/(1)'
+    """
+    if _is_fixed_system(controller):
+        return f"C = {one_line(_to_fotf(controller, 'controller'))}"
+    try:
+        return str(controller.name)
+    except AttributeError:
+        if not isinstance(controller, FOPID):
+            raise TypeError(
+                f"controller {type(controller).__name__} has no name: it is not a "
+                "controller object"
+            ) from None
+    p = _fopid_params(controller)
+    family = "FOPID" if "lam" in p else "PID"
+    names = {"lam": "λ", "mu": "μ"}
+    return family + " " + ", ".join(f"{names.get(k, k)}={v:g}" for k, v in p.items())
+
+
+def one_line(G: FOTF) -> str:
+    """``(num)/(den)`` on one line, for captions, names and tables.
+
+    Parameters
+    ----------
+    G : FOTF
+        The system (its delay, if any, is written as a factor ``exp(-tau s)``).
+
+    Returns
+    -------
+    str
+        E.g. ``"(2)/(s^1.5 + 1)"``.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> from analysis.loop import one_line
+    >>> one_line(fotf.fotf("2/(s^1.5 + 1)"))
+    '(2)/(s^1.5 + 1)'
+    >>> one_line(fotf.fotf("exp(-0.5*s)/s"))
+    'exp(-0.5 s) (1)/(s)'
+    """
+    if not isinstance(G, FOTF):
+        raise TypeError(f"G must be an FOTF, got {type(G).__name__}")
+    low = min(0.0, float(G.num_orders.min()), float(G.den_orders.min()))
+    text = (
+        f"({pseudo_polynomial(G.num, G.num_orders - low)})/"
+        f"({pseudo_polynomial(G.den, G.den_orders - low)})"
+    )
+    return f"exp(-{G.delay:g} s) {text}" if G.delay else text
+
+
+_ONE = FOTF([1.0], [0.0], [1.0], [0.0])
+
+
+@dataclass(frozen=True)
+class NoCertificate:
+    """Why :meth:`Loop.certificate` gives no Lyapunov certificate (the answer is undecided).
+
+    Parameters
+    ----------
+    reason : str
+        Plain-language explanation.
+
+    Examples
+    --------
+    >>> from analysis.loop import NoCertificate
+    >>> bool(NoCertificate("delay")), NoCertificate("delay").certified
+    (False, False)
+    """
+
+    reason: str
+    certified: bool = False
+    route: str = "none"
+
+    def __bool__(self) -> bool:
+        return False
+
+    def __str__(self) -> str:
+        return f"NOT certified (no Lyapunov route): {self.reason}"
+
+
+class Loop:
+    r"""A controller in unity negative feedback around a plant: ``L = C P``.
+
+    Every quantity of the loop comes from here, on the exact (fractional,
+    possibly delayed) responses: the open loop ``L``, the closed loop
+    ``T = L/(1 + L)``, the sensitivity ``S = 1/(1 + L)``, the margins
+    (:func:`fotf.stability_margins`), the peaks ``Ms = sup |S|`` and
+    ``Mt = sup |T|`` (:func:`fotf.hinf_norm`), the bandwidth of ``T``, time
+    responses (numerical Laplace inversion), the stability verdict and the
+    :mod:`analysis.lyapunov` certificate.
+
+    Parameters
+    ----------
+    plant : FOTF, str, control.TransferFunction, control.StateSpace or float
+        Anything :func:`fotf.fotf` accepts, with an input delay if needed
+        (``"exp(-0.2*s)/(s^1.5 + 1)"``).
+    controller : controller object or fixed system
+        A controller object (:class:`fotf.FOPID` or any object with ``to_fotf()``
+        and the controller protocol: ``params``, ``with_params(**changes)``,
+        ``name``), or a fixed system (FOTF, string, number, python-control TF).
+    name : str, optional
+        Label of the loop in tables and headings; default the controller's name
+        and the plant, ``"FOPID kp=3, ... on P = (1)/(s)"``.
+
+    Raises
+    ------
+    TypeError
+        If `plant` is not something :func:`fotf.fotf` accepts, `controller` is
+        neither a controller object nor a system, or `name` is not a string.
+    ValueError
+        If the plant or the controller is the zero system.
+
+    Examples
+    --------
+    The paper's FOPID around the kinematic axis ``1/s``:
+
+    >>> from fotf import FOPID
+    >>> from analysis import Loop
+    >>> loop = Loop(plant="1/s", controller=FOPID(3, 0.1, 1, 0.1, 0.8))
+    >>> print(loop.L)
+    s^0.9 + 3 s^0.1 + 0.1
+    ---------------------
+            s^1.1
+    >>> round(loop.margins().pm, 2), loop.is_stable()
+    (131.77, True)
+
+    A plant of one's own, and a new loop with a changed gain:
+
+    >>> loop = Loop("1/(s^1.5 + 0.5*s^0.5 + 1)", FOPID.pid(1, 0.5, 0.2), name="heat")
+    >>> loop.name, loop.is_stable(), loop.with_params(kp=2).controller.kp
+    ('heat', True, 2.0)
+    """
+
+    def __init__(self, plant: Any, controller: Any, name: str | None = None) -> None:
+        P = _to_fotf(plant, "plant")
+        if P.is_zero():
+            raise ValueError("plant must not be the zero system (there is no loop)")
+        C = _controller_fotf(controller)
+        if C.is_zero():
+            raise ValueError("controller must not be the zero system (there is no loop)")
+        if name is None:
+            name = f"{controller_name(controller)} on P = {one_line(P)}"
+        elif not isinstance(name, str) or not name.strip():
+            raise TypeError(f"name must be a non-empty string, got {name!r}")
+        self._plant = P
+        self._controller = controller
+        self._C = C
+        self._name = name
+        self._cache: dict[str, Any] = {}
+
+    # -- the parts
+    @property
+    def plant(self) -> FOTF:
+        """The plant ``P`` as an :class:`fotf.FOTF`."""
+        return self._plant
+
+    @property
+    def controller(self) -> Any:
+        """The controller as given (a controller object or a fixed system)."""
+        return self._controller
+
+    @property
+    def C(self) -> FOTF:
+        """The controller's transfer function."""
+        return self._C
+
+    @property
+    def name(self) -> str:
+        """Label of the loop."""
+        return self._name
+
+    @property
+    def params(self) -> dict[str, float]:
+        """The controller's free parameters (``{}`` for a fixed controller)."""
+        return controller_params(self._controller)
+
+    @property
+    def delay(self) -> float:
+        """Total loop delay (s), 0 without one."""
+        return float(self.L.delay)
+
+    def __repr__(self) -> str:
+        return f"Loop(plant={one_line(self._plant)!r}, controller={self._controller!r}, " \
+               f"name={self._name!r})"
+
+    def with_params(self, **params: float) -> Loop:
+        """A new loop with the controller's parameters changed.
+
+        Parameters
+        ----------
+        **params : float
+            New values, by parameter name (see :attr:`params`).
+
+        Returns
+        -------
+        Loop
+            Same plant; the name is recomputed unless this loop was named by the
+            user.
+
+        Raises
+        ------
+        TypeError
+            If the controller is a fixed system (it has no parameters).
+        ValueError
+            If a name is not a parameter of the controller or a value is out of
+            its range (the controller's own check).
+
+        Examples
+        --------
+        >>> from fotf import FOPID
+        >>> from analysis import Loop
+        >>> Loop("1/s", FOPID(3, 0.1, 1, 0.1, 0.8)).with_params(mu=0.5).controller.mu
+        0.5
+        """
+        c = self._controller
+        if _is_fixed_system(c):
+            raise TypeError("with_params: the controller is a fixed system without parameters")
+        known = controller_params(c)
+        unknown = sorted(set(params) - set(known))
+        if unknown:
+            raise ValueError(
+                f"with_params: {', '.join(unknown)} not a parameter of {controller_name(c)} "
+                f"(parameters: {', '.join(known)})"
+            )
+        try:
+            new = c.with_params(**params)
+        except AttributeError:
+            if not isinstance(c, FOPID):
+                raise
+            merged = {"N": c.N, **_fopid_params(c), **params}
+            merged.setdefault("lam", c.lam)
+            merged.setdefault("mu", c.mu)
+            new = FOPID(**merged)
+        default = f"{controller_name(c)} on P = {one_line(self._plant)}"
+        return Loop(self._plant, new, None if self._name == default else self._name)
+
+    # -- transfer functions
+    @property
+    def L(self) -> FOTF:
+        """Open loop ``C P``."""
+        if "L" not in self._cache:
+            self._cache["L"] = self._C * self._plant
+        return self._cache["L"]
+
+    @property
+    def T(self) -> Any:
+        """Closed loop ``L / (1 + L)`` (:func:`fotf.feedback`)."""
+        if "T" not in self._cache:
+            self._cache["T"] = fotf.feedback(self.L, 1)
+        return self._cache["T"]
+
+    @property
+    def S(self) -> Any:
+        """Sensitivity ``1 / (1 + L)``."""
+        if "S" not in self._cache:
+            self._cache["S"] = fotf.feedback(_ONE, self.L)
+        return self._cache["S"]
+
+    def frequency_response(self, omega: ArrayLike, which: str = "T") -> NDArray[np.complex128]:
+        """Exact frequency response of ``L``, ``T``, ``S`` or ``PS`` at `omega`.
+
+        ``T`` and ``S`` are evaluated pointwise from ``L(j omega)``
+        (``L/(1 + L)``, ``1/(1 + L)``), exact with or without a delay.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies (rad/s), finite and ``>= 0``.
+        which : {"L", "T", "S", "PS"}, optional
+            Which transfer function (``PS``: from an input disturbance to the
+            output).
+
+        Returns
+        -------
+        ndarray of complex
+            The response, the shape of `omega`.
+
+        Raises
+        ------
+        ValueError
+            For a negative or non-finite frequency or an unknown `which`.
+
+        Examples
+        --------
+        >>> from analysis import Loop
+        >>> loop = Loop("1/s", "2")
+        >>> complex(loop.frequency_response(2.0, "T")) == 2 / (2j + 2)
+        True
+        """
+        w = np.asarray(omega, dtype=float)
+        if not np.all(np.isfinite(w)) or np.any(w < 0):
+            raise ValueError("omega must be finite frequencies >= 0 (rad/s)")
+        if which not in ("L", "T", "S", "PS"):
+            raise ValueError(f"which must be one of 'L', 'T', 'S', 'PS', got {which!r}")
+        s = 1j * w
+        Lw = np.asarray(self.L(s), dtype=complex)
+        if which == "L":
+            return Lw
+        if which == "T":
+            return Lw / (1 + Lw)
+        if which == "S":
+            return 1 / (1 + Lw)
+        return np.asarray(self._plant(s), dtype=complex) / (1 + Lw)
+
+    # -- frequency-domain figures
+    def margins(self) -> Margins:
+        """Gain, phase and stability margins and their frequencies.
+
+        Returns
+        -------
+        Margins
+            :func:`fotf.stability_margins` of `L` (python-control's conventions).
+
+        Examples
+        --------
+        >>> from fotf import FOPID
+        >>> from analysis import Loop
+        >>> round(Loop("1/s", FOPID.pid(3, 0.1, 1)).margins().sm, 4)
+        inf
+        """
+        if "margins" not in self._cache:
+            self._cache["margins"] = Margins(
+                *(float(v) for v in fotf.stability_margins(self.L))
+            )
+        return self._cache["margins"]
+
+    def _peak(self, which: str) -> tuple[float, float]:
+        key = "peak " + which
+        if key not in self._cache:
+            peak, w = fotf.hinf_norm(self.S if which == "S" else self.T)
+            self._cache[key] = (float(peak), float(w))
+        return self._cache[key]
+
+    @property
+    def Ms(self) -> float:
+        """Sensitivity peak ``sup |S(j omega)|`` (:func:`fotf.hinf_norm`)."""
+        return self._peak("S")[0]
+
+    @property
+    def Mt(self) -> float:
+        """Complementary sensitivity peak ``sup |T(j omega)|``."""
+        return self._peak("T")[0]
+
+    @property
+    def bandwidth(self) -> float:
+        """-3 dB bandwidth of ``T`` (rad/s, :func:`fotf.bandwidth`)."""
+        if "bandwidth" not in self._cache:
+            self._cache["bandwidth"] = float(fotf.bandwidth(self.T))
+        return self._cache["bandwidth"]
+
+    # -- stability
+    def stability(self) -> StabilityResult:
+        """Exact stability verdict of the closed loop (:func:`fotf.stability` of ``T``).
+
+        Returns
+        -------
+        fotf.StabilityResult
+            ``bool(result)`` is the verdict; ``result.reason`` says why.
+
+        Examples
+        --------
+        >>> from analysis import Loop
+        >>> print(Loop("1/(s - 1)", "0.5").stability().stable)
+        False
+        """
+        if "stability" not in self._cache:
+            self._cache["stability"] = fotf.stability(self.T)
+        return self._cache["stability"]
+
+    def is_stable(self) -> bool:
+        """Whether the closed loop is (BIBO) stable, see :meth:`stability`.
+
+        Returns
+        -------
+        bool
+
+        Examples
+        --------
+        >>> from analysis import Loop
+        >>> Loop("1/(s - 1)", "2").is_stable()
+        True
+        """
+        return bool(self.stability().stable)
+
+    def certificate(self) -> Any:
+        """The :mod:`analysis.lyapunov` certificate of the closed loop, or why there is none.
+
+        Returns
+        -------
+        analysis.lyapunov.Certificate or NoCertificate
+            :func:`analysis.lyapunov.certify` of ``T``; :class:`NoCertificate` with
+            the reason when no pseudo-state Lyapunov route applies: a loop with a
+            delay (its characteristic function ``1 + L(s)`` is quasi-polynomial
+            with infinitely many roots, there is no finite pseudo-state
+            ``D^q x = A x``), or orders that are not short rationals.
+
+        Examples
+        --------
+        >>> from analysis import Loop
+        >>> Loop("1/(s + 1)", "1").certificate().certified
+        True
+        >>> print(Loop("exp(-0.1*s)/(s + 1)", "1").certificate())  # doctest: +ELLIPSIS
+        NOT certified (no Lyapunov route): the loop has a delay ...
+        """
+        from .lyapunov import certify
+
+        if self.L.delay:
+            return NoCertificate(
+                f"the loop has a delay of {self.L.delay:g} s: 1 + L(s) is a "
+                "quasi-polynomial with infinitely many roots, so there is no finite "
+                "pseudo-state system D^q x = A x for a Lyapunov function; see "
+                "stability() for the exact verdict"
+            )
+        try:
+            return certify(self.T)
+        except ValueError as err:
+            return NoCertificate(f"no pseudo-state realisation: {err}")
+
+    # -- time responses
+    def step_response(self, timepts: ArrayLike) -> Any:
+        """Unit-step response of the closed loop ``T``.
+
+        Parameters
+        ----------
+        timepts : array_like
+            Increasing times ``>= 0`` (s).
+
+        Returns
+        -------
+        control.TimeResponseData
+            :func:`fotf.step_response` of ``T`` (numerical Laplace inversion where
+            it applies).
+
+        Examples
+        --------
+        >>> from analysis import Loop
+        >>> y = Loop("1/s", "1").step_response([0.0, 1.0]).outputs
+        >>> bool(abs(y[1] - (1 - 2.718281828459045 ** -1)) < 1e-12)
+        True
+        """
+        return fotf.step_response(self.T, timepts)
+
+    def pulse_response(
+        self, timepts: ArrayLike, amplitude: float = 1.0, start: float = 0.0,
+        end: float = 1.0,
+    ) -> NDArray[np.float64]:
+        """Closed-loop output for a reference pulse of `amplitude` on ``[start, end)``.
+
+        By linearity ``y = amplitude (y_step(t - start) - y_step(t - end))``.
+
+        Parameters
+        ----------
+        timepts : array_like
+            Increasing times ``>= 0`` (s).
+        amplitude : float, optional
+            Height of the pulse.
+        start, end : float, optional
+            Times the pulse starts and ends (``0 <= start < end``).
+
+        Returns
+        -------
+        ndarray
+            ``y(t)`` at `timepts`.
+
+        Raises
+        ------
+        ValueError
+            If ``start < 0`` or ``end <= start``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from analysis import Loop
+        >>> y = Loop("1/s", "1").pulse_response([0.5, 2.0], 2.0, 0.0, 1.0)
+        >>> bool(np.allclose(y, [2 * (1 - np.exp(-0.5)), 2 * (np.exp(-1) - np.exp(-2))]))
+        True
+        """
+        t = np.asarray(timepts, dtype=float)
+        for value, label in ((amplitude, "amplitude"), (start, "start"), (end, "end")):
+            if not isinstance(value, numbers.Real) or not math.isfinite(value):
+                raise ValueError(f"{label} must be a finite number, got {value!r}")
+        if start < 0 or end <= start:
+            raise ValueError(f"need 0 <= start < end, got start={start}, end={end}")
+        out = np.zeros_like(t)
+        for t0, sign in ((start, 1.0), (end, -1.0)):
+            late = t >= t0
+            u = t[late] - t0
+            if u.size == 1:  # fotf.step_response needs two times
+                out[late] += sign * fotf.step_response(self.T, [u[0], u[0] + 1.0]).outputs[0]
+            elif u.size:
+                out[late] += sign * fotf.step_response(self.T, u).outputs
+        return amplitude * out
+
+    def disturbance_response(self, timepts: ArrayLike) -> Any:
+        """Output after a unit step disturbance at the plant input, ``P S``.
+
+        Parameters
+        ----------
+        timepts : array_like
+            Increasing times ``>= 0`` (s).
+
+        Returns
+        -------
+        control.TimeResponseData
+            Step response of ``P / (1 + L)``.
+
+        Examples
+        --------
+        >>> from analysis import Loop
+        >>> y = Loop("1/s", "1").disturbance_response([0.0, 1.0]).outputs
+        >>> bool(abs(y[1] - (1 - 2.718281828459045 ** -1)) < 1e-12)
+        True
+        """
+        return fotf.step_response(fotf.feedback(self._plant, self._C), timepts)
+
+    # -- report
+    def report(self) -> LoopReport:
+        """Margins, peaks, bandwidth and verdicts of the loop (:class:`LoopReport`).
+
+        Returns
+        -------
+        LoopReport
+            See :func:`loop_report`.
+
+        Examples
+        --------
+        >>> from fotf import FOPID
+        >>> from analysis import Loop
+        >>> rep = Loop("1/s", FOPID(3, 0.1, 1, 0.1, 0.8), name="FOPID").report()
+        >>> rep.name, round(rep.margins.pm, 2), rep.closed_loop.stable
+        ('FOPID', 131.77, True)
+        """
+        if "report" not in self._cache:
+            self._cache["report"] = loop_report(self.L, self._name)
+        return self._cache["report"]

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import fotf
 from fotf import FOPID, FOTF
 
+from .loop import one_line
+
 __all__ = [
     "AxisLoop",
     "one_line",
@@ -43,32 +45,6 @@ _KEYS = {
 }
 
 _DEFAULT_PLANT = "1/s"
-
-
-def one_line(G: FOTF) -> str:
-    """``(num)/(den)`` on one line, for captions and tables.
-
-    Parameters
-    ----------
-    G : FOTF
-        The system.
-
-    Returns
-    -------
-    str
-        E.g. ``"(2)/(s^1.5 + 1)"``.
-
-    Examples
-    --------
-    >>> import fotf
-    >>> from analysis.loopspec import one_line
-    >>> one_line(fotf.fotf("2/(s^1.5 + 1)"))
-    '(2)/(s^1.5 + 1)'
-    """
-    from fotf.display import _shifted, _terms
-
-    num_o, den_o = _shifted(G.num_orders, G.den_orders)
-    return f"({_terms(G.num, num_o)})/({_terms(G.den, den_o)})"
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,9 @@
-"""The paper's Table 1 runs, simulated once per process and shared by the report.
+"""The paper as one instance of the general analysis: its loops and its Table 1 runs.
+
+The only analysis module that reads :mod:`uam.paper`'s numbers for the loop
+analysis. :func:`paper_loops` are the paper's PID and FOPID (``uam.paper.GAINS``)
+around the per-axis plant ``uam.paper.AXIS_PLANT = 1/s`` as :class:`analysis.Loop`
+objects; :data:`PULSE` and :data:`HORIZON` are its reference pulse and run length.
 
 Several report sections need the same simulation of §4 of the paper: the Table 1
 section runs every variant of :data:`uam.paper.VARIANTS`, and the Lyapunov section
@@ -12,10 +17,117 @@ shared: treat them as read-only.
 from __future__ import annotations
 
 import functools
+from typing import Any
 
+from fotf import FOPID
 from uam import paper
 
-__all__ = ["table1"]
+from .loop import Loop
+
+__all__ = ["HORIZON", "PULSE", "is_paper_loop", "paper_loop", "paper_loops", "table1"]
+
+#: the paper's reference pulse on each axis: (amplitude in m, start s, end s)
+PULSE = (paper.STEP_AMPLITUDE, *paper.STEP_TIMES)
+
+#: length of the paper's runs (s)
+HORIZON = paper.T_FINAL
+
+
+def paper_loop(kind: str, plant: Any = None, gains: dict[str, float] | None = None) -> Loop:
+    """The paper's PID or FOPID around the per-axis plant.
+
+    Parameters
+    ----------
+    kind : {"pid", "fopid"}
+        Which controller of the paper.
+    plant : optional
+        The plant (default :data:`uam.paper.AXIS_PLANT`, ``1/s``).
+    gains : dict, optional
+        Overrides of :data:`uam.paper.GAINS`.
+
+    Returns
+    -------
+    Loop
+        Named ``"PID"`` or ``"FOPID"``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown `kind` or gain name.
+
+    Examples
+    --------
+    >>> from analysis.paper_runs import paper_loop
+    >>> print(paper_loop("fopid").L)
+    s^0.9 + 3 s^0.1 + 0.1
+    ---------------------
+            s^1.1
+    """
+    if kind not in ("pid", "fopid"):
+        raise ValueError(f"kind must be 'pid' or 'fopid', got {kind!r}")
+    g = dict(paper.GAINS)
+    unknown = sorted(set(gains or {}) - set(g))
+    if unknown:
+        raise ValueError(f"gains: unknown names {unknown}, allowed {sorted(g)}")
+    g.update(gains or {})
+    if kind == "pid":
+        C = FOPID.pid(g["kp"], g["ki"], g["kd"])
+    else:
+        C = FOPID(g["kp"], g["ki"], g["kd"], g["lam"], g["mu"])
+    return Loop(paper.AXIS_PLANT if plant is None else plant, C, name=kind.upper())
+
+
+def paper_loops(plant: Any = None) -> list[Loop]:
+    """The paper's PID and FOPID around `plant` (default ``1/s``).
+
+    Parameters
+    ----------
+    plant : optional
+        The plant (default :data:`uam.paper.AXIS_PLANT`).
+
+    Returns
+    -------
+    list of Loop
+        ``[PID, FOPID]``.
+
+    Examples
+    --------
+    >>> from analysis.paper_runs import paper_loops
+    >>> [loop.name for loop in paper_loops()]
+    ['PID', 'FOPID']
+    """
+    return [paper_loop("pid", plant), paper_loop("fopid", plant)]
+
+
+def is_paper_loop(loop: Loop) -> str | None:
+    """Which of the paper's loops `loop` is (same controller and plant), if any.
+
+    Parameters
+    ----------
+    loop : Loop
+        Any loop.
+
+    Returns
+    -------
+    {"pid", "fopid"} or None
+        The paper's controller it equals, ``None`` if it is not one of them.
+
+    Examples
+    --------
+    >>> from fotf import FOPID
+    >>> from analysis import Loop
+    >>> from analysis.paper_runs import is_paper_loop
+    >>> is_paper_loop(Loop("1/s", FOPID(3, 0.1, 1, 0.1, 0.8), name="mine"))
+    'fopid'
+    >>> print(is_paper_loop(Loop("1/(s+1)", FOPID(3, 0.1, 1, 0.1, 0.8))))
+    None
+    """
+    if not isinstance(loop, Loop):
+        raise TypeError(f"loop must be an analysis.Loop, got {type(loop).__name__}")
+    for ref in paper_loops():
+        if loop.plant == ref.plant and loop.C == ref.C:
+            return ref.name.lower()
+    return None
 
 
 @functools.cache

@@ -67,6 +67,7 @@ from .kinematics import UAM
 from .trajectory import Trajectory
 
 __all__ = [
+    "AXIS_PLANT",
     "GAINS",
     "STEP_AMPLITUDE",
     "STEP_TIMES",
@@ -96,6 +97,9 @@ T_FINAL = 60.0
 STEP_TIMES = (20.0, 40.0)
 #: height of the reference pulse on each axis, metres
 STEP_AMPLITUDE = 2.0
+#: plant of the per-axis loop under perfect velocity tracking and ``J J^# = I``
+#: (eqs. 5 and 16: ``s E = -C(s) E``): the kinematic integrator, as a fotf string
+AXIS_PLANT = "1/s"
 
 
 @dataclass(frozen=True)
