@@ -13,7 +13,7 @@ from .loopplots import (
     sensitivity_plot,
     wplane_plot,
 )
-from .loopspec import AxisLoop, make_loops, parse_controller
+from .loopspec import parse_controller, parse_loops
 from .objectives import Scenario, objective
 from .report import ReportResult, Section, write_report
 from .sweeps import SweepError, sweep
@@ -32,8 +32,7 @@ __all__ = [
     "exact_nyquist_plot",
     "loop_report",
     "write_report",
-    "AxisLoop",
-    "make_loops",
+    "parse_loops",
     "parse_controller",
     "critical_nyquist_plot",
     "margin_bode_plot",

@@ -1,88 +1,67 @@
-"""The ``fopid-uam`` command line: ``report`` and the subcommands of the uam package.
+"""The ``fopid-uam`` command line: one parser, one error path, one spelling of each option.
 
-No traceback reaches a user: :func:`main` turns a usage error into argparse's
-message and exit status 2, and any failure while a subcommand runs into one line on
-stderr and exit status 1 (``--debug``, before or after the subcommand, shows the
-traceback instead). A subcommand added to :func:`build_parser` inherits both; one
-that writes files takes its paths through :func:`analysis.output_paths.output_path`,
-so that a path that cannot be written is refused before any work is done.
+Subcommands: ``report``, ``tune``, ``sweep``, ``margins`` and ``lyapunov`` take the
+loops as ``--plant EXPR`` (anything :func:`fotf.fotf` parses, delay included) and
+``--controller SPEC`` (:mod:`analysis.loopspec`: ``pid:kp=..,ki=..,kd=..``,
+``fopid:...,lam=..,mu=..``, ``tid:kt=..,ki=..,kd=..,n=..``,
+``leadlag:K=..,a=..,wb=..,wh=..``, ``fotf:EXPR;name=value,...``); without them
+they work on the paper's loops. ``simulate`` and ``table1`` run the paper's UAM
+(:mod:`uam.paper`).
+
+Exit statuses, the same for every subcommand:
+
+* 0: success;
+* 1: a computation failed: one line on stderr naming what went wrong, no usage
+  text (``--debug``, before or after the subcommand, shows the traceback);
+* 2: a usage error or bad input (an option that does not parse, a plant or
+  controller that is not valid, a path that cannot be written): the usage and
+  one line;
+* 130: interrupted.
+
+A subcommand signals bad input by raising :class:`UsageError`; anything else it
+raises is a computation error.
 
 Examples
 --------
 >>> from analysis.cli import build_parser
->>> build_parser().parse_args(["report", "--out", "out"]).out
-'out'
+>>> args = build_parser().parse_args(["report", "--plant", "1/(s+1)", "--controller",
+...                                   "pid:kp=2"])
+>>> args.plant, args.controller
+('1/(s+1)', ['pid:kp=2'])
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import functools
-import importlib
-import inspect
+import math
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Iterator, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fotf.config import get_default, register_default
 
 from .output_paths import output_path
 
-__all__ = ["build_parser", "main", "REPORT_SECTIONS"]
+__all__ = ["UsageError", "build_parser", "main", "objective_point"]
 
-#: Report sections in order, as ``module:function`` names; each function takes the
-#: output folder and returns an :class:`analysis.report.Section`.
-#: A function with a ``loops`` parameter is given the loops of ``--controller`` and
-#: ``--plant`` (:func:`analysis.loopspec.make_loops`).
-REPORT_SECTIONS: tuple[str, ...] = (
-    "analysis.sections.loop_section:build",
-    "analysis.sections.time_section:build",
-    "analysis.sections.stability_section:build",
-    "analysis.sections.approx_section:build",
-    "analysis.sections.uam_section:build",
-    "analysis.sections.lyapunov_section:build",
-)
+#: most time steps ``simulate`` accepts (t_final / dt); a run keeps about
+#: _BYTES_PER_STEP bytes per step at its peak (measured with tracemalloc)
+register_default("cli.simulate.max_steps", 2_000_000)
+_BYTES_PER_STEP = 1400
 
 
-def _load(spec: str) -> Callable:
-    module, func = spec.split(":")
-    return getattr(importlib.import_module(module), func)
+class UsageError(ValueError):
+    """Bad input on the command line: :func:`main` shows the usage and exits with 2."""
 
 
-#: sections added by ``fopid-uam report --studies``
-STUDY_SECTIONS: tuple[str, ...] = ("analysis.sections.studies_section:build",)
-
-
-def _run_report(args: argparse.Namespace) -> int:
-    from .loopspec import make_loops, one_line
-    from .report import write_report
-
-    t0 = time.perf_counter()
-    loops = make_loops(args.controller, args.plant)
-    builders = []
-    specs = REPORT_SECTIONS + (STUDY_SECTIONS if getattr(args, "studies", False) else ())
-    for spec in specs:
-        build = _load(spec)
-        if "loops" in inspect.signature(build).parameters:
-            build = functools.partial(build, loops=loops)
-        builders.append(build)
-    settings = {
-        "controllers": "; ".join(lp.description for lp in loops),
-        "plant": one_line(loops[0].plant),
-        "sections": ", ".join(specs),
-    }
-    result = write_report(
-        Path(args.out),
-        builders,
-        settings=settings,
-        progress=lambda msg: print(msg, file=sys.stderr, flush=True),
-    )
-    print(
-        f"report written to {result.html.parent.resolve()}/ (index.html, report.md) "
-        f"in {time.perf_counter() - t0:.1f} s"
-    )
-    return 0
-
-
+# ------------------------------------------------------------------ option types
 def _controller_arg(text: str) -> str:
     from .loopspec import parse_controller
 
@@ -93,14 +72,439 @@ def _controller_arg(text: str) -> str:
     return text
 
 
+def _family_or_controller_arg(text: str) -> str:
+    """A SPEC, or a bare family name (``pid``, ``fopid``) for tune and sweep."""
+    from .loopspec import FAMILIES
+
+    return text if text.strip().lower() in FAMILIES else _controller_arg(text)
+
+
 def _plant_arg(text: str) -> str:
-    from .loopspec import parse_plant
+    import fotf
 
     try:
-        parse_plant(text)
+        P = fotf.fotf(text)
     except (TypeError, ValueError) as exc:
         raise argparse.ArgumentTypeError(f"plant {text!r}: {exc}") from None
+    if P.is_zero():
+        raise argparse.ArgumentTypeError(f"plant {text!r} is zero: there is no loop")
     return text
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if not np.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def _values(text: str) -> list[float]:
+    """``a,b,c`` or ``start:stop:count`` (inclusive, like numpy.linspace)."""
+    try:
+        if ":" in text:
+            start, stop, count = text.split(":")
+            n = int(count)
+            if n < 1:
+                raise ValueError
+            return [float(v) for v in np.round(np.linspace(float(start), float(stop), n), 12)]
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected values a,b,c or start:stop:count, got {text!r}"
+        ) from None
+
+
+def _assignment(kind: str):
+    def parse(text: str) -> tuple[str, Any]:
+        name, sep, rest = text.partition("=")
+        if not sep or not name:
+            raise argparse.ArgumentTypeError(f"expected NAME={kind}, got {text!r}")
+        if kind == "VALUES":
+            return name, _values(rest)
+        if kind == "LO:HI":
+            lo, sep2, hi = rest.partition(":")
+            try:
+                return name, (float(lo), float(hi if sep2 else lo))
+            except ValueError:
+                raise argparse.ArgumentTypeError(f"expected NAME=LO:HI, got {text!r}") from None
+        try:
+            return name, float(rest)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected NAME=NUMBER, got {text!r}") from None
+
+    parse.__name__ = kind
+    return parse
+
+
+def _loop_options(p: argparse.ArgumentParser, many: bool, what: str,
+                  bare: bool = False) -> None:
+    p.add_argument(
+        "--plant", type=_plant_arg, metavar="EXPR",
+        help='plant, e.g. "1/(s^1.5 + 1)" or "exp(-0.2*s)/(s+1)" (default: 1/s, the '
+        "kinematic axis of the paper's UAM)",
+    )
+    p.add_argument(
+        "--controller", type=_family_or_controller_arg if bare else _controller_arg,
+        metavar="SPEC",
+        action="append" if many else "store",
+        help='controller, e.g. "fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8", "pid:kp=3,ki=0.1,'
+        'kd=1[,N=100]", "tid:kt=..,ki=..,kd=..,n=..", "leadlag:K=..,a=..,wb=..,wh=..", '
+        '"fotf:K*s^a/(s^a+p);K=1,a=0.5,p=2"' + ("; repeatable" if many else "")
+        + f" (default: {what})",
+    )
+
+
+def _loops(args: argparse.Namespace) -> list:
+    """The loops of ``--plant`` and ``--controller``; bad input is a :class:`UsageError`."""
+    from .loopspec import parse_loops
+
+    specs = args.controller
+    if isinstance(specs, str):
+        specs = [specs]
+    try:
+        return parse_loops(specs, args.plant)
+    except (TypeError, ValueError) as err:
+        raise UsageError(str(err)) from None
+
+
+# ------------------------------------------------------------------ report
+def _run_report(args: argparse.Namespace) -> int:
+    from .loop import controller_name
+    from .loopspec import plant_text
+    from .report import write_report
+    from .sections import select
+
+    t0 = time.perf_counter()
+    loops = _loops(args)
+    sections = select(loops, paper=args.paper, studies=args.studies)
+    builders = [functools.partial(s.load(), loops=loops) for s in sections]
+    settings = {
+        "controllers": "; ".join(f"{lp.name}: {controller_name(lp.controller)}"
+                                 for lp in loops),
+        "plant": plant_text(loops),
+        "sections": ", ".join(s.name for s in sections),
+    }
+    result = write_report(
+        Path(args.out), builders, settings=settings,
+        progress=lambda msg: print(msg, file=sys.stderr, flush=True),
+    )
+    print(
+        f"report written to {result.html.parent.resolve()}/ (index.html, report.md) "
+        f"in {time.perf_counter() - t0:.1f} s"
+    )
+    return 0
+
+
+# ------------------------------------------------------------------ tune and sweep
+@contextlib.contextmanager
+def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
+    if args.dask:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise UsageError("--dask needs the distributed extra: pip install "
+                             "'fopid-uam[distributed]'") from None
+        with Client(args.dask) as client:
+            yield client.get_executor()
+        return
+    if args.workers < 0:
+        raise UsageError(f"--workers must be >= 0, got {args.workers}")
+    if args.workers == 0:
+        yield None
+        return
+    with ProcessPoolExecutor(args.workers) as pool:
+        yield pool
+
+
+def _tuning_kind(args: argparse.Namespace) -> str:
+    """The controller family tuned: ``pid`` or ``fopid`` around the paper's plant."""
+    from .paper_runs import fotf_plant
+
+    spec = args.controller or "fopid"
+    kind = spec.partition(":")[0].strip().lower()
+    if kind not in ("pid", "fopid"):
+        raise UsageError(f"--controller: tune and sweep take the families pid and fopid, "
+                         f"got {kind!r}")
+    if args.plant is not None:
+        import fotf
+
+        if fotf.fotf(args.plant) != fotf_plant():
+            raise UsageError(
+                f"--plant {args.plant!r}: tune and sweep work on the paper's plant 1/s only "
+                "in this version (analysis.tune(loop) for any plant is not merged yet)"
+            )
+    return kind
+
+
+def objective_point(kind: str, objective_name: str, evaluate: str, variant: str,
+                    **params: float) -> dict[str, Any]:
+    """One sweep point: the objective (per axis for a simulation) and stability.
+
+    Parameters
+    ----------
+    kind, objective_name, evaluate, variant : str
+        As for :func:`analysis.objectives.objective`.
+    **params : float
+        Controller parameters.
+
+    Returns
+    -------
+    dict
+        ``{objective: value, "stable": bool}`` for the loop;
+        ``{objective_x, objective_y, objective_z, "stable"}`` for a simulation.
+
+    Examples
+    --------
+    >>> from analysis.cli import objective_point
+    >>> round(objective_point("fopid", "ise", "loop", "exact", lam=0.1)["ise"], 4)
+    0.691
+    """
+    from uam import SimulationDivergedError
+
+    from .objectives import UnstableLoopError, objective
+
+    try:
+        value = objective(kind, params, objective_name, evaluate, variant)
+    except (UnstableLoopError, SimulationDivergedError):
+        value, stable = math.nan, False
+    else:
+        stable = True
+    if evaluate == "simulation":
+        vals = np.broadcast_to(np.asarray(value, dtype=float), (3,))
+        out = {f"{objective_name}_{ax}": float(v) for ax, v in zip("xyz", vals, strict=True)}
+    else:
+        out = {objective_name: float(value)}
+    return out | {"stable": stable}
+
+
+def _write(args: argparse.Namespace, table: Any) -> None:
+    from .sweeps import write_table
+
+    if args.out:  # the path was checked when parsed; a failure now is main()'s one line
+        print(f"wrote {write_table(table, args.out)}")
+
+
+def _check_tuning_input(kind: str, args: argparse.Namespace) -> None:
+    from .constraints import check_constraints
+    from .objectives import check_params
+
+    try:
+        for name, (lo, hi) in getattr(args, "bounds", []):
+            if lo > hi:
+                raise ValueError(f"--bounds {name}={lo:g}:{hi:g}: the lower bound is above "
+                                 "the upper")
+            check_params(kind, {name: lo})
+            check_params(kind, {name: hi})
+        check_constraints(dict(getattr(args, "constraint", [])))
+        for name, values in getattr(args, "grid", []):
+            for value in values:
+                check_params(kind, {name: value})
+    except (TypeError, ValueError) as err:
+        raise UsageError(str(err)) from None
+
+
+def _run_tune(args: argparse.Namespace) -> int:
+    from uam import paper
+
+    from .tuning import tune
+
+    kind = _tuning_kind(args)
+    _check_tuning_input(kind, args)
+    with _executor(args) as ex:  # from here on a failure is a computation error
+        res = tune(kind, args.objective, args.evaluate, args.variant, args.strategy,
+                   bounds=dict(args.bounds), constraints=dict(args.constraint),
+                   seed=args.seed, progress=not args.no_progress, executor=ex,
+                   maxiter=args.maxiter, popsize=args.popsize)
+    print(res)
+    paper_p = {k: paper.GAINS[k] for k in res.params}
+    print("  paper: " + ", ".join(f"{k} = {v:g}" for k, v in paper_p.items()))
+    _write(args, res.history)
+    return 0
+
+
+def _run_sweep(args: argparse.Namespace) -> int:
+    from .sweeps import SweepError, sweep
+
+    if not args.grid:
+        raise UsageError("give at least one --grid NAME=VALUES")
+    kind = _tuning_kind(args)
+    _check_tuning_input(kind, args)
+    func = functools.partial(objective_point, kind, args.objective, args.evaluate,
+                             args.variant)
+    try:
+        with _executor(args) as ex:
+            table = sweep(func, dict(args.grid), ex, not args.no_progress)
+    except SweepError as err:
+        _write(args, err.partial)
+        raise
+    with np.printoptions(precision=6):
+        print(table.to_string(float_format=lambda v: f"{v:.5f}"))
+    _write(args, table)
+    return 0
+
+
+# ------------------------------------------------------------------ margins and lyapunov
+def _run_margins(args: argparse.Namespace) -> int:
+    import fotf
+
+    from .lyapunov import certify, exact_matignon
+
+    if args.plant is None:
+        raise UsageError("margins needs --plant EXPR (the loop is C P, C = 1 without "
+                         "--controller)")
+    if args.controller is None and not args.closed_loop:
+        G = fotf.fotf(args.plant)
+        print(f"G(s) =\n{G}\n")
+        target, name = G, "G"
+        _print_margins(G, "G as an open loop")
+    else:
+        from .loop import Loop
+        from .loopspec import parse_controller
+
+        try:
+            C = 1 if args.controller is None else parse_controller(args.controller)
+            loop = Loop(args.plant, C)
+            target = loop.T
+        except (TypeError, ValueError) as err:
+            raise UsageError(f"loop of --plant and --controller: {err}") from None
+        print(f"L(s) = C(s) P(s) =\n{loop.L}\n")
+        name = "T = L/(1+L)"
+        _print_margins(loop.L, "L")
+    print(f"Matignon on {name} (floating point): {fotf.stability(target).reason}")
+    try:
+        print(f"Matignon on {name} (exact): {exact_matignon(target)}")
+        print(f"certificate of {name}: {certify(target)}")
+    except ValueError as exc:
+        print(f"exact route not applicable: {' '.join(str(exc).split())}")
+    return 0
+
+
+def _print_margins(L: Any, what: str) -> None:
+    import fotf
+
+    try:
+        gm, pm, sm, wpc, wgc, wms = (float(v) for v in fotf.stability_margins(L))
+    except (ValueError, ArithmeticError) as exc:
+        print(f"margins: not available ({exc})")
+        return
+    print(f"margins of {what}: gain margin {gm:.6g} (at {wpc:.6g} rad/s), "
+          f"phase margin {pm:.6g} deg (at {wgc:.6g} rad/s), stability margin {sm:.6g} "
+          f"(at {wms:.6g} rad/s)")
+
+
+def _run_lyapunov(args: argparse.Namespace) -> int:
+    loops = _loops(args)
+    if args.controller is None and args.plant is None:
+        from .lyapunov import paper_fopid_audit, paper_pid
+
+        print("== The paper's PID argument (eqs. 8-15) ==")
+        pid = paper_pid()
+        print(pid)
+        print(pid.check)
+        print("\n== Audit of the FOPID proof (eqs. 16-27) ==")
+        print(paper_fopid_audit())
+    print("\n== Certificates ==")
+    for lp in loops:
+        print(f"{lp.name}:", lp.certificate())
+    return 0
+
+
+# ------------------------------------------------------------------ the paper's UAM
+def _save(result: Any, path: Path) -> None:
+    t = np.asarray(result.t, dtype=float)
+    cols = {}
+    for name in ("q", "U", "h", "hd", "e"):
+        arr = np.asarray(getattr(result, name), dtype=float)
+        if arr.ndim == 2 and arr.shape[0] != t.size:
+            arr = arr.T
+        cols[name] = arr
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".npz":
+        np.savez(path, t=t, **cols)
+    else:
+        header = ["t"]
+        for name, arr in cols.items():
+            header += [f"{name}{i}" for i in range(arr.shape[1])]
+        data = np.column_stack([t] + list(cols.values()))
+        np.savetxt(path, data, delimiter=",", header=",".join(header), comments="")
+
+
+def _check_steps(t_final: float, dt: float) -> None:
+    """Refuse a run longer than ``cli.simulate.max_steps`` steps, before allocating it."""
+    limit = int(get_default("cli.simulate.max_steps"))
+    steps = t_final / dt
+    if steps > limit:
+        count = f"{steps:.0f}" if steps < 1e10 else f"{steps:.3g}"
+        raise UsageError(
+            f"--t-final {t_final:.10g} with --dt {dt:.10g} is {count} steps (about "
+            f"{steps * _BYTES_PER_STEP / 2**30:.3g} GiB); the limit is {limit} steps "
+            f"(about {limit * _BYTES_PER_STEP / 2**30:.2g} GiB, fotf.config default "
+            "'cli.simulate.max_steps'): lower --t-final or raise --dt"
+        )
+
+
+def _run_simulate(args: argparse.Namespace) -> int:
+    from uam import paper
+
+    dt = paper.VARIANTS[args.variant].dt if args.dt is None else args.dt
+    _check_steps(args.t_final, dt)
+    try:
+        runs = paper.run(args.variant, t_final=args.t_final, dt=args.dt, solver=args.solver)
+    except (ValueError, TypeError) as err:  # bad option combination, e.g. --dt 0.3
+        raise UsageError(str(err)) from None
+    result = runs.pid if args.controller == "pid" else runs.fopid
+    ise = np.asarray(result.metrics().ise, dtype=float)
+    print(
+        f"{args.controller.upper()}, variant {args.variant!r}, {args.t_final:g} s: "
+        f"ISE x {ise[0]:.4f} y {ise[1]:.4f} z {ise[2]:.4f}"
+    )
+    if args.out is not None:  # checked when parsed; a failure now is a runtime error
+        _save(result, Path(args.out))
+        print(f"wrote {args.out}")
+    if args.plot is not None:
+        from uam import plots
+
+        folder = Path(args.plot)
+        folder.mkdir(parents=True, exist_ok=True)
+        plots.save_paper_figures({"PID": runs.pid, "FOPID": runs.fopid}, folder, dpi=120)
+        print(f"wrote fig6.png, fig7.png, fig8.png into {folder}")
+    return 0
+
+
+def _run_table1(args: argparse.Namespace) -> int:
+    from uam import paper
+
+    names = list(paper.VARIANTS) if args.variant == "all" else [args.variant]
+    for name in names:
+        res = paper.table1(name)
+        if args.markdown:
+            print(f"Variant `{name}`\n\n{res.to_markdown()}\n")
+        else:
+            print(res)
+            print()
+    return 0
+
+
+# ------------------------------------------------------------------ the parser
+def _tuning_options(p: argparse.ArgumentParser) -> None:
+    from uam import paper
+
+    from .objectives import OBJECTIVES
+
+    p.add_argument("--objective", choices=OBJECTIVES, default="ise")
+    p.add_argument("--evaluate", choices=("loop", "simulation"), default="loop")
+    p.add_argument("--variant", choices=list(paper.VARIANTS), default="exact")
+    p.add_argument("--workers", type=int, default=0,
+                   help="worker processes (default 0: this process)")
+    p.add_argument("--dask", default=None, metavar="ADDRESS",
+                   help="run on a Dask scheduler at ADDRESS (needs fopid-uam[distributed])")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--out", default=None, type=output_path("file", (".csv", ".parquet")),
+                   metavar="FILE", help="write the table to FILE.csv or FILE.parquet "
+                   "(checked before any work)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -109,64 +513,99 @@ def build_parser() -> argparse.ArgumentParser:
     Returns
     -------
     argparse.ArgumentParser
-        Parser with one subcommand per job.
+        Parser with one subcommand per job; each sub-parser is its ``parser``
+        default (for :func:`main`'s usage errors).
 
     Examples
     --------
     >>> from analysis.cli import build_parser
-    >>> "report" in build_parser().format_help()
-    True
+    >>> build_parser().parse_args(["tune", "--constraint", "pm=45"]).constraint
+    [('pm', 45.0)]
     """
+    from uam import paper
+    from uam.simulate import SOLVERS
+
+    from .constraints import CONSTRAINTS
+    from .tuning import STRATEGIES
+
     parser = argparse.ArgumentParser(
         prog="fopid-uam",
-        description="Fractional-order control of an unmanned aerial manipulator.",
+        description="Fractional-order control: analysis, tuning and certificates of any "
+        "loop, and the paper's unmanned aerial manipulator.",
     )
+    parser.add_argument("--debug", action="store_true",
+                        help="show the full traceback of a failure")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    rep = sub.add_parser("report", help="write the HTML/Markdown report")
-    rep.add_argument(
-        "--out", default="report", type=output_path("folder"),
-        help="output folder (default: report)",
-    )
-    rep.add_argument(
-        "--controller",
-        action="append",
-        type=_controller_arg,
-        metavar="SPEC",
-        help='controller of the analysed loops, e.g. "fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8" '
-        'or "pid:kp=3,ki=0.1,kd=1" (gains left out are 0; N= adds a derivative filter); '
-        "repeatable (default: the paper's PID and FOPID)",
-    )
-    rep.add_argument(
-        "--plant",
-        type=_plant_arg,
-        metavar="EXPR",
-        help='plant of the analysed loops, e.g. "1/(s^1.5 + 1)" (default: 1/s, the '
-        "kinematic axis of the UAM)",
-    )
-    rep.set_defaults(func=_run_report)
-    from uam.cli import add_subcommands
 
-    add_subcommands(sub)
-    from analysis.lyapunov.cli import add_subcommands as add_lyapunov_subcommands
+    def add(name: str, func: Any, **kw: Any) -> argparse.ArgumentParser:
+        p = sub.add_parser(name, **kw)
+        p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                       help="show the full traceback of a failure")
+        p.set_defaults(func=func, parser=p)
+        return p
 
-    add_lyapunov_subcommands(sub)
-    # tuning, sweeps and the studies (issue #12)
+    rep = add("report", _run_report, help="write the HTML/Markdown report of the loops")
+    rep.add_argument("--out", default="report", type=output_path("folder"),
+                     help="output folder (default: report)")
+    _loop_options(rep, True, "the paper's PID and FOPID")
+    rep.add_argument("--paper", action="store_true",
+                     help="add the paper's sections (UAM, Table 1, Lyapunov audit) for "
+                     "loops that are not the paper's")
     rep.add_argument("--studies", action="store_true",
-                     help="add the tuning and robustness studies (slower)")
-    from .tuning_cli import add_subcommands as add_tuning_subcommands
+                     help="add the paper's tuning and robustness studies (slower)")
 
-    add_tuning_subcommands(sub)
-    parser.add_argument(
-        "--debug", action="store_true", help="show the full traceback of a failure"
-    )
-    seen = set()
-    for subparser in sub.choices.values():  # also accepted after the subcommand
-        if id(subparser) not in seen:
-            seen.add(id(subparser))
-            subparser.add_argument(
-                "--debug", action="store_true", default=argparse.SUPPRESS,
-                help="show the full traceback of a failure",
-            )
+    tun = add("tune", _run_tune, help="tune a PID/FOPID for ISE, IAE, ITAE or ITSE",
+              description="Tune the controller (differential evolution, then "
+              "Nelder-Mead) and print the result beside the paper's parameters.")
+    _loop_options(tun, False, "fopid; a bare family name pid or fopid is accepted", True)
+    _tuning_options(tun)
+    tun.add_argument("--strategy", choices=STRATEGIES, default="sequential")
+    tun.add_argument("--bounds", action="append", default=[], type=_assignment("LO:HI"),
+                     help="NAME=LO:HI search box (NAME=V fixes it); repeatable")
+    tun.add_argument("--constraint", action="append", default=[], type=_assignment("NUMBER"),
+                     help=f"NAME=LIMIT with NAME in {list(CONSTRAINTS)}; repeatable")
+    tun.add_argument("--seed", type=int, default=0)
+    tun.add_argument("--maxiter", type=int, default=30)
+    tun.add_argument("--popsize", type=int, default=10)
+
+    swp = add("sweep", _run_sweep, help="sweep the objective over a grid of parameters",
+              description="Evaluate the objective on the Cartesian product of --grid "
+              "values (other parameters are the paper's).")
+    _loop_options(swp, False, "fopid; a bare family name pid or fopid is accepted", True)
+    _tuning_options(swp)
+    swp.add_argument("--grid", action="append", default=[], type=_assignment("VALUES"),
+                     help="NAME=a,b,c or NAME=start:stop:count; repeatable")
+
+    mar = add("margins", _run_margins,
+              help="margins, Matignon verdict and stability certificate of a loop")
+    _loop_options(mar, False, "none: G = the plant itself")
+    mar.add_argument("--closed-loop", action="store_true",
+                     help="certify the unity-feedback loop L/(1+L) (implied by --controller)")
+
+    lya = add("lyapunov", _run_lyapunov,
+              help="the paper's Lyapunov arguments checked, and certificates of the loops")
+    _loop_options(lya, True, "the paper's PID and FOPID, with the audit of its proofs")
+
+    sim = add("simulate", _run_simulate,
+              help="simulate the paper's scenario with its PID or FOPID",
+              description="Simulate §4 of the paper (helix with a +2 m pulse, 60 s).")
+    sim.add_argument("--controller", choices=("pid", "fopid"), default="fopid",
+                     help="the paper's controller (default fopid)")
+    sim.add_argument("--variant", choices=list(paper.VARIANTS), default="exact")
+    sim.add_argument("--t-final", type=_positive_float, default=paper.T_FINAL,
+                     help="seconds (default 60)")
+    sim.add_argument("--dt", type=_positive_float, default=None,
+                     help="step (default: variant's)")
+    sim.add_argument("--solver", choices=SOLVERS, default=None, help="default: variant's")
+    sim.add_argument("--out", default=None, type=output_path("file", (".npz", ".csv")),
+                     metavar="FILE", help="save t, q, U, h, hd, e to FILE.npz or FILE.csv")
+    sim.add_argument("--plot", default=None, type=output_path("folder"), metavar="DIR",
+                     help="save fig6-8 PNGs into DIR")
+
+    tab = add("table1", _run_table1, help="reproduce Table 1 (ISE per axis) beside the paper's",
+              description="ISE of the PID and the FOPID per axis, beside the paper's Table 1.")
+    tab.add_argument("--variant", choices=list(paper.VARIANTS) + ["all"], default="exact")
+    tab.add_argument("--markdown", action="store_true", help="print Markdown tables")
     return parser
 
 
@@ -174,7 +613,7 @@ def _one_line(err: BaseException) -> str:
     """The exception as one line: its type (unless a plain ValueError) and message."""
     lines = [line.strip() for line in str(err).splitlines() if line.strip()]
     message = " | ".join(lines)
-    if type(err) is ValueError and message:
+    if type(err) in (ValueError, UsageError) and message:
         return message
     name = "out of memory" if isinstance(err, MemoryError) else type(err).__name__
     return f"{name}: {message}" if message else name
@@ -191,13 +630,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success, 1 if the subcommand failed (one line on stderr
-        naming what went wrong; with ``--debug`` the traceback), 130 if interrupted.
+        Exit status: 0 on success, 1 if a computation failed (one line on stderr
+        naming what went wrong; with ``--debug`` the traceback), 130 if
+        interrupted.
 
     Raises
     ------
     SystemExit
-        With status 2 for a usage error (argparse's message), 0 for ``--help``.
+        With status 2 for a usage error or bad input (usage and one line), 0 for
+        ``--help``.
 
     Examples
     --------
@@ -220,18 +661,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.debug:
-        return int(args.func(args) or 0)
     prog = f"{parser.prog} {args.command}"
     try:
         return int(args.func(args) or 0)
+    except UsageError as err:
+        if args.debug:
+            raise
+        args.parser.error(_one_line(err))
     except KeyboardInterrupt:
+        if args.debug:
+            raise
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
     except Exception as err:  # any failure: one line, no traceback (--debug shows it)
+        if args.debug:
+            raise
         print(f"{prog}: error: {_one_line(err)} (--debug shows the traceback)",
               file=sys.stderr)
         return 1
+    return 0  # pragma: no cover  (parser.error exits)
 
 
 if __name__ == "__main__":  # pragma: no cover

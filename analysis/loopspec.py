@@ -1,329 +1,347 @@
-"""Which loops the report analyses: controllers and plant from the command line.
+"""Controllers written on the command line, ``family:key=value,...``, as :class:`analysis.Loop`.
 
 A loop is a controller ``C(s)`` in unity feedback around a plant ``P(s)``,
-``L = C P``. By default the report analyses the paper's per-axis loops: its PID and
-FOPID (``uam.paper.GAINS``) around the kinematic axis ``P = 1/s`` (see
-:mod:`analysis.loop`). ``fopid-uam report --controller SPEC --plant EXPR`` replaces
-them; a controller is written ``kind:key=value,...``:
+``L = C P`` (:class:`analysis.Loop`). ``fopid-uam report|tune|sweep|margins|lyapunov
+--controller SPEC --plant EXPR`` builds its loops with :func:`parse_loops`; a
+controller SPEC is one of (:data:`FAMILIES`, one entry per family):
 
-``pid:kp=3,ki=0.1,kd=1``
-    ``C = kp + ki/s + kd s`` (``N=`` adds the derivative filter ``N/(s + N)``).
-``fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8``
-    ``C = kp + ki s^-lam + kd s^mu`` (:class:`fotf.FOPID`, ``N=`` as above).
+``pid:kp=3,ki=0.1,kd=1[,N=100]``
+    ``C = kp + ki/s + kd s`` (``N`` adds the derivative filter ``N/(s + N)``).
+``fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8[,N=100]``
+    ``C = kp + ki s^-lam + kd s^mu`` (:class:`fotf.FOPID`).
+``tid:kt=2,ki=0.5,kd=0.3,n=3``
+    Tilt-integral-derivative ``C = kt s^(-1/n) + ki/s + kd s``.
+``leadlag:K=2,a=0.5,wb=1,wh=10``
+    Fractional lead-lag ``C = K ((s/wb)^a + 1)/((s/wh)^a + 1)``.
+``fotf:EXPR;name=value,...``
+    Any transfer function with named parameters, e.g.
+    ``fotf:K*s^a/(s^a+p);K=1,a=0.5,p=2``; every name of the expression other than
+    ``s`` and ``exp`` must be given.
 
-A gain left out is 0 (``pid:kp=2`` is a proportional controller); the orders
-``lam`` and ``mu`` of a FOPID must be given. The plant is anything :func:`fotf.fotf`
-parses, without a delay (the closed loop must be a fractional transfer function for
-Matignon's test).
+A gain of a PID/FOPID/TID left out is 0 (``pid:kp=2`` is a proportional
+controller); the orders ``lam``, ``mu`` and ``n`` and every lead-lag parameter must
+be given. The plant is anything :func:`fotf.fotf` parses, with a delay if any.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+import re
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import fotf
-from fotf import FOPID, FOTF
+from fotf import FOPID
 
-from .loop import one_line
+from .loop import Loop, one_line
 
 __all__ = [
-    "AxisLoop",
-    "one_line",
+    "FAMILIES",
+    "Family",
+    "ParametricController",
     "parse_controller",
-    "parse_plant",
-    "paper_loops",
-    "make_loops",
-    "paper_row_labels",
+    "parse_loops",
 ]
 
-#: keys each controller kind accepts, and those it requires
-_KEYS = {
-    "pid": (("kp", "ki", "kd", "N"), ()),
-    "fopid": (("kp", "ki", "kd", "lam", "mu", "N"), ("lam", "mu")),
-}
-
-_DEFAULT_PLANT = "1/s"
+_NAMES = re.compile(r"[A-Za-z_][A-Za-z_0-9]*")
+_RESERVED = {"s", "exp"}
 
 
-@dataclass(frozen=True)
-class AxisLoop:
-    """A controller in unity feedback around a plant.
+class ParametricController:
+    """A controller given by a transfer-function expression with named parameters.
+
+    The ``"parametric"`` family of the controller protocol (``family``, ``params``,
+    ``bounds``, ``with_params``, ``to_fotf``, ``name``); the TID and the
+    fractional lead-lag are instances with a fixed expression.
 
     Parameters
     ----------
-    name : str
-        Label used in tables and legends.
-    kind : {"pid", "fopid"}
-        Controller family.
-    controller : fotf.FOPID
-        The controller.
-    plant : FOTF
-        The plant.
+    expression : str
+        A :func:`fotf.fotf` expression in ``s`` and the parameter names.
+    params : mapping of str to float
+        A value for every name of `expression` other than ``s`` and ``exp``.
+    family : str, optional
+        Family label (default ``"parametric"``).
+    bounds : mapping of str to (float, float), optional
+        Ranges of the parameters (default unbounded); values outside are refused.
+
+    Raises
+    ------
+    ValueError
+        If a name is missing or not in the expression, a value is not finite or is
+        outside its bounds, or the expression with the values does not parse.
 
     Examples
     --------
-    >>> from analysis.loopspec import paper_loops
-    >>> pid, fopid = paper_loops()
-    >>> print(fopid.L)
-    s^0.9 + 3 s^0.1 + 0.1
-    ---------------------
-            s^1.1
+    >>> from analysis.loopspec import ParametricController
+    >>> C = ParametricController("K*s^a/(s^a+p)", {"K": 1, "a": 0.5, "p": 2})
+    >>> print(C.to_fotf())
+      s^0.5
+    ---------
+    s^0.5 + 2
+    >>> C.with_params(p=3).params
+    {'K': 1.0, 'a': 0.5, 'p': 3.0}
     """
 
-    name: str
-    kind: str
-    controller: FOPID
-    plant: FOTF
+    def __init__(
+        self,
+        expression: str,
+        params: Mapping[str, float],
+        family: str = "parametric",
+        bounds: Mapping[str, tuple[float, float]] | None = None,
+    ) -> None:
+        if not isinstance(expression, str) or not expression.strip():
+            raise TypeError(f"expression must be a non-empty string, got {expression!r}")
+        names = sorted(set(_NAMES.findall(expression)) - _RESERVED)
+        missing = [n for n in names if n not in params]
+        extra = [n for n in params if n not in names]
+        if missing:
+            raise ValueError(f"expression {expression!r} needs a value for {', '.join(missing)}")
+        if extra:
+            raise ValueError(
+                f"expression {expression!r} has no parameter {', '.join(extra)} "
+                f"(its names: {', '.join(names) or 'none'})"
+            )
+        self.family = family
+        self.expression = expression
+        self._bounds = {n: (-math.inf, math.inf) for n in params} | dict(bounds or {})
+        values = {}
+        for n, v in params.items():
+            v = float(v)
+            lo, hi = self._bounds[n]
+            if not math.isfinite(v) or not lo <= v <= hi:
+                raise ValueError(f"{family} parameter {n} must be finite in [{lo}, {hi}], got {v}")
+            values[n] = v
+        self._params = values
+        text = _NAMES.sub(lambda m: m.group(0) if m.group(0) in _RESERVED
+                          else f"({values[m.group(0)]!r})", expression)
+        try:
+            self._C = fotf.fotf(text)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"expression {expression!r} is not a valid FOTF: {err}") from None
 
     @property
-    def L(self) -> FOTF:
-        """Loop transfer function ``C P``."""
-        return self.controller.to_fotf() * self.plant
+    def params(self) -> dict[str, float]:
+        """The parameter values."""
+        return dict(self._params)
 
     @property
-    def description(self) -> str:
-        """``C(s) = ...`` with the gains, for captions and the report's settings."""
-        return f"{self.kind.upper()} ({_gains_text(self.kind, self.controller)})"
+    def bounds(self) -> dict[str, tuple[float, float]]:
+        """The parameter ranges."""
+        return dict(self._bounds)
+
+    @property
+    def name(self) -> str:
+        """``"TID kt=2, ki=0.5, ..."`` or ``"C = expression (K=1, ...)"``."""
+        values = ", ".join(f"{k}={v:g}" for k, v in self._params.items())
+        if self.family == "parametric":
+            return f"C = {self.expression} ({values})"
+        return f"{self.family.upper()} {values}"
+
+    def with_params(self, **changes: float) -> ParametricController:
+        """A copy with some parameters changed (see the class for the checks)."""
+        unknown = sorted(set(changes) - set(self._params))
+        if unknown:
+            raise ValueError(f"{self.family} has no parameter {', '.join(unknown)}")
+        return ParametricController(self.expression, self._params | changes, self.family,
+                                    self._bounds)
+
+    def to_fotf(self) -> fotf.FOTF:
+        """The controller's transfer function."""
+        return self._C
+
+    def __repr__(self) -> str:
+        return f"ParametricController({self.expression!r}, {self._params!r}, {self.family!r})"
 
 
-def _gains_text(kind: str, c: FOPID) -> str:
-    text = f"kp={c.kp:g}, ki={c.ki:g}, kd={c.kd:g}"
-    if kind == "fopid":
-        text += f", λ={c.lam:g}, μ={c.mu:g}"
-    if c.N is not None:
-        text += f", N={c.N:g}"
-    return text
+@dataclass(frozen=True)
+class Family:
+    """One controller family of the SPEC grammar.
+
+    Parameters
+    ----------
+    keys : tuple of str
+        The keys it accepts.
+    required : tuple of str
+        The keys that must be given (others default to 0).
+    build : callable
+        ``build(values: dict) -> controller``.
+    """
+
+    keys: tuple[str, ...]
+    required: tuple[str, ...]
+    build: Callable[[dict[str, float]], Any]
+
+
+def _gains(v: dict[str, float]) -> dict[str, float]:
+    return {k: v.get(k, 0.0) for k in ("kp", "ki", "kd")}
+
+
+_GAIN = (0.0, math.inf)
+
+#: the controller families of the SPEC grammar; adding a family is one entry
+FAMILIES: dict[str, Family] = {
+    "pid": Family(("kp", "ki", "kd", "N"), (),
+                  lambda v: FOPID.pid(**_gains(v), N=v.get("N"))),
+    "fopid": Family(("kp", "ki", "kd", "lam", "mu", "N"), ("lam", "mu"),
+                    lambda v: FOPID(**_gains(v), lam=v["lam"], mu=v["mu"], N=v.get("N"))),
+    "tid": Family(("kt", "ki", "kd", "n"), ("n",), lambda v: ParametricController(
+        "kt*s^(-1/n) + ki/s + kd*s",
+        {"kt": v.get("kt", 0.0), "ki": v.get("ki", 0.0), "kd": v.get("kd", 0.0), "n": v["n"]},
+        "tid", {"kt": _GAIN, "ki": _GAIN, "kd": _GAIN, "n": (1.0, math.inf)})),
+    "leadlag": Family(("K", "a", "wb", "wh"), ("K", "a", "wb", "wh"),
+                      lambda v: ParametricController(
+                          "K*((s/wb)^a + 1)/((s/wh)^a + 1)", v, "leadlag",
+                          {"K": (0.0, math.inf), "a": (0.0, 2.0),
+                           "wb": (1e-300, math.inf), "wh": (1e-300, math.inf)})),
+}
 
 
 def _number(text: str, key: str, spec: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise ValueError(
-            f"controller {spec!r}: {key} must be a number, got {text!r}"
-        ) from None
+        raise ValueError(f"controller {spec!r}: {key} must be a number, got {text!r}") from None
     if not math.isfinite(value):
         raise ValueError(f"controller {spec!r}: {key} must be finite, got {text!r}")
     return value
 
 
-def parse_controller(spec: str, plant: FOTF | str | None = None) -> AxisLoop:
-    """Parse ``"kind:key=value,..."`` into an :class:`AxisLoop`.
+def _values(spec: str, rest: str, allowed: tuple[str, ...] | None) -> dict[str, float]:
+    values: dict[str, float] = {}
+    for item in filter(None, (p.strip() for p in rest.split(","))):
+        key, eq, text = (x.strip() for x in item.partition("="))
+        if not eq or not key:
+            raise ValueError(f"controller {spec!r}: expected key=value, got {item!r}")
+        if allowed is not None and key not in allowed:
+            raise ValueError(
+                f"controller {spec!r}: key must be one of {', '.join(allowed)}, got {key!r}"
+            )
+        if key in values:
+            raise ValueError(f"controller {spec!r}: {key} is given twice")
+        values[key] = _number(text, key, spec)
+    return values
+
+
+def parse_controller(spec: str) -> Any:
+    """Parse a controller SPEC (see the module docstring) into a controller object.
 
     Parameters
     ----------
     spec : str
-        ``pid:kp=..,ki=..,kd=..[,N=..]`` or
-        ``fopid:kp=..,ki=..,kd=..,lam=..,mu=..[,N=..]``; gains left out are 0.
-    plant : FOTF or str, optional
-        The plant (default ``1/s``), see :func:`parse_plant`.
+        ``family:key=value,...`` with family one of :data:`FAMILIES`, or
+        ``fotf:EXPR;name=value,...``.
 
     Returns
     -------
-    AxisLoop
-        Named after the spec, e.g. ``"FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8"``.
+    controller
+        :class:`fotf.FOPID` for ``pid`` and ``fopid``, a
+        :class:`ParametricController` otherwise.
 
     Raises
     ------
     TypeError
         If `spec` is not a string.
     ValueError
-        If the kind or a key is unknown, a key repeats, a required order is missing
-        or a value is not a finite number in its range.
+        If the family or a key is unknown, a key repeats, a required key is
+        missing, a value is not a finite number in its range, or an expression is
+        not a valid FOTF.
 
     Examples
     --------
     >>> from analysis.loopspec import parse_controller
-    >>> loop = parse_controller("fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8")
-    >>> loop.name
-    'FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8'
-    >>> parse_controller("pid:kp=2").controller.ki
+    >>> parse_controller("fopid:kp=3,ki=0.1,kd=1,lam=0.1,mu=0.8").mu
+    0.8
+    >>> parse_controller("pid:kp=2").ki
     0.0
-    >>> parse_controller("pi:kp=2")
+    >>> parse_controller("tid:kt=2,ki=0.5,kd=0.3,n=3").name
+    'TID kt=2, ki=0.5, kd=0.3, n=3'
+    >>> parse_controller("pi:kp=2")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: controller 'pi:kp=2': kind must be one of 'pid', 'fopid', got 'pi'
+    ValueError: controller 'pi:kp=2': family must be one of 'pid', 'fopid', ..., got 'pi'
     """
     if not isinstance(spec, str):
         raise TypeError(f"controller spec must be a string, got {spec!r}")
-    kind, sep, rest = spec.strip().partition(":")
-    kind = kind.strip().lower()
-    if kind not in _KEYS:
-        allowed = ", ".join(repr(k) for k in _KEYS)
-        raise ValueError(f"controller {spec!r}: kind must be one of {allowed}, got {kind!r}")
-    allowed_keys, required = _KEYS[kind]
-    values: dict[str, float] = {}
-    for item in filter(None, (p.strip() for p in rest.split(","))):
-        key, eq, text = (x.strip() for x in item.partition("="))
-        if not eq or not key:
-            raise ValueError(f"controller {spec!r}: expected key=value, got {item!r}")
-        if key not in allowed_keys:
-            raise ValueError(
-                f"controller {spec!r}: key must be one of {', '.join(allowed_keys)} for "
-                f"{kind}, got {key!r}"
-            )
-        if key in values:
-            raise ValueError(f"controller {spec!r}: {key} is given twice")
-        values[key] = _number(text, key, spec)
-    missing = [k for k in required if k not in values]
+    family, _, rest = spec.strip().partition(":")
+    family = family.strip().lower()
+    if family == "fotf":
+        expr, _, assignments = rest.partition(";")
+        try:
+            return ParametricController(expr.strip(), _values(spec, assignments, None))
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"controller {spec!r}: {err}") from None
+    if family not in FAMILIES:
+        allowed = ", ".join(repr(k) for k in (*FAMILIES, "fotf"))
+        raise ValueError(f"controller {spec!r}: family must be one of {allowed}, got {family!r}")
+    fam = FAMILIES[family]
+    values = _values(spec, rest, fam.keys)
+    missing = [k for k in fam.required if k not in values]
     if missing:
-        raise ValueError(f"controller {spec!r}: {kind} needs {', '.join(missing)}")
-    gains = {k: values.get(k, 0.0) for k in ("kp", "ki", "kd")}
+        raise ValueError(f"controller {spec!r}: {family} needs {', '.join(missing)}")
     try:
-        if kind == "pid":
-            controller = FOPID.pid(**gains, N=values.get("N"))
-        else:
-            controller = FOPID(**gains, lam=values["lam"], mu=values["mu"], N=values.get("N"))
-    except ValueError as exc:
-        raise ValueError(f"controller {spec!r}: {exc}") from None
-    name = f"{kind.upper()} {_gains_text(kind, controller)}"
-    return AxisLoop(name, kind, controller, parse_plant(plant))
+        return fam.build(values)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"controller {spec!r}: {err}") from None
 
 
-def parse_plant(plant: FOTF | str | None = None) -> FOTF:
-    """The plant of the report's loops (default ``1/s``, the kinematic axis).
-
-    Parameters
-    ----------
-    plant : FOTF, str or control.TransferFunction, optional
-        Anything :func:`fotf.fotf` accepts.
-
-    Returns
-    -------
-    FOTF
-        The plant.
-
-    Raises
-    ------
-    ValueError
-        If the plant has a delay or does not parse.
-
-    Examples
-    --------
-    >>> from analysis.loopspec import parse_plant
-    >>> print(parse_plant("2/(s^1.5 + 1)"))
-        2
-    ---------
-    s^1.5 + 1
-    """
-    P = fotf.fotf(_DEFAULT_PLANT if plant is None else plant)
-    if P.delay:
-        raise ValueError(
-            f"plant must not have a delay (the closed loop must be a fractional transfer "
-            f"function for Matignon's test), got delay {P.delay:g}"
-        )
-    if P.is_zero():
-        raise ValueError("plant must not be zero")
-    return P
-
-
-def paper_loops(plant: FOTF | str | None = None) -> list[AxisLoop]:
-    """The paper's PID and FOPID (``uam.paper.GAINS``) around `plant`.
-
-    Parameters
-    ----------
-    plant : FOTF or str, optional
-        The plant (default ``1/s``).
-
-    Returns
-    -------
-    list of AxisLoop
-        ``[PID, FOPID]``, named ``"PID"`` and ``"FOPID"``.
-
-    Examples
-    --------
-    >>> from analysis.loopspec import paper_loops
-    >>> [loop.name for loop in paper_loops()]
-    ['PID', 'FOPID']
-    """
-    from uam.paper import GAINS
-
-    P = parse_plant(plant)
-    g = GAINS
-    return [
-        AxisLoop("PID", "pid", FOPID.pid(g["kp"], g["ki"], g["kd"]), P),
-        AxisLoop("FOPID", "fopid", FOPID(g["kp"], g["ki"], g["kd"], g["lam"], g["mu"]), P),
-    ]
-
-
-def make_loops(
-    controllers: Sequence[str] | None = None, plant: FOTF | str | None = None
-) -> list[AxisLoop]:
-    """Loops of the report: the given controllers, or the paper's, around `plant`.
+def parse_loops(controllers: Sequence[str] | None = None, plant: Any = None) -> list[Loop]:
+    """The loops of ``--controller`` and ``--plant``; without controllers, the paper's.
 
     Parameters
     ----------
     controllers : sequence of str, optional
-        Controller specs (see :func:`parse_controller`); default: the paper's PID
-        and FOPID.
-    plant : FOTF or str, optional
-        The plant (default ``1/s``).
+        Controller SPECs (:func:`parse_controller`); default: the paper's PID and
+        FOPID (:func:`analysis.paper_runs.paper_loops`).
+    plant : optional
+        The plant, anything :func:`fotf.fotf` accepts (default ``1/s``, the
+        paper's axis).
 
     Returns
     -------
-    list of AxisLoop
-        One loop per controller; repeated names get ``" #2"``, ``" #3"``, ...
+    list of Loop
+        One loop per controller, named after it (``"PID kp=1, ki=0, kd=0"``, with
+        ``" on P = ..."`` when the plant is not the paper's ``1/s``); repeated names
+        get ``" #2"``, ``" #3"``, ...
 
     Examples
     --------
-    >>> from analysis.loopspec import make_loops
-    >>> [loop.name for loop in make_loops(["pid:kp=1", "pid:kp=1"])]
+    >>> from analysis.loopspec import parse_loops
+    >>> [loop.name for loop in parse_loops(["pid:kp=1", "pid:kp=1"])]
     ['PID kp=1, ki=0, kd=0', 'PID kp=1, ki=0, kd=0 #2']
+    >>> parse_loops(["pid:kp=1"], "1/(s+1)")[0].name
+    'PID kp=1, ki=0, kd=0 on P = (1)/(s + 1)'
+    >>> [loop.name for loop in parse_loops()]
+    ['PID', 'FOPID']
     """
+    from .paper_runs import PAPER_PLANT, paper_loops
+
     if not controllers:
         return paper_loops(plant)
-    P = parse_plant(plant)
-    loops: list[AxisLoop] = []
+    if isinstance(controllers, str):
+        raise TypeError("controllers must be a sequence of SPEC strings, not one string")
+    P = fotf.fotf(PAPER_PLANT) if plant is None else Loop(plant, 1).plant
+    loops: list[Loop] = []
     seen: dict[str, int] = {}
     for spec in controllers:
-        loop = parse_controller(spec, P)
-        seen[loop.name] = seen.get(loop.name, 0) + 1
-        if seen[loop.name] > 1:
-            loop = AxisLoop(f"{loop.name} #{seen[loop.name]}", loop.kind, loop.controller, P)
-        loops.append(loop)
+        C = parse_controller(spec)
+        first = Loop(P, C)
+        name = first.name if P != fotf.fotf(PAPER_PLANT) else first.name.rsplit(" on P = ", 1)[0]
+        seen[name] = seen.get(name, 0) + 1
+        if seen[name] > 1:
+            name = f"{name} #{seen[name]}"
+        loops.append(Loop(P, C, name=name))
     return loops
 
 
-def paper_row_labels(loops: Sequence[AxisLoop] | None = None) -> dict[str, str]:
-    """Summary-table rows for results about the paper's own PID and FOPID.
-
-    Some sections are about the paper's controllers on the manipulator, whatever
-    loops the report analyses: Table 1, the tuning study. Their cells go on the row
-    of a loop that *is* the paper's controller (``uam.paper.GAINS``) around the
-    paper's plant ``1/s``; when `loops` has none, on a row of their own labelled
-    ``"PID (paper)"`` / ``"FOPID (paper)"``, so that a reader never takes them for
-    results of another controller or plant.
-
-    Parameters
-    ----------
-    loops : sequence of AxisLoop, optional
-        The report's loops (default :func:`paper_loops`).
-
-    Returns
-    -------
-    dict
-        ``{"pid": label, "fopid": label}``.
+def plant_text(loops: Sequence[Loop]) -> str:
+    """The plants of `loops` on one line each, for the report's settings.
 
     Examples
     --------
-    >>> from analysis.loopspec import make_loops, paper_row_labels
-    >>> paper_row_labels()
-    {'pid': 'PID', 'fopid': 'FOPID'}
-    >>> paper_row_labels(make_loops(["pid:kp=3,ki=0.1,kd=1", "pid:kp=2"]))
-    {'pid': 'PID kp=3, ki=0.1, kd=1', 'fopid': 'FOPID (paper)'}
-    >>> paper_row_labels(make_loops(plant="1/(s+1)"))
-    {'pid': 'PID (paper)', 'fopid': 'FOPID (paper)'}
+    >>> from analysis.loopspec import parse_loops, plant_text
+    >>> plant_text(parse_loops())
+    '(1)/(s)'
     """
-
-    def key(loop: AxisLoop) -> tuple:
-        c = loop.controller
-        return (loop.kind, c.kp, c.ki, c.kd, c.lam, c.mu, c.N)
-
-    loops = paper_loops() if loops is None else list(loops)
-    out = {}
-    for ref in paper_loops():
-        same = [lp for lp in loops if key(lp) == key(ref) and lp.plant == ref.plant]
-        out[ref.kind] = same[0].name if same else f"{ref.name} (paper)"
-    return out
+    return "; ".join(dict.fromkeys(one_line(lp.plant) for lp in loops))

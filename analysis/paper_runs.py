@@ -24,13 +24,19 @@ from uam import paper
 
 from .loop import Loop
 
-__all__ = ["HORIZON", "PULSE", "is_paper_loop", "paper_loop", "paper_loops", "table1"]
+__all__ = [
+    "HORIZON", "PAPER_PLANT", "PULSE", "fotf_plant", "has_paper_loop", "is_paper_loop",
+    "loops_heading", "paper_loop", "paper_loops", "paper_row_labels", "table1",
+]
 
 #: the paper's reference pulse on each axis: (amplitude in m, start s, end s)
 PULSE = (paper.STEP_AMPLITUDE, *paper.STEP_TIMES)
 
 #: length of the paper's runs (s)
 HORIZON = paper.T_FINAL
+
+#: the per-axis plant of the paper (the kinematic integrator ``1/s``)
+PAPER_PLANT = paper.AXIS_PLANT
 
 
 def paper_loop(kind: str, plant: Any = None, gains: dict[str, float] | None = None) -> Loop:
@@ -163,3 +169,85 @@ def table1(
     (True, 'exact')
     """
     return paper.table1(variant, t_final=t_final, feedforward=feedforward)
+
+
+def paper_row_labels(loops: Any = None) -> dict[str, str]:
+    """Summary-table rows for results about the paper's own PID and FOPID.
+
+    Some sections are about the paper's controllers on the manipulator (Table 1,
+    the tuning study). Their cells go on the row of a loop that *is* the paper's
+    controller around ``1/s`` (:func:`is_paper_loop`); when `loops` has none, on a
+    row of their own labelled ``"PID (paper)"`` / ``"FOPID (paper)"``.
+
+    Parameters
+    ----------
+    loops : sequence of Loop, optional
+        The report's loops (default :func:`paper_loops`).
+
+    Returns
+    -------
+    dict
+        ``{"pid": label, "fopid": label}``.
+
+    Examples
+    --------
+    >>> from analysis.loopspec import parse_loops
+    >>> from analysis.paper_runs import paper_row_labels
+    >>> paper_row_labels()
+    {'pid': 'PID', 'fopid': 'FOPID'}
+    >>> paper_row_labels(parse_loops(["pid:kp=3,ki=0.1,kd=1", "pid:kp=2"]))
+    {'pid': 'PID kp=3, ki=0.1, kd=1', 'fopid': 'FOPID (paper)'}
+    """
+    loops = paper_loops() if loops is None else list(loops)
+    out = {}
+    for kind in ("pid", "fopid"):
+        same = [lp for lp in loops if is_paper_loop(lp) == kind]
+        out[kind] = same[0].name if same else f"{kind.upper()} (paper)"
+    return out
+
+
+def has_paper_loop(loops: Any) -> bool:
+    """Whether one of `loops` is the paper's PID or FOPID around ``1/s``.
+
+    Examples
+    --------
+    >>> from analysis.loopspec import parse_loops
+    >>> from analysis.paper_runs import has_paper_loop
+    >>> has_paper_loop(parse_loops()), has_paper_loop(parse_loops(["pid:kp=1"]))
+    (True, False)
+    """
+    return any(is_paper_loop(lp) for lp in loops)
+
+
+def loops_heading(loops: Any) -> str:
+    """What the report's loop sections are about, for their headings.
+
+    ``"Per-axis loop of the UAM"`` when every loop is around the paper's axis
+    ``1/s``; the loop's name for one loop; ``"Loops around P = ..."`` otherwise.
+
+    Examples
+    --------
+    >>> from analysis.loopspec import parse_loops
+    >>> from analysis.paper_runs import loops_heading
+    >>> loops_heading(parse_loops()), loops_heading(parse_loops(["pid:kp=1"], "1/(s+1)"))
+    ('Per-axis loop of the UAM', 'Loop PID kp=1, ki=0, kd=0 on P = (1)/(s + 1)')
+    """
+    from .loop import one_line
+
+    loops = list(loops)
+    P = loops[0].plant
+    if all(lp.plant == fotf_plant() for lp in loops):
+        return "Per-axis loop of the UAM"
+    if len(loops) == 1:
+        return f"Loop {loops[0].name}"
+    if all(lp.plant == P for lp in loops):
+        return f"Loops around P = {one_line(P)}"
+    return "Loops " + ", ".join(lp.name for lp in loops)
+
+
+@functools.cache
+def fotf_plant() -> Any:
+    """:data:`PAPER_PLANT` as an FOTF."""
+    import fotf
+
+    return fotf.fotf(PAPER_PLANT)

@@ -68,13 +68,16 @@ def _bode(L: fotf.FOTF, approx: dict, path: Path) -> None:
     save_figure(fig, path, dpi=90)
 
 
-def build(outdir: Path) -> Section:
+def build(outdir: Path, loops=None) -> Section:
     """Build the section: Bode overlay and the margins/error table.
 
     Parameters
     ----------
     outdir : pathlib.Path
         Folder where ``approx_bode.png`` is saved.
+    loops : sequence of analysis.Loop, optional
+        The report's loops (unused: the section is about the paper's FOPID; the
+        argument gives every section one signature).
 
     Returns
     -------

@@ -19,11 +19,13 @@ import numpy as np
 
 import fotf
 from analysis.loop import (
+    Loop,
     LoopReport,
+    controller_name,
     fmt_angle,
     fmt_value,
-    loop_report,
     markdown_table,
+    one_line,
 )
 from analysis.loopplots import (
     critical_nyquist_plot,
@@ -31,17 +33,13 @@ from analysis.loopplots import (
     nichols_chart,
     sensitivity_plot,
 )
-from analysis.loopspec import AxisLoop, one_line, paper_loops
+from analysis.paper_runs import has_paper_loop, loops_heading, paper_loop, paper_loops
 from analysis.report import Section, save_figure
-from uam.paper import GAINS
 
-__all__ = ["build", "TITLE", "PAPER_GAINS"]
+__all__ = ["build", "TITLE"]
 
-#: section heading
-TITLE = "Per-axis loop: exact frequency analysis"
-
-#: the paper's gains and orders (its section 4)
-PAPER_GAINS = dict(GAINS)
+#: section heading, after the name of the loops (:func:`analysis.paper_runs.loops_heading`)
+TITLE = "exact frequency analysis"
 
 
 def _biproper_remark(rep: LoopReport) -> str:
@@ -94,21 +92,19 @@ def summary_cells(rep: LoopReport) -> dict[str, str]:
     }
 
 
-def _is_paper(loops: Sequence[AxisLoop]) -> bool:
-    def key(lp: AxisLoop) -> tuple[str, str, str]:
-        return lp.name, lp.description, one_line(lp.plant)
-
-    return [key(lp) for lp in loops] == [key(lp) for lp in paper_loops()]
+def _is_paper(loops: Sequence[Loop]) -> bool:
+    return [(lp.name, lp.plant, lp.C) for lp in loops] == [
+        (lp.name, lp.plant, lp.C) for lp in paper_loops()]
 
 
-def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
+def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     """Save the frequency views of the loops and return the section.
 
     Parameters
     ----------
     outdir : pathlib.Path
         Folder for the figures (must exist or be creatable).
-    loops : sequence of AxisLoop, optional
+    loops : sequence of Loop, optional
         Loops to analyse (default: the paper's PID and FOPID around ``1/s``).
 
     Returns
@@ -132,9 +128,9 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     loops = list(paper_loops() if loops is None else loops)
-    if not loops or not all(isinstance(lp, AxisLoop) for lp in loops):
-        raise TypeError(f"loops must be a non-empty sequence of AxisLoop, got {loops!r}")
-    reports = [loop_report(lp.L, lp.name) for lp in loops]
+    if not loops or not all(isinstance(lp, Loop) for lp in loops):
+        raise TypeError(f"loops must be a non-empty sequence of analysis.Loop, got {loops!r}")
+    reports = [lp.report() for lp in loops]
     omega = np.logspace(-3, 3, 1200)
     figs = {
         "bode.png": margin_bode_plot(reports, omega).figure,
@@ -161,7 +157,7 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
     }  # in the order of the text
     paths = {name: save_figure(fig, outdir / name) for name, fig in figs.items()}
 
-    g = GAINS
+    g = paper_loop("fopid").params if has_paper_loop(loops) else {}
     if _is_paper(loops):
         intro = f"""
 Each error axis of the UAM closes, under perfect velocity tracking and J J# = I, the
@@ -173,7 +169,7 @@ branch), not on a rational approximation; margins follow python-control's conven
 """
         remark = _biproper_remark(reports[0]) if reports[0].L.relative_order() == 0 else ""
     else:
-        listed = "\n".join(f"- {lp.name}: C(s) = {lp.description}" for lp in loops)
+        listed = "\n".join(f"- {lp.name}: {controller_name(lp.controller)}" for lp in loops)
         intro = f"""
 The loops L = C P of the controllers below around the plant P(s) = {one_line(loops[0].plant)}
 (unity feedback), computed on the exact response L(jω) (principal branch); margins
@@ -221,7 +217,7 @@ The full view (python-control's compression of large magnitudes):
 """
     summary = {r.name: summary_cells(r) for r in reports}
     return Section(
-        title=TITLE,
+        title=f"{loops_heading(loops)}: {TITLE}",
         markdown=text.strip() + "\n",
         figures=list(paths.values()),
         summary=summary,

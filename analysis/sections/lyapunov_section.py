@@ -16,17 +16,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 import scipy.linalg
 
-from analysis.loop import axis_loop, fmt_value
-from analysis.loopspec import paper_row_labels
+from analysis.loop import fmt_value
 from analysis.lyapunov import (
-    certify,
     paper_fopid_audit,
     paper_pid,
     pid_lyapunov_values,
     pseudo_state_response,
 )
+from analysis.paper_runs import HORIZON as T_FINAL
+from analysis.paper_runs import PULSE, paper_loop, paper_row_labels
 from analysis.report import Section, save_figure
-from uam.paper import GAINS, T_FINAL
 
 __all__ = ["build", "summary_cells", "SUMMARY_COLUMN", "TITLE"]
 
@@ -133,10 +132,9 @@ def _figure(outdir: Path, t_pid, v_pid, fopid_cert) -> tuple[Path, list[float]]:
 
 def _largest_rise(t: np.ndarray, v: np.ndarray) -> float:
     """Largest increase of V between samples more than 0.5 s away from the steps."""
-    from uam.paper import STEP_TIMES
 
     mid = 0.5 * (t[1:] + t[:-1])
-    away = np.all([np.abs(mid - ts) > 0.5 for ts in STEP_TIMES], axis=0)
+    away = np.all([np.abs(mid - ts) > 0.5 for ts in PULSE[1:]], axis=0)
     rises = np.diff(v)[away]
     return float(rises.max()) if rises.size else 0.0
 
@@ -156,7 +154,7 @@ def summary_cells(pid, audit, labels: dict[str, str]) -> dict[str, dict[str, str
     audit : analysis.lyapunov.FOPIDAudit
         :func:`analysis.lyapunov.paper_fopid_audit`.
     labels : dict
-        Row labels, ``{"pid": ..., "fopid": ...}`` (:func:`analysis.loopspec.paper_row_labels`).
+        Row labels, ``{"pid": ..., "fopid": ...}`` (:func:`analysis.paper_runs.paper_row_labels`).
 
     Returns
     -------
@@ -183,7 +181,7 @@ def summary_cells(pid, audit, labels: dict[str, str]) -> dict[str, dict[str, str
             labels["fopid"]: {SUMMARY_COLUMN: fopid_cell}}
 
 
-def build(outdir: Path, *, t_final: float = T_FINAL, loops=None) -> Section:
+def build(outdir: Path, loops=None, *, t_final: float = T_FINAL) -> Section:
     """Build the "Lyapunov analysis" section and save ``lyapunov.png``.
 
     Parameters
@@ -192,9 +190,9 @@ def build(outdir: Path, *, t_final: float = T_FINAL, loops=None) -> Section:
         Folder for the figure.
     t_final : float, optional
         Length of the paper's PID run (default the paper's 60 s).
-    loops : sequence of analysis.loopspec.AxisLoop, optional
+    loops : sequence of analysis.Loop, optional
         The report's loops; they choose the summary rows of its cells
-        (:func:`analysis.loopspec.paper_row_labels`), nothing else.
+        (:func:`analysis.paper_runs.paper_row_labels`), nothing else.
 
     Returns
     -------
@@ -216,9 +214,8 @@ def build(outdir: Path, *, t_final: float = T_FINAL, loops=None) -> Section:
     outdir.mkdir(parents=True, exist_ok=True)
     pid = paper_pid()
     audit = paper_fopid_audit()
-    g = dict(GAINS)
-    certs = [("PID", certify(loop=axis_loop("pid", g["kp"], g["ki"], g["kd"]))),
-             ("FOPID", certify(loop=axis_loop("fopid", **g)))]
+    certs = [("PID", paper_loop("pid").certificate()),
+             ("FOPID", paper_loop("fopid").certificate())]
     fopid = certs[1][1]
     run = paper_runs.table1("exact", t_final=t_final).run  # the Table 1 section's run
     v_pid = pid_lyapunov_values(run.pid.t, run.pid.e)

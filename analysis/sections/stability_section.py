@@ -18,15 +18,15 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis.loop import LoopReport, fmt_value, loop_report, pseudo_polynomial
+from analysis.loop import Loop, LoopReport, fmt_angle, fmt_value, pseudo_polynomial
 from analysis.loopplots import wplane_plot
-from analysis.loopspec import AxisLoop, paper_loops
+from analysis.paper_runs import loops_heading, paper_loops
 from analysis.report import Section, save_figure
 
-__all__ = ["build", "TITLE", "certificate"]
+__all__ = ["build", "TITLE", "certificate", "conclusion"]
 
 #: section heading
-TITLE = "Per-axis loop: stability in the w-plane"
+TITLE = "stability in the w-plane"
 
 
 def _poles_text(rep: LoopReport) -> str:
@@ -55,9 +55,9 @@ def certificate(rep: LoopReport) -> str:
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
+    >>> from analysis.paper_runs import paper_loop
     >>> from analysis.sections.stability_section import certificate
-    >>> certificate(loop_report(axis_loop("pid"), "PID"))
+    >>> certificate(paper_loop("pid").report())
     'Matignon margin 1.571 rad (q = 1, 2 roots in w)'
     """
     cl = rep.closed_loop
@@ -66,6 +66,37 @@ def certificate(rep: LoopReport) -> str:
         f"Matignon margin {cl.min_margin:.4g} rad "
         f"(q = {cl.q:g}, {len(cl.roots_w)} roots in w{approx})"
     )
+
+
+def conclusion(loop: Loop, cert: object) -> str:
+    """The one-line conclusion of a loop for the summary table.
+
+    Parameters
+    ----------
+    loop : analysis.Loop
+        The loop.
+    cert : analysis.lyapunov.Certificate or analysis.loop.NoCertificate
+        Its :meth:`analysis.Loop.certificate`.
+
+    Returns
+    -------
+    str
+        E.g. ``"stable (PM 131.77°, Ms 1), certified (lmi)"``.
+
+    Examples
+    --------
+    >>> from analysis import Loop
+    >>> from analysis.sections.stability_section import conclusion
+    >>> lp = Loop("1/(s + 1)", 1)
+    >>> conclusion(lp, lp.certificate())
+    'stable (PM ∞°, Ms 1), certified (lyapunov)'
+    """
+    rep = loop.report()
+    if not rep.closed_loop.stable:
+        return "unstable closed loop: not usable"
+    verdict = (f"certified ({cert.route})" if cert.certified
+               else "stability not certified by Lyapunov")
+    return f"stable (PM {fmt_angle(rep.margins.pm)}°, Ms {fmt_value(rep.ms)}), {verdict}"
 
 
 def _verdicts(rep: LoopReport) -> str:
@@ -89,14 +120,14 @@ def _verdicts(rep: LoopReport) -> str:
     return "\n".join(lines)
 
 
-def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
+def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     """Save ``wplane.png`` and return the section.
 
     Parameters
     ----------
     outdir : pathlib.Path
         Folder for the figure.
-    loops : sequence of AxisLoop, optional
+    loops : sequence of Loop, optional
         Loops (default: the paper's PID and FOPID around ``1/s``).
 
     Returns
@@ -118,7 +149,7 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     loops = list(paper_loops() if loops is None else loops)
-    reports = [loop_report(lp.L, lp.name) for lp in loops]
+    reports = [lp.report() for lp in loops]
     ncol = min(3, len(reports))
     nrow = math.ceil(len(reports) / ncol)
     fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 5 * nrow), squeeze=False)
@@ -128,14 +159,18 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
         a.set_visible(False)
     fig.tight_layout()
     path = save_figure(fig, outdir / "wplane.png")
+    certs = [lp.certificate() for lp in loops]
     summary = {
         rep.name: {
             "closed loop": "stable" if rep.closed_loop.stable else "unstable",
             "certificate": certificate(rep),
+            "conclusion": conclusion(lp, cert),
         }
-        for rep in reports
+        for lp, rep, cert in zip(loops, reports, certs, strict=True)
     }
-    body = "\n\n".join(_verdicts(rep) for rep in reports)
+    body = "\n\n".join(
+        f"{_verdicts(rep)}\n- Lyapunov certificate: {' '.join(str(cert).split())}"
+        for rep, cert in zip(reports, certs, strict=True))
     text = f"""
 Each closed loop T = L/(1 + L) has a characteristic pseudo-polynomial whose orders are
 multiples of a commensurate order q; in w = s^q it is an ordinary polynomial, and
@@ -149,4 +184,5 @@ the smallest angular distance of a root to the sector (positive: stable).
 
 ![Roots of the characteristic pseudo-polynomials in w, Matignon sector shaded](wplane.png)
 """
-    return Section(TITLE, text.strip() + "\n", [path], summary=summary)
+    return Section(f"{loops_heading(loops)}: {TITLE}", text.strip() + "\n", [path],
+                   summary=summary)

@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from analysis import studies
-from analysis.loopspec import paper_row_labels
+from analysis.paper_runs import paper_row_labels
 from analysis.report import Section
 
 __all__ = ["build", "summary_cells", "SUMMARY_COLUMN", "TITLE"]
@@ -45,7 +45,7 @@ def summary_cells(st: studies.PaperTuningStudy, labels: dict[str, str]) -> dict:
     st : analysis.studies.PaperTuningStudy
         The computed study (with the cases of :data:`analysis.studies.PAPER_TUNING_CASES`).
     labels : dict
-        Row labels, ``{"pid": ..., "fopid": ...}`` (:func:`analysis.loopspec.paper_row_labels`).
+        Row labels, ``{"pid": ..., "fopid": ...}`` (:func:`analysis.paper_runs.paper_row_labels`).
 
     Returns
     -------
@@ -130,9 +130,9 @@ def build(outdir: Path, loops=None) -> Section:
     ----------
     outdir : pathlib.Path
         Folder for the PNG files.
-    loops : sequence of analysis.loopspec.AxisLoop, optional
+    loops : sequence of analysis.Loop, optional
         The report's loops; they choose the summary rows of the tuning cells
-        (:func:`analysis.loopspec.paper_row_labels`), nothing else.
+        (:func:`analysis.paper_runs.paper_row_labels`), nothing else.
 
     Returns
     -------

@@ -1,12 +1,12 @@
-"""Report section "Per-axis loop: closed-loop time responses".
+"""Report section "closed-loop time responses" of the report's loops.
 
 The closed loop ``T = L/(1 + L)`` of each loop, from the exact fractional time
 response (:func:`fotf.step_response` with ``method="laplace"``, the numerical
 inverse Laplace transform, exact to about 1e-14 on any time points): the unit step
-and the paper's reference pulse (2 m from 20 s to 40 s on each axis, which by
-linearity is ``2 (y_step(t - 20) - y_step(t - 40))``). Overshoot and the 2 %
-settling time are read off the step response (:func:`step_metrics`, with the exact
-final value ``T(0)``).
+and the paper's reference pulse (:data:`analysis.paper_runs.PULSE`, by linearity
+``A (y_step(t - t_1) - y_step(t - t_2))``, :meth:`analysis.Loop.pulse_response`).
+Overshoot and the 2 % settling time are read off the step response
+(:func:`step_metrics`, with the exact final value ``T(0)``).
 """
 
 from __future__ import annotations
@@ -21,20 +21,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 import fotf
-from analysis.loop import fmt_value, loop_report
-from analysis.loopspec import AxisLoop, paper_loops
+from analysis.loop import Loop, fmt_value
+from analysis.paper_runs import HORIZON, PULSE, loops_heading, paper_loops
 from analysis.report import Section, save_figure
 
-__all__ = ["build", "TITLE", "StepMetrics", "step_metrics", "HORIZON", "PULSE"]
+__all__ = ["build", "TITLE", "StepMetrics", "step_metrics"]
 
 #: section heading
-TITLE = "Per-axis loop: closed-loop time responses"
+TITLE = "closed-loop time responses"
 
-#: time window of both responses (s), the paper's 60 s run
-HORIZON = 60.0
-
-#: the paper's reference pulse: (amplitude in m, start s, end s)
-PULSE = (2.0, 20.0, 40.0)
 
 _N_POINTS = 3001
 
@@ -129,23 +124,14 @@ def step_metrics(
     )
 
 
-def _pulse(T: fotf.FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
-    amp, t_on, t_off = PULSE
-    y = np.zeros_like(t)
-    for start, sign in ((t_on, 1.0), (t_off, -1.0)):
-        after = t >= start
-        y[after] += sign * amp * fotf.step_response(T, t[after] - start, method="laplace").outputs
-    return y
-
-
-def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
+def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     """Save ``step.png`` and ``pulse.png`` and return the section.
 
     Parameters
     ----------
     outdir : pathlib.Path
         Folder for the figures.
-    loops : sequence of AxisLoop, optional
+    loops : sequence of Loop, optional
         Loops (default: the paper's PID and FOPID around ``1/s``).
 
     Returns
@@ -183,8 +169,8 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
     unstable = []
     for k, lp in enumerate(loops):
         c = f"C{k}"
-        T = lp.L.feedback(1)
-        if not T.stability().stable:
+        T = lp.T
+        if not lp.is_stable():
             unstable.append(lp.name)
             rows.append(f"| {lp.name} | unstable | – | – | – | – |")
             summary[lp.name] = {"overshoot": "unstable", "settling time (2 %)": "unstable"}
@@ -209,7 +195,7 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
             ax_s.axvline(m.settling_time, color=c, ls=":", lw=1)
         i_peak = int(np.argmax(y))
         ax_s.plot([t[i_peak]], [y[i_peak]], "v", color=c)
-        yp = _pulse(T, t)
+        yp = lp.pulse_response(t, *PULSE)
         ax_p.plot(t, yp, color=c, label=lp.name)
         ax_e.plot(t, r - yp, color=c, label=lp.name)
         for band in (0.98, 1.02):
@@ -238,7 +224,7 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
     )
     jumps = []
     for lp in loops:
-        T = lp.L.feedback(1)
+        T = lp.T
         if lp.name not in unstable and T.relative_order() == 0:
             jumps.append(f"{lp.name} (T(∞) = {fmt_value(abs(T.num[0] / T.den[0]))})")
     if jumps:
@@ -249,7 +235,7 @@ def build(outdir: Path, loops: Sequence[AxisLoop] | None = None) -> Section:
             "smooth trajectory instead, which is why the Table 1 section finds a larger "
             "PID error after a step than this loop shows."
         )
-    reports = {lp.name: loop_report(lp.L, lp.name) for lp in loops if lp.name not in unstable}
+    reports = {lp.name: lp.report() for lp in loops if lp.name not in unstable}
     bw = ", ".join(f"{n} {fmt_value(r.bandwidth)} rad/s" for n, r in reports.items())
     text = f"""
 The closed loops T = L/(1 + L) from the exact fractional time response
@@ -262,9 +248,10 @@ band at {HORIZON:g} s. For comparison, the -3 dB bandwidths of T: {bw or "–"}.
 
 ![Closed-loop step responses with settling times and peaks marked](step.png)
 
-The paper's reference pulse on one axis (2 m for 20 s <= t < 40 s, by linearity
-2 (y_step(t - 20) - y_step(t - 40))) and the tracking error:
+The paper's reference pulse on one axis ({amp:g} m for {t_on:g} s <= t < {t_off:g} s, by
+linearity {amp:g} (y_step(t - {t_on:g}) - y_step(t - {t_off:g}))) and the tracking error:
 
 ![Closed-loop response to the reference pulse and its error](pulse.png)
 """
-    return Section(TITLE, text.strip() + "\n", [step_path, pulse_path], summary=summary)
+    return Section(f"{loops_heading(loops)}: {TITLE}", text.strip() + "\n",
+                   [step_path, pulse_path], summary=summary)

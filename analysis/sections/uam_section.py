@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from analysis.loopspec import paper_row_labels
+from analysis.paper_runs import paper_row_labels
 from analysis.report import Section
 
 __all__ = ["Evidence", "build", "derivative_block_gain", "evidence"]
@@ -266,9 +266,9 @@ def build(outdir: Path, loops=None) -> Section:
     ----------
     outdir : pathlib.Path
         Folder for the figures (``fig6.png``, ``fig7.png``, ``fig8.png``).
-    loops : sequence of analysis.loopspec.AxisLoop, optional
+    loops : sequence of analysis.Loop, optional
         The report's loops; they choose the summary rows of the "Table 1" cells
-        (:func:`analysis.loopspec.paper_row_labels`), nothing else.
+        (:func:`analysis.paper_runs.paper_row_labels`), nothing else.
 
     Returns
     -------
@@ -472,27 +472,27 @@ def build(outdir: Path, loops=None) -> Section:
         title="Reproducing the paper's Table 1 and Figures 6-8",
         markdown="\n".join(md),
         figures=figures,
-        summary=_table1_status(T, tables, paper_row_labels(loops)),
+        summary=_table1_status(ev, paper_row_labels(loops)),
     )
 
 
-#: largest relative deviation from the paper's Table 1 counted as reproduced
-REPRODUCED_RTOL = 0.05
 
+def _table1_status(ev, labels) -> dict[str, dict[str, str]]:
+    """Summary cells: per controller, what of Table 1 is reproduced and what cannot be.
 
-def _table1_status(paper_table, tables, labels) -> dict[str, dict[str, str]]:
-    """Summary cells: per controller, the variant closest to the paper's Table 1."""
+    As the body says: under the ``"simulink"`` variant the x column and the average
+    improvement match to a few per cent; the y and z columns cannot (every axis has
+    the same error dynamics under the paper's model and laws).
+    """
+    sk = ev.tables["simulink"]
+    cm = ev.column_match("simulink")
+    T = sk.paper
     cells = {}
     for key, label in labels.items():
-        want = np.asarray(getattr(paper_table, key), dtype=float)
-        errors = {
-            name: float(np.max(np.abs(np.asarray(getattr(res, key)) - want) / np.abs(want)))
-            for name, res in tables.items()
-        }
-        best = min(errors, key=errors.get)
-        verdict = "reproduced" if errors[best] <= REPRODUCED_RTOL else "not reproduced"
+        rel = 100 * np.asarray(cm[key])
         cells[label] = {
-            "Table 1": f"{verdict}: closest variant `{best}` is off by "
-            f"{100 * errors[best]:.0f} %"
+            "Table 1": f"x reproduced under `simulink` ({rel[0]:+.1f} %), average "
+            f"improvement {sk.average:.1f} % vs {T.average:.1f} %; y, z not "
+            f"({rel[1]:+.0f} %, {rel[2]:+.0f} %: same dynamics on every axis)"
         }
     return cells

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from analysis import cli
+from analysis import cli, sections
 from analysis.report import Section
 
 
@@ -19,13 +19,13 @@ def test_console_script_help():
 
 
 def test_report_subcommand_writes_files(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_tiny_section",))
+    _only(monkeypatch, "_tiny_section")
     assert cli.main(["report", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "index.html").is_file()
     assert "Tiny" in (tmp_path / "report.md").read_text()
 
 
-def _tiny_section(out):
+def _tiny_section(out, loops):
     return Section("Tiny", "body")
 
 
@@ -36,23 +36,28 @@ def test_unknown_command_exits_with_usage_error():
 
 
 # --- no traceback reaches a user --------------------------------------------------
+def _only(monkeypatch, *names, scope="loops"):
+    monkeypatch.setattr(sections, "SECTIONS", tuple(
+        sections.ReportSection(n, f"tests.analysis.test_cli:{n}", scope) for n in names))
+
+
 _BUILT = []
 
 
-def _recording_section(out):
+def _recording_section(out, loops):
     _BUILT.append(out)
     return Section("Recorded", "body")
 
 
-def _failing_section(out):
+def _failing_section(out, loops):
     raise RuntimeError("the section could not be built\nsecond line of detail")
 
 
-def _oom_section(out):
+def _oom_section(out, loops):
     raise MemoryError("Unable to allocate 7.00 TiB for an array")
 
 
-def _interrupted_section(out):
+def _interrupted_section(out, loops):
     raise KeyboardInterrupt
 
 
@@ -72,7 +77,7 @@ def test_report_refuses_an_unwritable_out_before_building(out, match, tmp_path, 
     if out is None:
         out = str(tmp_path / "existing")
         (tmp_path / "existing").write_text("keep")
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_recording_section",))
+    _only(monkeypatch, "_recording_section")
     monkeypatch.chdir(tmp_path)
     _BUILT.clear()
     with pytest.raises(SystemExit) as exc:
@@ -87,7 +92,7 @@ def test_report_refuses_an_unwritable_out_before_building(out, match, tmp_path, 
 
 
 def test_runtime_failure_is_one_line_and_exit_1(capsys, monkeypatch):
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_failing_section",))
+    _only(monkeypatch, "_failing_section")
     assert cli.main(["report", "--out", "unused"]) == 1
     err = capsys.readouterr().err
     assert "Traceback" not in err
@@ -97,11 +102,10 @@ def test_runtime_failure_is_one_line_and_exit_1(capsys, monkeypatch):
         "fopid-uam report: error: RuntimeError: the section could not be built | second line "
         "of detail (--debug shows the traceback)"
     ]
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_oom_section",))
+    _only(monkeypatch, "_oom_section")
     assert cli.main(["report", "--out", "unused"]) == 1
     assert "error: out of memory: Unable to allocate 7.00 TiB" in capsys.readouterr().err
-    monkeypatch.setattr(cli, "REPORT_SECTIONS",
-                        ("tests.analysis.test_cli:_interrupted_section",))
+    _only(monkeypatch, "_interrupted_section")
     assert cli.main(["report", "--out", "unused"]) == 130
     assert capsys.readouterr().err.splitlines()[-1] == "fopid-uam report: interrupted"
 
@@ -111,7 +115,7 @@ def test_runtime_failure_is_one_line_and_exit_1(capsys, monkeypatch):
     ["report", "--debug", "--out", "unused"],
 ])
 def test_debug_shows_the_exception(argv, monkeypatch):
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_failing_section",))
+    _only(monkeypatch, "_failing_section")
     with pytest.raises(RuntimeError, match="could not be built"):
         cli.main(argv)
 
@@ -120,8 +124,7 @@ def test_every_subcommand_accepts_debug():
     parser = cli.build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     for name in sub.choices:
-        required = {"margins": ["1/(s+1)"]}.get(name, [])  # positional arguments
-        args = parser.parse_args([name, *required, "--debug"])
+        args = parser.parse_args([name, "--debug"])
         assert args.debug is True and args.command == name
     assert parser.parse_args(["table1"]).debug is False
 
@@ -149,7 +152,7 @@ def test_sweep_and_tune_subcommands(tmp_path, capsys):
     df = pd.read_csv(out)
     assert df["ise"].tolist() == pytest.approx([objective("fopid", {"lam": v}) for v in
                                                 (0.1, 0.5)])
-    assert cli.main(["tune", "--kind", "pid", "--bounds", "kp=1:4", "--bounds", "ki=0.1",
+    assert cli.main(["tune", "--controller", "pid", "--bounds", "kp=1:4", "--bounds", "ki=0.1",
                      "--bounds", "kd=1", "--maxiter", "2", "--popsize", "3",
                      "--no-progress"]) == 0
     assert "kp = 4" in capsys.readouterr().out
@@ -171,13 +174,61 @@ def test_tune_and_sweep_errors_are_usage_errors(argv, capsys):
 
 
 def test_report_studies_flag_adds_the_section(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", ("tests.analysis.test_cli:_tiny_section",))
-    monkeypatch.setattr(cli, "STUDY_SECTIONS", ("tests.analysis.test_cli:_study_section",))
+    monkeypatch.setattr(sections, "SECTIONS", (
+        sections.ReportSection("tiny", "tests.analysis.test_cli:_tiny_section", "loops"),
+        sections.ReportSection("st", "tests.analysis.test_cli:_study_section", "studies")))
     assert cli.main(["report", "--out", str(tmp_path)]) == 0
     assert "Studies" not in (tmp_path / "report.md").read_text()
     assert cli.main(["report", "--studies", "--out", str(tmp_path)]) == 0
     assert "Studies" in (tmp_path / "report.md").read_text()
 
 
-def _study_section(out):
+def _study_section(out, loops):
     return Section("Studies", "body")
+
+
+def test_a_computation_error_is_one_line_without_usage(capsys, monkeypatch):
+    import analysis.tuning
+
+    def fails_after_optimising(*args, **kwargs):
+        raise ValueError("commensurate order q=4.13e-07 needs a polynomial of degree 2447805")
+
+    monkeypatch.setattr(analysis.tuning, "tune", fails_after_optimising)
+    assert cli.main(["tune", "--controller", "fopid", "--strategy", "joint",
+                     "--no-progress"]) == 1
+    err = capsys.readouterr().err
+    assert "usage:" not in err and "Traceback" not in err
+    assert err.splitlines() == [
+        "fopid-uam tune: error: commensurate order q=4.13e-07 needs a polynomial of degree "
+        "2447805 (--debug shows the traceback)"]
+
+
+@pytest.mark.parametrize("argv,match", [
+    (["tune", "--controller", "lqr"], "family must be one of"),
+    (["tune", "--controller", "tid:kt=1,n=2"], "tune and sweep take the families pid and fopid"),
+    (["report", "--plant", "1/(s+"], "argument --plant"),
+    (["report", "--plant", "0"], "is zero"),
+    (["report", "--controller", "fotf:K/(s+1);K=1,q=1"], "has no parameter q"),
+])
+def test_bad_loop_input_is_a_usage_error(argv, match, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "usage:" in err and match in err and "Traceback" not in err
+
+
+def test_report_of_a_users_loop_has_only_the_loop_sections(tmp_path, capsys):
+    assert cli.main(["report", "--out", str(tmp_path), "--plant", "1/(s^1.5 + 1)",
+                     "--controller", "pid:kp=2,ki=1"]) == 0
+    text = (tmp_path / "report.md").read_text()
+    name = "PID kp=2, ki=1, kd=0 on P = (1)/(s^1.5 + 1)"
+    headings = [ln for ln in text.splitlines() if ln.startswith("## ")]
+    assert [h.split(" {#")[0] for h in headings[2:]] == [
+        f"## Loop {name}: exact frequency analysis",
+        f"## Loop {name}: closed-loop time responses",
+        f"## Loop {name}: stability in the w-plane",
+    ]
+    assert "Per-axis" not in text and "(paper)" not in text and "Table 1" not in text
+    summary = text.split("## Contents")[0]
+    assert "stable (PM" in summary and "certified (lmi)" in summary

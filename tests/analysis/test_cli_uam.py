@@ -1,20 +1,13 @@
-"""The simulate and table1 subcommands, through the fopid-uam entry point."""
+"""The simulate and table1 subcommands (the paper's UAM), through the fopid-uam entry point."""
 
 from __future__ import annotations
-
-import argparse
 
 import numpy as np
 import pytest
 
+from analysis import cli
 from analysis.cli import main
-from uam import cli, paper
-
-
-def _parser():
-    parser = argparse.ArgumentParser(prog="fopid-uam")
-    cli.add_subcommands(parser.add_subparsers(dest="command", required=True))
-    return parser
+from uam import paper
 
 
 def test_table1_prints_paper_beside_ours(capsys):
@@ -26,7 +19,7 @@ def test_table1_prints_paper_beside_ours(capsys):
 
 
 def test_table1_markdown(capsys):
-    args = _parser().parse_args(["table1", "--variant", "simulink-held", "--markdown"])
+    args = cli.build_parser().parse_args(["table1", "--variant", "simulink-held", "--markdown"])
     assert args.func(args) == 0
     out = capsys.readouterr().out
     assert out.count("| x~ |") == 1 and "|---|" in out
@@ -88,11 +81,6 @@ def test_cli_rejects_bad_options(capsys, tmp_path):
         with pytest.raises(SystemExit) as exc:
             main(argv)
         assert exc.value.code == 2 and match in capsys.readouterr().err
-    # called as a function (no parser in the namespace) the exception itself is raised
-    ns = argparse.Namespace(controller="pid", variant="exact", t_final=1.0, dt=0.3,
-                            solver=None, out=None, plot=None)
-    with pytest.raises(ValueError, match="integer multiple"):
-        cli.run_simulate(ns)
 
 
 def _no_run(*args, **kwargs):
