@@ -5,7 +5,7 @@ objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 """
 
 from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
-from .loop import Loop, LoopReport, Margins, NoCertificate, axis_loop, loop_report
+from .loop import Loop, LoopReport, Margins, NoCertificate, loop_report
 from .loopplots import (
     critical_nyquist_plot,
     margin_bode_plot,
@@ -26,7 +26,6 @@ __all__ = [
     "Margins",
     "ReportResult",
     "Section",
-    "axis_loop",
     "exact_bode_plot",
     "exact_frequency_responses",
     "exact_nyquist_plot",

@@ -1,20 +1,29 @@
-"""Per-axis loop of the paper's UAM controller, analysed on the exact response.
+"""One loop: a controller in unity feedback around a plant, analysed on the exact response.
 
-Under perfect velocity tracking and with ``J J^# = I`` the paper's control laws (its
-eqs. 5 and 16) make every Cartesian error axis obey ``s E = -C(s) E`` plus the
-reference feed-forward, i.e. a unity feedback loop with the kinematic plant ``1/s``:
+:class:`Loop` ``(plant, controller)`` is the one loop object of the package: the open
+loop ``L = C P``, the closed loop ``T = L/(1+L)``, ``S = 1/(1+L)``, margins, peaks,
+bandwidth, exact frequency and time responses, the stability verdict, the
+:mod:`analysis.lyapunov` certificate and the :class:`LoopReport` all come from it.
+The plant is anything :func:`fotf.fotf` accepts (with an input delay if needed); the
+controller is a controller object (``to_fotf()``, ``params``, ``with_params``,
+``name``: :class:`fotf.FOPID`, :class:`analysis.loopspec.ParametricController`) or
+a fixed system.
+
+The paper's loops are one instance (:func:`analysis.paper_runs.paper_loops`): under
+perfect velocity tracking and ``J J^# = I`` its laws (eqs. 5 and 16) make every
+Cartesian error axis a unity feedback loop around the kinematic plant ``1/s``,
 
 .. math::
 
     L(s) = \\frac{C(s)}{s}, \\qquad
     C_{PID} = k_p + \\frac{k_i}{s} + k_d s, \\qquad
-    C_{FOPID} = k_p + k_i s^{-\\lambda} + k_d s^{\\mu}.
+    C_{FOPID} = k_p + k_i s^{-\\lambda} + k_d s^{\\mu},
 
-The closed loop ``T = L/(1+L)`` has the characteristic pseudo-polynomial
-``s + C(s)`` (times ``s^lambda``): ``(1 + k_d) s^2 + k_p s + k_i`` for the PID (the
-paper's eq. 9) and ``s^(1+lambda) + k_d s^(mu+lambda) + k_p s^lambda + k_i`` for the
-FOPID. With the ideal derivative the PID loop is biproper: ``|L(j omega)| -> k_d`` as
-``omega -> inf``; see :func:`loop_report` for what that does to the margins.
+whose closed loop has the characteristic pseudo-polynomial ``(1 + k_d) s^2 + k_p s +
+k_i`` for the PID (the paper's eq. 9) and ``s^(1+lambda) + k_d s^(mu+lambda) + k_p
+s^lambda + k_i`` for the FOPID. With the ideal derivative the PID loop is biproper:
+``|L(j omega)| -> k_d`` as ``omega -> inf``; see :func:`loop_report` for what that
+does to the margins.
 """
 
 from __future__ import annotations
@@ -39,7 +48,6 @@ __all__ = [
     "one_line",
     "Margins",
     "LoopReport",
-    "axis_loop",
     "loop_report",
     "markdown_table",
     "fmt_value",
@@ -120,8 +128,8 @@ class LoopReport:
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
-    >>> rep = loop_report(axis_loop("fopid"), "FOPID")
+    >>> from analysis.paper_runs import paper_loop
+    >>> rep = paper_loop("fopid").report()
     >>> round(rep.margins.pm, 2), rep.closed_loop.stable
     (131.77, True)
     """
@@ -152,8 +160,8 @@ class LoopReport:
 
         Examples
         --------
-        >>> from analysis.loop import axis_loop, loop_report
-        >>> loop_report(axis_loop("fopid"), "FOPID").to_markdown_row()[:9]
+        >>> from analysis.paper_runs import paper_loop
+        >>> paper_loop("fopid").report().to_markdown_row()[:9]
         '| FOPID |'
         """
         m = self.margins
@@ -234,75 +242,6 @@ def fmt_angle(x: float) -> str:
     return f"{x:.2f}"
 
 
-def _check_gain(value: float, name: str) -> float:
-    if not isinstance(value, numbers.Real) or isinstance(value, bool):
-        raise TypeError(f"{name} must be a real number >= 0, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value) or value < 0:
-        raise ValueError(f"{name} must be a finite number >= 0, got {value}")
-    return value
-
-
-def axis_loop(
-    controller: str = "pid",
-    kp: float = 3.0,
-    ki: float = 0.1,
-    kd: float = 1.0,
-    lam: float = 0.1,
-    mu: float = 0.8,
-) -> FOTF:
-    """Loop transfer function ``C(s)/s`` of one error axis.
-
-    Parameters
-    ----------
-    controller : {"pid", "fopid"}, optional
-        ``"pid"``: ``C = kp + ki/s + kd s``; ``"fopid"``:
-        ``C = kp + ki s^-lam + kd s^mu``.
-    kp, ki, kd : float, optional
-        Gains ``>= 0`` (paper: 3, 0.1, 1).
-    lam, mu : float, optional
-        Fractional orders in ``[0, 1]`` of the integral and derivative actions
-        (paper: 0.1, 0.8); ignored for ``"pid"``.
-
-    Returns
-    -------
-    FOTF
-        ``L = (kd s^2 + kp s + ki)/s^2`` or
-        ``(kd s^(mu+lam) + kp s^lam + ki) / s^(1+lam)``.
-
-    Raises
-    ------
-    ValueError
-        If `controller` is unknown, a gain is negative or an order is outside
-        ``[0, 1]``.
-
-    Examples
-    --------
-    >>> from analysis.loop import axis_loop
-    >>> print(axis_loop("pid"))
-    s^2 + 3 s + 0.1
-    ---------------
-          s^2
-    >>> L = axis_loop("fopid")
-    >>> bool(abs(L(2j) - (3 + 0.1 * (2j) ** -0.1 + (2j) ** 0.8) / 2j) < 1e-12)
-    True
-    """
-    if controller not in ("pid", "fopid"):
-        raise ValueError(f"controller must be 'pid' or 'fopid', got {controller!r}")
-    kp = _check_gain(kp, "kp")
-    ki = _check_gain(ki, "ki")
-    kd = _check_gain(kd, "kd")
-    if controller == "pid":
-        return FOTF([kd, kp, ki], [2.0, 1.0, 0.0], [1.0], [2.0])
-    for value, name in ((lam, "lam"), (mu, "mu")):
-        if not isinstance(value, numbers.Real) or isinstance(value, bool):
-            raise TypeError(f"{name} must be a real number in [0, 1], got {value!r}")
-        if not 0 <= value <= 1:
-            raise ValueError(f"{name} must be in [0, 1], got {value}")
-    lam, mu = float(lam), float(mu)
-    return FOTF([kd, kp, ki], [mu + lam, lam, 0.0], [1.0], [1.0 + lam])
-
-
 def _notes(L: FOTF, m: Margins, ms: float, w_ms: float) -> list[str]:
     notes = []
     r = L.relative_order()
@@ -357,8 +296,8 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
-    >>> rep = loop_report(axis_loop("pid"), "PID")
+    >>> from analysis.paper_runs import paper_loop
+    >>> rep = paper_loop("pid").report()
     >>> rep.closed_loop.stable, rep.ms, rep.w_ms       # Ms = 1/(1 + kd) as omega -> inf
     (True, 0.5, inf)
     """
@@ -417,8 +356,9 @@ def markdown_table(reports: Sequence[LoopReport]) -> str:
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report, markdown_table
-    >>> table = markdown_table([loop_report(axis_loop("fopid"), "FOPID")])
+    >>> from analysis.loop import markdown_table
+    >>> from analysis.paper_runs import paper_loop
+    >>> table = markdown_table([paper_loop("fopid").report()])
     >>> table.count("\\n")
     2
     """
@@ -483,6 +423,8 @@ def _to_fotf(x: Any, name: str) -> FOTF:
         return x
     try:
         return fotf.fotf(x)
+    except fotf.FOTFParseError as err:  # keep the type, its text and position
+        raise fotf.FOTFParseError(f"{name}: {err.message}", err.text, err.position) from None
     except TypeError as err:
         raise TypeError(f"{name}: {err}") from None
     except ValueError as err:

@@ -90,9 +90,9 @@ def margin_bode_plot(
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
+    >>> from analysis.paper_runs import paper_loop
     >>> from analysis.loopplots import margin_bode_plot
-    >>> cplt = margin_bode_plot([loop_report(axis_loop("fopid"), "FOPID")])
+    >>> cplt = margin_bode_plot([paper_loop("fopid").report()])
     >>> cplt.axes.shape, [t.get_text()[:12] for t in cplt.axes[1, 0].texts if t.get_text()]
     ((2, 1), ['PM = 131.77°'])
     """
@@ -178,9 +178,9 @@ def critical_nyquist_plot(
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
+    >>> from analysis.paper_runs import paper_loop
     >>> from analysis.loopplots import critical_nyquist_plot
-    >>> cplt = critical_nyquist_plot(loop_report(axis_loop("fopid"), "FOPID"))
+    >>> cplt = critical_nyquist_plot(paper_loop("fopid").report())
     >>> tuple(float(x) for x in cplt.axes[0, 0].get_xlim())
     (-3.0, 1.5)
     """
@@ -247,9 +247,9 @@ def nichols_chart(
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
+    >>> from analysis.paper_runs import paper_loop
     >>> from analysis.loopplots import nichols_chart
-    >>> cplt = nichols_chart(loop_report(axis_loop("fopid"), "FOPID"))
+    >>> cplt = nichols_chart(paper_loop("fopid").report())
     >>> cplt.axes[0, 0].get_xlabel()
     'arg L(jω) (deg)'
     """
@@ -318,9 +318,9 @@ def sensitivity_plot(
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
+    >>> from analysis.paper_runs import paper_loop
     >>> from analysis.loopplots import sensitivity_plot
-    >>> cplt = sensitivity_plot(loop_report(axis_loop("fopid"), "FOPID"))
+    >>> cplt = sensitivity_plot(paper_loop("fopid").report())
     >>> cplt.axes.shape
     (1, 2)
     """

@@ -349,9 +349,9 @@ def paper_fopid_audit(gains: dict | None = None) -> FOPIDAudit:
     for k in ("lam", "mu"):
         if not 0 < g[k] < 1:
             raise ValueError(f"{k} must be in (0, 1), got {vals[k]}")
-    from analysis.loop import axis_loop
+    from analysis.paper_runs import paper_loop
 
-    L = axis_loop("fopid", **{k: float(v) for k, v in vals.items()})
+    L = paper_loop("fopid", gains={k: float(v) for k, v in vals.items()}).L
     cert = certify(loop=L)
     A, _ = pseudo_state(L.feedback(1))
     obstruction = quadratic_obstruction(A)

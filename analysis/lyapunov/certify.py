@@ -191,7 +191,8 @@ def certify(T: Any = None, *, loop: Any = None) -> Certificate:
         Closed-loop system; its denominator is certified.
     loop : FOTF, str or control.TransferFunction, optional
         Open loop ``L`` instead of `T`: certifies ``T = L / (1 + L)`` (unity
-        negative feedback), e.g. :func:`analysis.axis_loop` ``("fopid")``.
+        negative feedback), e.g. ``paper_loop("fopid").L``
+        (:func:`analysis.paper_runs.paper_loop`).
 
     Returns
     -------
@@ -211,8 +212,8 @@ def certify(T: Any = None, *, loop: Any = None) -> Certificate:
     >>> from analysis.lyapunov import certify
     >>> certify("1/(s^1.5 + 1)").certified, certify("1/(s^2.5 + 1)").certified
     (True, False)
-    >>> from analysis import axis_loop
-    >>> cert = certify(loop=axis_loop("fopid"))
+    >>> from analysis.paper_runs import paper_loop
+    >>> cert = certify(loop=paper_loop("fopid").L)
     >>> cert.route, cert.q, cert.certified, cert.obstruction.obstructed
     ('lmi', 0.1, True, True)
     """

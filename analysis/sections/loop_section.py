@@ -76,9 +76,9 @@ def summary_cells(rep: LoopReport) -> dict[str, str]:
 
     Examples
     --------
-    >>> from analysis.loop import axis_loop, loop_report
+    >>> from analysis.paper_runs import paper_loop
     >>> from analysis.sections.loop_section import summary_cells
-    >>> summary_cells(loop_report(axis_loop("fopid"), "FOPID"))["PM (deg) at ω_gc"]
+    >>> summary_cells(paper_loop("fopid").report())["PM (deg) at ω_gc"]
     '131.77 at 5.832'
     """
     m = rep.margins

@@ -20,10 +20,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import scipy.linalg
 
-from analysis import axis_loop
 from analysis.lyapunov import certify, pseudo_state_response
+from analysis.paper_runs import paper_loop
 
-cert = certify(loop=axis_loop("fopid"))
+cert = certify(loop=paper_loop("fopid").L)
 print(cert)
 
 # %%

@@ -12,15 +12,17 @@ import numpy as np
 import pytest
 
 import fotf
+from analysis import Loop
 from analysis.freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from analysis.loop import (
-    axis_loop,
     fmt_angle,
     fmt_value,
     loop_report,
     markdown_table,
 )
+from analysis.paper_runs import paper_loop
 from analysis.sections import loop_section, stability_section
+from fotf import FOPID
 
 KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
 
@@ -30,34 +32,20 @@ def _fopid_loop_direct(w, kp=KP, ki=KI, kd=KD, lam=LAM, mu=MU):
     return (kp + ki * s ** (-lam) + kd * s**mu) / s
 
 
-def test_axis_loop_matches_controller_formula():
+def test_paper_loops_match_controller_formula():
     w = np.logspace(-3, 3, 37)
     s = 1j * w
-    pid = axis_loop("pid", kp=KP, ki=KI, kd=KD)
+    pid = Loop("1/s", FOPID.pid(KP, KI, KD)).L
     assert np.allclose(pid(s), (KP + KI / s + KD * s) / s, rtol=1e-13)
-    fo = axis_loop("fopid", kp=KP, ki=KI, kd=KD, lam=LAM, mu=MU)
+    fo = Loop("1/s", FOPID(KP, KI, KD, LAM, MU)).L
     assert np.allclose(fo(s), _fopid_loop_direct(w), rtol=1e-13)
-
-
-@pytest.mark.parametrize(
-    ("kwargs", "match"),
-    [
-        ({"controller": "pi"}, "controller"),
-        ({"kp": -1.0}, "kp"),
-        ({"controller": "fopid", "mu": 1.5}, "mu"),
-        ({"controller": "fopid", "lam": -0.1}, "lam"),
-    ],
-)
-def test_axis_loop_rejects_bad_input(kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        axis_loop(**kwargs)
 
 
 @pytest.mark.parametrize(
     ("kp", "ki", "kd"), [(KP, KI, KD), (KP, KI, 0.5), (1.0, 2.0, 0.2), (2.0, 5.0, 0.05)]
 )
 def test_pid_margins_against_python_control(kp, ki, kd):
-    rep = loop_report(axis_loop("pid", kp=kp, ki=ki, kd=kd), "PID")
+    rep = Loop("1/s", FOPID.pid(kp, ki, kd), name="PID").report()
     ref = ct.stability_margins(ct.tf([kd, kp, ki], [1, 0, 0]))
     ours = (
         rep.margins.gm,
@@ -76,7 +64,7 @@ def test_pid_margins_against_python_control(kp, ki, kd):
 
 
 def test_pid_closed_loop_and_sensitivity():
-    rep = loop_report(axis_loop("pid"), "PID")
+    rep = paper_loop("pid").report()
     # closed loop: (1 + kd) s^2 + kp s + ki
     roots = np.roots([1 + KD, KP, KI])
     assert rep.closed_loop.stable == bool(np.all(roots.real < 0))
@@ -102,7 +90,7 @@ def fopid_brute():
 
 def test_fopid_margins_against_brute_force(fopid_brute):
     x, w, v = fopid_brute
-    rep = loop_report(axis_loop("fopid"), "FOPID")
+    rep = paper_loop("fopid").report()
     m = rep.margins
     g = np.log(np.abs(v))
     i = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
@@ -134,14 +122,14 @@ def test_fopid_closed_loop_matignon_by_numpy_roots():
     coef[0], coef[2], coef[10], coef[11] = 1.0, 1.0, 3.0, 0.1
     roots = np.roots(coef)
     stable = bool(np.all(np.abs(np.angle(roots)) > 0.1 * math.pi / 2))
-    rep = loop_report(axis_loop("fopid"), "FOPID")
+    rep = paper_loop("fopid").report()
     assert rep.closed_loop.stable == stable
     assert rep.sensitivity.stable == stable
     assert rep.closed_loop.q == pytest.approx(0.1)
 
 
 def test_markdown_table_rows():
-    reps = [loop_report(axis_loop("pid"), "PID"), loop_report(axis_loop("fopid"), "FOPID")]
+    reps = [paper_loop("pid").report(), paper_loop("fopid").report()]
     table = markdown_table(reps).splitlines()
     assert len(table) == 4
     assert all(line.count("|") == table[0].count("|") for line in table)
@@ -149,7 +137,7 @@ def test_markdown_table_rows():
 
 
 def test_loop_report_rejects_delay():
-    L = axis_loop("fopid")
+    L = paper_loop("fopid").L
     from fotf import FOTF
 
     delayed = FOTF(L.num, L.num_orders, L.den, L.den_orders, delay=0.1)
@@ -159,7 +147,7 @@ def test_loop_report_rejects_delay():
 
 def test_frequency_responses_are_exact():
     w = np.logspace(-2, 2, 11)
-    frd = fotf.fotf(axis_loop("fopid"), name="FO").frequency_response(w)
+    frd = fotf.fotf(paper_loop("fopid").L, name="FO").frequency_response(w)
     assert frd.name == "FO"
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
 
@@ -167,28 +155,28 @@ def test_frequency_responses_are_exact():
 def test_deprecated_freqplot_names_delegate_to_fotf():
     w = np.logspace(-2, 2, 11)
     with pytest.warns(DeprecationWarning, match="fotf.frequency_response"):
-        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=w, labels=["FO"])
+        (frd,) = exact_frequency_responses(paper_loop("fopid").L, omega=w, labels=["FO"])
     assert frd.name == "FO"
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
     with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="labels"):
-        exact_frequency_responses([axis_loop("pid")], labels=["a", "b"])
+        exact_frequency_responses([paper_loop("pid").L], labels=["a", "b"])
     with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match=r"systems\[1\]"):
         exact_frequency_responses(["1/s", None])
     with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match="omega"):
         exact_frequency_responses("1/s", "x")
     # frequencies as given, in their order (a list of two is two frequencies)
     with pytest.warns(DeprecationWarning):
-        (frd,) = exact_frequency_responses(axis_loop("fopid"), omega=[2.0, 1.0])
+        (frd,) = exact_frequency_responses(paper_loop("fopid").L, omega=[2.0, 1.0])
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(np.array([2.0, 1.0])), rtol=1e-13)
     # without omega the old grid: freq.omega_num points in freq.omega_limits
     with pytest.warns(DeprecationWarning):
-        (frd,) = exact_frequency_responses(axis_loop("pid"))
+        (frd,) = exact_frequency_responses(paper_loop("pid").L)
     lo, hi = fotf.get_default("freq.omega_limits")
     assert frd.omega.size == fotf.get_default("freq.omega_num")
     assert frd.omega[0] == pytest.approx(lo, rel=1e-12)
     assert frd.omega[-1] == pytest.approx(hi, rel=1e-12)
     with pytest.warns(DeprecationWarning, match="fotf.nyquist_plot"):
-        nyq = exact_nyquist_plot(axis_loop("fopid"), omega=w, max_curve_magnitude=1e6)
+        nyq = exact_nyquist_plot(paper_loop("fopid").L, omega=w, max_curve_magnitude=1e6)
     xy = nyq.lines[0][0][0].get_xydata()
     assert np.allclose(xy[:, 0] + 1j * xy[:, 1], _fopid_loop_direct(w), rtol=1e-12)
 
@@ -199,20 +187,20 @@ def test_plots_draw_on_given_axes():
     w = np.logspace(-2, 2, 50)
     fig, axs = plt.subplots(2, 1)
     with pytest.warns(DeprecationWarning, match="fotf.bode_plot"):
-        cplt = exact_bode_plot([axis_loop("pid"), axis_loop("fopid")], omega=w, ax=axs)
+        cplt = exact_bode_plot([paper_loop("pid").L, paper_loop("fopid").L], omega=w, ax=axs)
     assert cplt.figure is fig
     # magnitude lines carry the exact values
     ydata = cplt.lines[0, 0][1].get_ydata()
     assert np.allclose(ydata, np.abs(_fopid_loop_direct(w)), rtol=1e-12)
     assert [line.get_label() for line in cplt.lines[0, 0]] == ["G1", "G2"]
     fig2, ax2 = plt.subplots()
-    nyq = fotf.nyquist_plot(axis_loop("fopid"), omega=w, ax=ax2)
+    nyq = fotf.nyquist_plot(paper_loop("fopid").L, omega=w, ax=ax2)
     assert nyq.figure is fig2
 
 
 def test_section_builder(tmp_path, fopid_brute):
     sec = loop_section.build(tmp_path)
-    assert sec.title == "Per-axis loop: exact frequency analysis"
+    assert sec.title == "Per-axis loop of the UAM: exact frequency analysis"
     for name in ("bode.png", "nyquist.png"):
         path = tmp_path / name
         assert path.is_file() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

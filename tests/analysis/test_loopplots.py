@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from analysis.loop import axis_loop, loop_report
 from analysis.loopplots import (
     critical_nyquist_plot,
     margin_bode_plot,
@@ -13,11 +12,12 @@ from analysis.loopplots import (
     sensitivity_plot,
     wplane_plot,
 )
+from analysis.paper_runs import paper_loop
 
 
 @pytest.fixture(scope="module")
 def reports():
-    return [loop_report(axis_loop("pid"), "PID"), loop_report(axis_loop("fopid"), "FOPID")]
+    return [paper_loop("pid").report(), paper_loop("fopid").report()]
 
 
 def _fopid_pm_by_bisection():

@@ -5,8 +5,8 @@ import pytest
 import scipy.linalg
 import sympy as sp
 
-from analysis.loop import axis_loop
 from analysis.lyapunov import certify, pseudo_state, quadratic_obstruction
+from analysis.paper_runs import paper_loop
 
 
 def test_fractional_examples():
@@ -17,7 +17,7 @@ def test_fractional_examples():
 
 
 def test_integer_loop_P_against_scipy():
-    cert = certify(loop=axis_loop("pid"))
+    cert = certify(loop=paper_loop("pid").L)
     assert cert.certified and cert.route == "lyapunov"
     A = cert.A
     ref = scipy.linalg.solve_continuous_lyapunov(A.T, -np.eye(A.shape[0]))
@@ -34,7 +34,7 @@ def test_unstable_loop_refused_a_certificate():
 
 
 def test_paper_fopid_loop_certified_but_not_by_a_quadratic_function():
-    cert = certify(loop=axis_loop("fopid"))
+    cert = certify(loop=paper_loop("fopid").L)
     assert cert.certified and cert.q == pytest.approx(0.1) and cert.A.shape == (11, 11)
     assert "for the exact A" in cert.reason  # verified for 1/10, not its float
     ob = cert.obstruction

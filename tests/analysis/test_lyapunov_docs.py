@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
-from analysis.loop import axis_loop
 from analysis.lyapunov import certify, paper_pid
+from analysis.paper_runs import paper_loop
 
 DOC = (Path(__file__).resolve().parents[2] / "docs" / "lyapunov.rst").read_text()
 
@@ -15,5 +15,5 @@ def test_quoted_P_at_the_paper_gains():
 
 
 def test_quoted_unstable_pseudo_state_eigenvalue():
-    lam = certify(loop=axis_loop("fopid")).obstruction.eigenvalue
+    lam = certify(loop=paper_loop("fopid").L).obstruction.eigenvalue
     assert f"``{lam.real:.3f} + {lam.imag:.3f}j``" in DOC

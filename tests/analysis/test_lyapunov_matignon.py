@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import fotf
-from analysis.loop import axis_loop
 from analysis.lyapunov import exact_matignon, pseudo_polynomial_exact
+from analysis.paper_runs import paper_loop
 
 
 @pytest.mark.parametrize(
@@ -19,7 +19,7 @@ def test_verdicts(system, stable):
 
 
 def test_paper_fopid_margin_matches_floating_point_test():
-    T = axis_loop("fopid").feedback(1)
+    T = paper_loop("fopid").L.feedback(1)
     proof = exact_matignon(T)
     ref = fotf.stability(T)
     assert proof.stable is True and ref.stable

@@ -50,11 +50,12 @@ def test_section_builds_figure_and_tables(tmp_path, monkeypatch):
 
 
 def test_summary_rows_of_a_report_on_other_loops_say_paper():
-    from analysis.loopspec import make_loops, paper_row_labels
+    from analysis.loopspec import parse_loops
     from analysis.lyapunov import paper_pid
+    from analysis.paper_runs import paper_row_labels
     from analysis.sections.lyapunov_section import summary_cells
 
-    labels = paper_row_labels(make_loops(["pid:kp=2"]))
+    labels = paper_row_labels(parse_loops(["pid:kp=2"]))
     cells = summary_cells(paper_pid(), paper_fopid_audit(), labels)
     assert list(cells) == ["PID (paper)", "FOPID (paper)"]
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from analysis.loopspec import make_loops
+from analysis.loopspec import parse_loops
 from analysis.sections import stability_section
 
 
@@ -21,7 +21,7 @@ def test_certificates_are_the_matignon_margins_of_the_roots(tmp_path):
 
 
 def test_unstable_loop_gets_a_negative_certificate(tmp_path):
-    loops = make_loops(["pid:kp=1"], plant="1/(s^1.5 - 2)")
+    loops = parse_loops(["pid:kp=1"], plant="1/(s^1.5 - 2)")
     sec = stability_section.build(tmp_path, loops)
     cells = sec.summary[loops[0].name]
     assert cells["closed loop"] == "unstable"

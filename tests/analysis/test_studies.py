@@ -92,7 +92,8 @@ def test_section_text_quotes_the_cases_it_names():
 
 
 def test_summary_cells_put_the_tuned_values_beside_the_papers_on_the_paper_rows():
-    from analysis.loopspec import make_loops, paper_row_labels
+    from analysis.loopspec import parse_loops
+    from analysis.paper_runs import paper_row_labels
     from analysis.sections.studies_section import SUMMARY_COLUMN, summary_cells
     from analysis.studies import PAPER_TUNING_CASES
     from analysis.tuning import TuneResult
@@ -111,7 +112,7 @@ def test_summary_cells_put_the_tuned_values_beside_the_papers_on_the_paper_rows(
         else:  # any other case must not be quoted
             res = result({"kp": 7.77, "ki": 7.77, "kd": 7.77}, 7.77, 7.77)
         rows.append({"case": label, "result": res, "at_bounds": []})
-    labels = paper_row_labels(make_loops(["pid:kp=2"]))
+    labels = paper_row_labels(parse_loops(["pid:kp=2"]))
     cells = summary_cells(PaperTuningStudy(rows), labels)
     assert set(cells) == {"PID (paper)", "FOPID (paper)"}
     pid, fopid = cells["PID (paper)"][SUMMARY_COLUMN], cells["FOPID (paper)"][SUMMARY_COLUMN]

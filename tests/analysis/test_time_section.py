@@ -6,7 +6,7 @@ import control
 import numpy as np
 import pytest
 
-from analysis.loopspec import make_loops
+from analysis.loopspec import parse_loops
 from analysis.sections import time_section
 from analysis.sections.time_section import step_metrics
 
@@ -43,7 +43,7 @@ def test_pid_step_matches_python_control_on_the_rational_loop(tmp_path):
 
 
 def test_unstable_loop_is_reported_not_drawn(tmp_path):
-    loops = make_loops(["pid:kp=1"], plant="1/(s^1.5 - 1)")
+    loops = parse_loops(["pid:kp=1"], plant="1/(s^1.5 - 1)")
     sec = time_section.build(tmp_path, loops)
     assert sec.summary[loops[0].name] == {"overshoot": "unstable",
                                           "settling time (2 %)": "unstable"}

@@ -9,8 +9,8 @@ import pytest
 
 from analysis import objective, tune
 from analysis.constraints import _phase_slope, check_constraints, constraint_values, violations
-from analysis.loop import axis_loop, loop_report
 from analysis.objectives import PAPER_SCENARIO, axis_system
+from analysis.paper_runs import paper_loop
 from fotf import FOTF
 
 FIXED = {"ki": (0.1, 0.1), "kd": (1.0, 1.0)}
@@ -89,7 +89,7 @@ def test_bad_input():
 
 def test_constraint_values_against_loop_report():
     vals = constraint_values(axis_system("fopid", None), ["pm", "gm", "ms"], PAPER_SCENARIO)
-    rep = loop_report(axis_loop("fopid"), "FOPID")
+    rep = paper_loop("fopid").report()
     assert vals["pm"] == pytest.approx(rep.margins.pm)
     assert vals["gm"] == rep.margins.gm
     assert vals["ms"] == pytest.approx(rep.ms)

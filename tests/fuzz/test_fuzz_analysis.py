@@ -20,8 +20,8 @@ from hypothesis import strategies as st
 
 import fotf
 from analysis import (
+    Loop,
     Section,
-    axis_loop,
     exact_bode_plot,
     exact_frequency_responses,
     exact_nyquist_plot,
@@ -29,6 +29,7 @@ from analysis import (
     write_report,
 )
 from analysis.loop import fmt_angle, fmt_value, markdown_table, pseudo_polynomial
+from analysis.paper_runs import paper_loop
 from fotf.parse import FOTFParseError
 from tests.fuzz.harness import assert_clean
 from tests.fuzz.strategies import ANY_SCALAR, vectors
@@ -83,8 +84,10 @@ CASES = [
     # already clean
     ("report-delay", _clean_report, ("exp(-s)/s",), ("L",)),
     ("report-name-int", _clean_report, ("1/s", 5), ("name",)),
-    ("loop-controller", axis_loop, ("lqr",), ("controller",)),
-    ("loop-kp-negative", axis_loop, ("pid", -1.0), ("kp",)),
+    ("loop-controller", Loop, ("1/s", "lqr"), ("controller",)),
+    ("loop-controller-object", Loop, ("1/s", object()), ("controller",)),
+    ("loop-plant", Loop, ("1/(s+", 1.0), ("plant",)),
+    ("loop-kp-negative", lambda: paper_loop("pid").with_params(kp=-1.0), (), ("kp",)),
     ("omega-negative", exact_frequency_responses, ("1/s", [-1.0]), ("omega",)),
     ("labels-count", exact_frequency_responses, (["1/s"], None, ["a", "b"]), ("labels",)),
 ]
@@ -123,8 +126,9 @@ def test_parse_errors_of_a_string_loop_keep_their_caret():
 @settings(max_examples=60)
 @given(st.sampled_from(["kp", "ki", "kd", "lam", "mu"]), ANY_SCALAR,
        st.sampled_from(["pid", "fopid"]))
-def test_axis_loop(name, value, controller):
-    out = assert_clean(axis_loop, controller, names=(name,), **{name: value})
+def test_loop_with_params(name, value, controller):
+    out = assert_clean(lambda **kw: paper_loop(controller).with_params(**kw).L, names=(name,),
+                       **{name: value})
     if not out.raised:
         assert out.value(1j) == pytest.approx(complex(out.value(1j)))  # evaluates
 
