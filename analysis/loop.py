@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 import fotf
 from fotf import FOPID, FOTF, StabilityResult
+from fotf.config import get_default, register_default
 
 __all__ = [
     "Loop",
@@ -569,6 +570,9 @@ def one_line(G: FOTF) -> str:
 
 _ONE = FOTF([1.0], [0.0], [1.0], [0.0])
 
+#: grid density of the peaks and bandwidth of a loop with a delay (see Loop.Ms)
+register_default("loop.delay_points_per_decade", 400)
+
 
 @dataclass(frozen=True)
 class NoCertificate:
@@ -846,13 +850,71 @@ class Loop:
     def _peak(self, which: str) -> tuple[float, float]:
         key = "peak " + which
         if key not in self._cache:
-            peak, w = fotf.hinf_norm(self.S if which == "S" else self.T)
-            self._cache[key] = (float(peak), float(w))
+            if self.L.delay:
+                self._cache[key] = self._delay_peak(which)
+            else:
+                peak, w = fotf.hinf_norm(self.S if which == "S" else self.T)
+                self._cache[key] = (float(peak), float(w))
         return self._cache[key]
+
+    def _delay_grid(self) -> NDArray[np.float64]:
+        band = np.asarray(fotf.default_frequency_range(self._undelayed_L()), dtype=float)
+        lo, hi = float(band.min()), float(band.max())
+        return np.logspace(math.log10(lo) - 2, math.log10(hi) + 2,
+                           int(get_default("loop.delay_points_per_decade"))
+                           * int(round(math.log10(hi / lo) + 4)) + 1)
+
+    def _undelayed_L(self) -> FOTF:
+        L = self.L
+        return FOTF(L.num, L.num_orders, L.den, L.den_orders)
+
+    def _delay_peak(self, which: str) -> tuple[float, float]:
+        """sup of |S| or |T| of a delayed loop: a dense log grid refined by Brent.
+
+        ``|L(j w)|`` does not depend on the delay but the phase of ``L`` turns
+        without bound, so the peaks are taken on the exact pointwise response on
+        a grid of ``loop.delay_points_per_decade`` points per decade two decades
+        beyond :func:`fotf.default_frequency_range` of the undelayed loop, the
+        largest refined by Brent's method in ``log w`` (R. P. Brent, *Algorithms for
+        Minimization without Derivatives*, 1973), and compared with the limits
+        ``w -> 0`` and ``w -> inf``. A peak narrower than the grid step can be
+        missed; the grid density is the knob.
+        """
+        from scipy.optimize import minimize_scalar
+
+        w = self._delay_grid()
+
+        def mag(x: Any) -> Any:
+            return np.abs(self.frequency_response(np.exp(x), which))
+
+        x = np.log(w)
+        m = mag(x)
+        k = int(np.argmax(m))
+        best, w_best = float(m[k]), float(w[k])
+        if 0 < k < len(x) - 1:
+            res = minimize_scalar(lambda t: -float(mag(t)), bounds=(x[k - 1], x[k + 1]),
+                                  method="bounded", options={"xatol": 1e-12})
+            if -res.fun > best:
+                best, w_best = float(-res.fun), float(math.exp(res.x))
+        L = self._undelayed_L()
+        r = L.relative_order()
+        hi_L = 0.0 if r > 0 else (abs(L.num[0] / L.den[0]) if r == 0 else math.inf)
+        limit = 1.0 / abs(1 + hi_L) if which == "S" else hi_L / abs(1 + hi_L)
+        if r < 0:
+            limit = 0.0 if which == "S" else 1.0
+        if limit > best:
+            best, w_best = limit, math.inf
+        return best, w_best
 
     @property
     def Ms(self) -> float:
-        """Sensitivity peak ``sup |S(j omega)|`` (:func:`fotf.hinf_norm`)."""
+        """Sensitivity peak ``sup |S(j omega)|`` (:func:`fotf.hinf_norm`).
+
+        For a loop with a delay: the exact ``|S(j omega)|`` on a log grid of
+        ``fotf.config`` default ``loop.delay_points_per_decade`` (400) points per
+        decade, the largest refined by Brent's method, and the limits; a peak
+        narrower than the grid step can be missed.
+        """
         return self._peak("S")[0]
 
     @property
@@ -864,12 +926,40 @@ class Loop:
     def bandwidth(self) -> float:
         """-3 dB bandwidth of ``T`` (rad/s, :func:`fotf.bandwidth`)."""
         if "bandwidth" not in self._cache:
-            self._cache["bandwidth"] = float(fotf.bandwidth(self.T))
+            self._cache["bandwidth"] = (self._delay_bandwidth() if self.L.delay
+                                        else float(fotf.bandwidth(self.T)))
         return self._cache["bandwidth"]
+
+    def _delay_bandwidth(self) -> float:
+        """First -3 dB crossing of |T| below |T(0)| on the grid of the peaks, by Brent."""
+        from scipy.optimize import brentq
+
+        t0 = abs(float(self.T.dcgain()))
+        if not math.isfinite(t0) or t0 == 0:
+            return math.nan
+        level = t0 * 10 ** (-3 / 20)
+        w = self._delay_grid()
+        f = np.abs(self.frequency_response(w, "T")) - level
+        below = np.nonzero(f < 0)[0]
+        if below.size == 0:
+            return math.inf
+        k = int(below[0])
+        if k == 0:
+            return float(w[0])
+
+        def g(x: float) -> float:
+            return float(np.abs(self.frequency_response(math.exp(x), "T")) - level)
+
+        return float(math.exp(brentq(g, math.log(w[k - 1]), math.log(w[k]), xtol=1e-14)))
 
     # -- stability
     def stability(self) -> StabilityResult:
-        """Exact stability verdict of the closed loop (:func:`fotf.stability` of ``T``).
+        """Exact stability verdict of the closed loop (``T.stability()``).
+
+        Matignon's theorem on a fractional ``T``; for a loop with a delay the
+        argument principle on the exact characteristic function (``fotf.feedback``
+        returns a ``fotf.FeedbackSystem``); ``result.stable`` is ``None`` when the
+        test is undecided.
 
         Returns
         -------
@@ -883,7 +973,7 @@ class Loop:
         False
         """
         if "stability" not in self._cache:
-            self._cache["stability"] = fotf.stability(self.T)
+            self._cache["stability"] = self.T.stability()
         return self._cache["stability"]
 
     def is_stable(self) -> bool:
@@ -893,13 +983,21 @@ class Loop:
         -------
         bool
 
+        Raises
+        ------
+        ValueError
+            If the verdict is undecided (with the reason).
+
         Examples
         --------
         >>> from analysis import Loop
         >>> Loop("1/(s - 1)", "2").is_stable()
         True
         """
-        return bool(self.stability().stable)
+        res = self.stability()
+        if res.stable is None:
+            raise ValueError(f"the stability of loop {self._name!r} is undecided: {res.reason}")
+        return bool(res.stable)
 
     def certificate(self) -> Any:
         """The :mod:`analysis.lyapunov` certificate of the closed loop, or why there is none.
@@ -948,7 +1046,8 @@ class Loop:
         -------
         control.TimeResponseData
             :func:`fotf.step_response` of ``T`` (numerical Laplace inversion where
-            it applies).
+            it applies); for a delayed loop ``T.step_response`` (a checked de Hoog
+            inversion of the exact closed loop).
 
         Examples
         --------
@@ -957,7 +1056,13 @@ class Loop:
         >>> bool(abs(y[1] - (1 - 2.718281828459045 ** -1)) < 1e-12)
         True
         """
-        return fotf.step_response(self.T, timepts)
+        return self._step(self.T, timepts)
+
+    @staticmethod
+    def _step(G: Any, timepts: ArrayLike) -> Any:
+        if isinstance(G, FOTF):
+            return fotf.step_response(G, timepts)
+        return G.step_response(timepts)  # a delayed loop (fotf.FeedbackSystem)
 
     def pulse_response(
         self, timepts: ArrayLike, amplitude: float = 1.0, start: float = 0.0,
@@ -1005,9 +1110,9 @@ class Loop:
             late = t >= t0
             u = t[late] - t0
             if u.size == 1:  # fotf.step_response needs two times
-                out[late] += sign * fotf.step_response(self.T, [u[0], u[0] + 1.0]).outputs[0]
+                out[late] += sign * self._step(self.T, [u[0], u[0] + 1.0]).outputs[0]
             elif u.size:
-                out[late] += sign * fotf.step_response(self.T, u).outputs
+                out[late] += sign * self._step(self.T, u).outputs
         return amplitude * out
 
     def disturbance_response(self, timepts: ArrayLike) -> Any:
@@ -1030,7 +1135,7 @@ class Loop:
         >>> bool(abs(y[1] - (1 - 2.718281828459045 ** -1)) < 1e-12)
         True
         """
-        return fotf.step_response(fotf.feedback(self._plant, self._C), timepts)
+        return self._step(fotf.feedback(self._plant, self._C), timepts)
 
     # -- report
     def report(self) -> LoopReport:
@@ -1039,7 +1144,9 @@ class Loop:
         Returns
         -------
         LoopReport
-            See :func:`loop_report`.
+            See :func:`loop_report`; for a loop with a delay ``T`` and ``S`` are
+            ``fotf.FeedbackSystem`` objects, the verdicts come from the argument
+            principle and the peaks and bandwidth from :attr:`Ms`'s grid.
 
         Examples
         --------
@@ -1050,5 +1157,18 @@ class Loop:
         ('FOPID', 131.77, True)
         """
         if "report" not in self._cache:
-            self._cache["report"] = loop_report(self.L, self._name)
+            if not self.L.delay:
+                self._cache["report"] = loop_report(self.L, self._name)
+            else:
+                L, m = self.L, self.margins()
+                ms, w_ms = self._peak("S")
+                mt, w_mt = self._peak("T")
+                low = float(L.num_orders[-1])
+                self._cache["report"] = LoopReport(
+                    name=self._name, L=L, margins=m, open_loop=L.stability(),
+                    origin_pole_order=-low if low < 0 else 0.0, T=self.T, S=self.S,
+                    closed_loop=self.stability(), sensitivity=self.S.stability(),
+                    ms=ms, w_ms=w_ms, bandwidth=self.bandwidth,
+                    notes=_notes(L, m, ms, w_ms), mt=mt, w_mt=w_mt,
+                )
         return self._cache["report"]

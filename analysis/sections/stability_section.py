@@ -18,7 +18,14 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis.loop import Loop, LoopReport, fmt_angle, fmt_value, pseudo_polynomial
+from analysis.loop import (
+    Loop,
+    LoopReport,
+    NoCertificate,
+    fmt_angle,
+    fmt_value,
+    pseudo_polynomial,
+)
 from analysis.loopplots import wplane_plot
 from analysis.paper_runs import loops_heading, paper_loops
 from analysis.report import Section, save_figure
@@ -27,6 +34,9 @@ __all__ = ["build", "TITLE", "certificate", "conclusion"]
 
 #: section heading
 TITLE = "stability in the w-plane"
+
+#: section heading when a loop has a delay
+DELAY_TITLE = "stability: w-plane and Nyquist count"
 
 
 def _poles_text(rep: LoopReport) -> str:
@@ -61,6 +71,9 @@ def certificate(rep: LoopReport) -> str:
     'Matignon margin 1.571 rad (q = 1, 2 roots in w)'
     """
     cl = rep.closed_loop
+    if cl.method == "argument principle":
+        count = "undecided" if cl.rhp_zeros is None else str(cl.rhp_zeros)
+        return f"Nyquist count (argument principle): {count} closed-loop poles in Re s > 0"
     approx = ", orders approximated" if cl.approximated else ""
     return (
         f"Matignon margin {cl.min_margin:.4g} rad "
@@ -92,11 +105,33 @@ def conclusion(loop: Loop, cert: object) -> str:
     'stable (PM ∞°, Ms 1), certified (lyapunov)'
     """
     rep = loop.report()
+    if rep.closed_loop.stable is None:
+        return f"stability undecided ({rep.closed_loop.reason})"
     if not rep.closed_loop.stable:
         return "unstable closed loop: not usable"
-    verdict = (f"certified ({cert.route})" if cert.certified
-               else "stability not certified by Lyapunov")
+    if cert.certified:
+        verdict = f"certified ({cert.route})"
+    elif isinstance(cert, NoCertificate):
+        verdict = "no Lyapunov route (delay): stability by the Nyquist count"
+    else:
+        verdict = "stability not certified by Lyapunov"
     return f"stable (PM {fmt_angle(rep.margins.pm)}°, Ms {fmt_value(rep.ms)}), {verdict}"
+
+
+def _verdict_word(stable: bool | None) -> str:
+    return "undecided" if stable is None else ("stable" if stable else "unstable")
+
+
+def _closed_loop_line(rep: LoopReport) -> str:
+    cl = rep.closed_loop
+    if cl.method == "argument principle":  # a loop with a delay: no pseudo-polynomial
+        return (f"- closed loop T = L/(1+L) with the delay {rep.L.delay:g} s, characteristic "
+                f"function 1 + L(s) (a quasi-polynomial, infinitely many roots): "
+                f"**{_verdict_word(cl.stable)}** — {cl.reason}.")
+    return (f"- closed loop T = L/(1+L), characteristic pseudo-polynomial "
+            f"{pseudo_polynomial(rep.T.den, rep.T.den_orders)}: "
+            f"**{_verdict_word(cl.stable)}** — {cl.reason} "
+            f"(commensurate order q = {cl.q:.4g}).")
 
 
 def _verdicts(rep: LoopReport) -> str:
@@ -109,11 +144,8 @@ def _verdicts(rep: LoopReport) -> str:
         f"- loop: L(s) = ({pseudo_polynomial(L.num, L.num_orders)}) / "
         f"({pseudo_polynomial(L.den, L.den_orders)}); open-loop poles: {_poles_text(rep)}.",
         f"- open loop (Matignon on L): {'stable' if ol.stable else 'not stable'} — {ol.reason}.",
-        f"- closed loop T = L/(1+L), characteristic pseudo-polynomial "
-        f"{pseudo_polynomial(rep.T.den, rep.T.den_orders)}: "
-        f"**{'stable' if cl.stable else 'unstable'}** — {cl.reason} "
-        f"(commensurate order q = {cl.q:.4g}).",
-        f"- sensitivity S = 1/(1+L): {'stable' if rep.sensitivity.stable else 'unstable'}; "
+        _closed_loop_line(rep),
+        f"- sensitivity S = 1/(1+L): {_verdict_word(rep.sensitivity.stable)}; "
         f"Ms = {fmt_value(rep.ms)}, so the Nyquist curve stays at distance "
         f"{fmt_value(1 / rep.ms)} or more from -1.",
     ]
@@ -154,6 +186,11 @@ def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     nrow = math.ceil(len(reports) / ncol)
     fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 5 * nrow), squeeze=False)
     for a, rep in zip(axs.flat, reports, strict=False):
+        if rep.closed_loop.method == "argument principle":  # delay: no w-plane
+            a.axis("off")
+            a.text(0.5, 0.5, f"{rep.name}\n(delay {rep.L.delay:g} s: no w-plane;\n"
+                   f"{certificate(rep)})", ha="center", va="center", wrap=True, fontsize=9)
+            continue
         wplane_plot(rep.closed_loop, ax=a, title=f"{rep.name}, closed loop")
     for a in list(axs.flat)[len(reports):]:
         a.set_visible(False)
@@ -162,12 +199,17 @@ def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     certs = [lp.certificate() for lp in loops]
     summary = {
         rep.name: {
-            "closed loop": "stable" if rep.closed_loop.stable else "unstable",
+            "closed loop": _verdict_word(rep.closed_loop.stable),
             "certificate": certificate(rep),
             "conclusion": conclusion(lp, cert),
         }
         for lp, rep, cert in zip(loops, reports, certs, strict=True)
     }
+    delay_note = "" if not any(lp.delay for lp in loops) else (
+        " A loop with a delay has no such polynomial: 1 + L(s) is a quasi-polynomial with "
+        "infinitely many roots, and its verdict is the argument principle on the exact "
+        "characteristic function (the Nyquist count of closed-loop poles in Re s > 0)."
+    )
     body = "\n\n".join(
         f"{_verdicts(rep)}\n- Lyapunov certificate: {' '.join(str(cert).split())}"
         for rep, cert in zip(reports, certs, strict=True))
@@ -178,11 +220,12 @@ Matignon's theorem says T is stable iff every root has |arg w| > qπ/2 (the shad
 sector is the image of the closed right half s-plane; the dashed rays |arg w| = qπ
 bound the principal Riemann sheet, beyond which roots are not poles of T). The
 certificate in the summary, the Matignon margin, is min |arg w| − qπ/2 over the roots:
-the smallest angular distance of a root to the sector (positive: stable).
+the smallest angular distance of a root to the sector (positive: stable).{delay_note}
 
 {body}
 
 ![Roots of the characteristic pseudo-polynomials in w, Matignon sector shaded](wplane.png)
 """
-    return Section(f"{loops_heading(loops)}: {TITLE}", text.strip() + "\n", [path],
+    title = TITLE if not any(lp.delay for lp in loops) else DELAY_TITLE
+    return Section(f"{loops_heading(loops)}: {title}", text.strip() + "\n", [path],
                    summary=summary)

@@ -170,12 +170,12 @@ def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     for k, lp in enumerate(loops):
         c = f"C{k}"
         T = lp.T
-        if not lp.is_stable():
+        if lp.stability().stable is not True:  # unstable or undecided: not drawn
             unstable.append(lp.name)
             rows.append(f"| {lp.name} | unstable | – | – | – | – |")
             summary[lp.name] = {"overshoot": "unstable", "settling time (2 %)": "unstable"}
             continue
-        y = fotf.step_response(T, t, method="laplace").outputs
+        y = lp.step_response(t).outputs
         m = step_metrics(t, y, T.dcgain())
         settle = "not settled" if math.isinf(m.settling_time) else f"{m.settling_time:.3g}"
         rows.append(
@@ -225,7 +225,7 @@ def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     jumps = []
     for lp in loops:
         T = lp.T
-        if lp.name not in unstable and T.relative_order() == 0:
+        if lp.name not in unstable and isinstance(T, fotf.FOTF) and T.relative_order() == 0:
             jumps.append(f"{lp.name} (T(∞) = {fmt_value(abs(T.num[0] / T.den[0]))})")
     if jumps:
         skipped += (
@@ -239,7 +239,8 @@ def build(outdir: Path, loops: Sequence[Loop] | None = None) -> Section:
     bw = ", ".join(f"{n} {fmt_value(r.bandwidth)} rad/s" for n, r in reports.items())
     text = f"""
 The closed loops T = L/(1 + L) from the exact fractional time response
-(`fotf.step_response(T, t, method="laplace")`, {_N_POINTS} points on 0..{HORIZON:g} s).
+(`Loop.step_response`: the numerical inverse Laplace transform, a checked de Hoog
+inversion for a loop with a delay; {_N_POINTS} points on 0..{HORIZON:g} s).
 Overshoot and settling time (2 % band around the exact final value T(0)) are read off
 the step response; "not settled" means still outside the
 band at {HORIZON:g} s. For comparison, the -3 dB bandwidths of T: {bw or "–"}.{skipped}

@@ -174,3 +174,37 @@ def test_bad_input(plant, controller, err, match):
 def test_bad_name():
     with pytest.raises(TypeError, match="name"):
         Loop("1/s", 1, name=3)
+
+
+def test_delay_loop_stability_against_the_critical_gain():
+    # K exp(-s)/s is stable iff K < pi/2 (the classical critical gain)
+    assert Loop("exp(-s)/s", 1.5).is_stable()
+    assert not Loop("exp(-s)/s", 1.6).is_stable()
+    assert Loop("exp(-s)/s", 1.6).stability().rhp_zeros == 2
+
+
+def test_delay_loop_step_response_against_the_method_of_steps():
+    # C = 1, P = exp(-s)/s: y'(t) = 1 - y(t - 1) for t >= 1, y = 0 before:
+    # y = t - 1 on [1, 2], y = 1 + (t - 2) - (t - 2)^2 / 2 on [2, 3]
+    loop = Loop("exp(-s)/s", 1)
+    t = np.array([0.5, 1.5, 1.9, 2.5, 2.9])
+    want = np.array([0.0, 0.5, 0.9, 1.375, 1.0 + 0.9 - 0.81 / 2])
+    assert np.allclose(loop.step_response(t).outputs, want, atol=1e-8)
+    y = loop.pulse_response(t, amplitude=2.0, start=0.0, end=1.0)
+    # the pulse ends at 1 s: 2 (y(t) - y(t - 1)); y(t - 1) = 0 up to t = 2
+    assert np.allclose(y, 2 * (want - np.array([0.0, 0.0, 0.0, 0.5, 0.9])), atol=1e-8)
+
+
+def test_delay_loop_peaks_and_bandwidth_against_a_dense_grid():
+    loop = Loop("exp(-0.2*s)/(s^1.5 + 0.5*s^0.5 + 1)", FOPID.pid(1.0, 0.5, 0.2))
+    w = np.logspace(-3, 3, 400_001)
+    s = 1j * w
+    L = (1.0 + 0.5 / s + 0.2 * s) * np.exp(-0.2 * s) * _user_plant(s)
+    assert loop.Ms == pytest.approx(np.max(np.abs(1 / (1 + L))), rel=1e-8)
+    assert loop.Mt == pytest.approx(np.max(np.abs(L / (1 + L))), rel=1e-8)
+    T = np.abs(L / (1 + L))
+    k = np.nonzero(T < 10 ** (-3 / 20))[0][0]  # T(0) = 1 (integral action)
+    assert w[k - 1] <= loop.bandwidth <= w[k]
+    rep = loop.report()
+    assert rep.closed_loop.stable and rep.closed_loop.method == "argument principle"
+    assert rep.ms == loop.Ms and rep.margins == loop.margins()
