@@ -136,7 +136,6 @@ def _closed_loop_line(rep: LoopReport) -> str:
 
 def _verdicts(rep: LoopReport) -> str:
     ol = rep.open_loop
-    cl = rep.closed_loop
     L = rep.L
     lines = [
         f"**{rep.name}**",
