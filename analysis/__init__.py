@@ -4,7 +4,7 @@ Later layers (Lyapunov checks, tuning and parameter sweeps) build on the result
 objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 """
 
-from .loop import LoopReport, Margins, axis_loop, loop_report
+from .loop import Loop, LoopReport, Margins, NoCertificate, loop_report
 from .loopplots import (
     critical_nyquist_plot,
     margin_bode_plot,
@@ -12,22 +12,22 @@ from .loopplots import (
     sensitivity_plot,
     wplane_plot,
 )
-from .loopspec import AxisLoop, make_loops, parse_controller
+from .loopspec import parse_controller, parse_loops
 from .objectives import Scenario, objective
 from .report import ReportResult, Section, write_report
 from .sweeps import SweepError, sweep
 from .tuning import TuneResult, tune
 
 __all__ = [
+    "Loop",
     "LoopReport",
+    "NoCertificate",
     "Margins",
     "ReportResult",
     "Section",
-    "axis_loop",
     "loop_report",
     "write_report",
-    "AxisLoop",
-    "make_loops",
+    "parse_loops",
     "parse_controller",
     "critical_nyquist_plot",
     "margin_bode_plot",
