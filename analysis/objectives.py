@@ -88,6 +88,7 @@ from scipy import integrate
 
 import fotf
 from fotf import FOTF
+from fotf.config import get_default, register_default
 from uam import paper
 
 __all__ = [
@@ -96,6 +97,7 @@ __all__ = [
     "Scenario",
     "PAPER_SCENARIO",
     "AxisSystem",
+    "HORIZONS",
     "LoopResponse",
     "UnstableLoopError",
     "axis_system",
@@ -111,7 +113,7 @@ LOOP_VARIANTS = ("exact", "oustaloup", "simulink-filtered", "simulink")
 #: loop variants whose PID derivative is eq. (9)'s, blind to the reference jump
 _BLIND = ("exact", "oustaloup")
 _EVALUATE = ("loop", "simulation")
-_METHODS = ("auto", "parseval", "time")
+_METHODS = ("auto", "time", "parseval")
 _KINDS = ("pid", "fopid")
 _PID_NAMES = ("kp", "ki", "kd")
 _FOPID_NAMES = ("kp", "ki", "kd", "lam", "mu")
@@ -361,7 +363,370 @@ def axis_system(
     return AxisSystem(kind, variant, p, C, G)
 
 
-# ------------------------------------------------------------------ frequency tools
+# ------------------------------------------------------------------ budgets
+#: relative accuracy of every loop objective (the adaptive quadrature's target)
+register_default("objective.rtol", 1e-9)
+#: most Gauss-Kronrod panels one loop objective may use (decided before the work)
+register_default("objective.max_panels", 20_000)
+#: most frequencies the stability test may sample
+register_default("objective.max_stability_points", 400_000)
+
+#: the horizons of the loop objective
+HORIZONS = ("scenario", "infinite")
+
+
+# ------------------------------------------------------------------ stability
+def _band(coef: NDArray, orders: NDArray, eps: float = 1e-6) -> tuple[float, float]:
+    """Log-frequencies below/above which the lowest/highest-order term of
+    ``sum c_k (jw)^orders_k`` dominates the others to ``eps`` (clipped to
+    ``[-700, 700]``)."""
+    i0, i1 = int(np.argmin(orders)), int(np.argmax(orders))
+    a0, a1 = orders[i0], orders[i1]
+    l0, l1 = math.log(abs(coef[i0])), math.log(abs(coef[i1]))
+    shift = math.log(eps / len(coef))
+    lo, hi = 0.0, 0.0
+    for c, a in zip(np.abs(coef), orders, strict=True):
+        if a > a0:
+            lo = min(lo, (shift + l0 - math.log(c)) / (a - a0))
+        if a < a1:
+            hi = max(hi, (math.log(c) - l1 - shift) / (a1 - a))
+    return max(lo, -700.0), min(hi, 700.0)
+
+
+def _is_stable(G: FOTF) -> bool:
+    """Whether the denominator of `G` has no zero in ``Re s >= 0`` (principal sheet).
+
+    A common power ``s^a`` of numerator and denominator is cancelled first; a
+    remaining factor ``s^a`` of the denominator is a pole at the origin. Then the
+    argument principle (module docstring): the phase of ``P(j w)`` must rise by
+    ``alpha pi / 2`` from ``w = 0`` to ``inf``. The frequency band is chosen from the
+    coefficients so that the lowest- and highest-order terms dominate at its ends (no
+    fixed band: a pole at ``1e-13`` or ``1e12`` rad/s is seen), and the grid is
+    refined wherever the phase moves more than ``pi/8`` between neighbours.
+
+    Raises
+    ------
+    FloatingPointError
+        If the phase cannot be resolved within ``objective.max_stability_points``.
+    """
+    shift = float(min(np.min(G.den_orders), np.min(G.num_orders)))
+    orders = np.asarray(G.den_orders, dtype=float) - shift
+    coef = np.asarray(G.den, dtype=float)
+    keep = coef != 0
+    coef, orders = coef[keep], orders[keep]
+    if coef.size == 0 or np.min(orders) > 0:
+        return False  # a pole at s = 0
+    if coef.size == 1:
+        return True  # a constant
+    if coef[np.argmin(orders)] * coef[np.argmax(orders)] < 0:
+        return False  # P(0) and P(+inf) differ in sign: a positive real zero
+    lo, hi = _band(coef, orders)
+    rot = np.exp(0.5j * np.pi * orders) * np.sign(coef)
+    logc = np.log(np.abs(coef))
+    budget = int(get_default("objective.max_stability_points"))
+
+    def phase_at(u: NDArray) -> tuple[NDArray, NDArray]:
+        # terms scaled by the largest one at each frequency: no overflow at 1e300 rad/s
+        logs = logc[None, :] + u[:, None] * orders[None, :]
+        powers = np.exp(logs - logs.max(axis=1, keepdims=True))
+        return (powers * rot).sum(axis=1), powers.sum(axis=1)
+
+    u = np.linspace(lo, hi, max(200, int(20 * (hi - lo))))
+    P, scale = phase_at(u)
+    while True:
+        if np.min(np.abs(P) / scale) <= 1e-12:
+            return False  # a zero on (or within rounding of) the imaginary axis
+        step = np.abs(np.angle(P[1:] / P[:-1]))
+        bad = np.flatnonzero(step > np.pi / 8)
+        if bad.size == 0:
+            break
+        if np.min(u[bad + 1] - u[bad]) < 1e-9 or u.size + bad.size > budget:
+            raise FloatingPointError(
+                "the stability test could not resolve the phase of the characteristic "
+                f"pseudo-polynomial within objective.max_stability_points={budget} (a zero "
+                "within rounding of the imaginary axis?)"
+            )
+        mid = 0.5 * (u[bad] + u[bad + 1])
+        Pm, sm = phase_at(mid)
+        order = np.argsort(np.r_[u, mid], kind="stable")
+        u = np.r_[u, mid][order]
+        P = np.r_[P, Pm][order]
+        scale = np.r_[scale, sm][order]
+    rise = float(np.sum(np.angle(P[1:] / P[:-1])))
+    # the ends are within eps of the asymptotes' phases 0 and alpha pi / 2
+    return bool(abs(rise - (np.max(orders) - np.min(orders)) * np.pi / 2) < np.pi / 4)
+
+
+def _require_stable(sysm: AxisSystem) -> None:
+    try:
+        ok = _is_stable(sysm.G)
+    except FloatingPointError as exc:
+        raise FloatingPointError(
+            f"the stability of the {sysm.kind} loop with {sysm.params} is undecided: {exc}"
+        ) from exc
+    if not ok:
+        raise UnstableLoopError(
+            f"the closed loop of the {sysm.kind} with {sysm.params} (variant "
+            f"{sysm.variant!r}) is not asymptotically stable: its characteristic "
+            "pseudo-polynomial has a zero in Re s >= 0",
+            dict(sysm.params),
+        )
+
+
+# ------------------------------------------------------------------ time response
+def _rational_ss(G: FOTF) -> tuple[NDArray, NDArray, NDArray] | None:
+    """``(A, B, C)`` of `G` when all its orders are integers, else ``None``."""
+    orders = np.r_[G.num_orders, G.den_orders]
+    if not np.all(np.mod(orders, 1.0) == 0):
+        return None
+    shift = int(min(G.num_orders.min(), G.den_orders.min()))
+    num = np.zeros(int(G.num_orders.max()) - shift + 1)
+    den = np.zeros(int(G.den_orders.max()) - shift + 1)
+    num[(num.size - 1 - (G.num_orders - shift)).astype(int)] = G.num
+    den[(den.size - 1 - (G.den_orders - shift)).astype(int)] = G.den
+    sys = control.ss(control.tf(num, den))
+    return np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C)
+
+
+def _impulse(G: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Impulse response of `G` at increasing times `t` (``>= 0``), exact.
+
+    Rational `G`: the sum of its modes when the eigenvectors are well conditioned,
+    else matrix exponentials of the state space (Oustaloup poles cluster too tightly
+    for the Laplace inversion's pole polishing); fractional `G`:
+    :func:`fotf.inverse_laplace_response`, which needs commensurate orders (within
+    ``stability.max_degree``).
+    """
+    t = np.asarray(t, dtype=float)
+    ss = _rational_ss(G)
+    if ss is None:
+        try:
+            return fotf.inverse_laplace_response(G, t, kind="impulse")
+        except ValueError as exc:
+            if "commensurate" not in str(exc):
+                raise
+            raise ValueError(
+                f"the exact time response of {G} needs commensurate orders: {exc}"
+            ) from None
+    A, B, Cm = ss
+    lam, V = np.linalg.eig(A)
+    if np.linalg.cond(V) < 1e6:  # well-conditioned modes: sum of exponentials
+        modes = (Cm @ V)[0] * np.linalg.solve(V, B[:, 0])
+        return (np.exp(np.outer(t, lam)) * modes).sum(axis=1).real
+    from scipy.linalg import expm
+
+    cache: dict[float, NDArray] = {}
+    x = B[:, 0].astype(float)
+    y = np.empty(t.size)
+    prev = 0.0
+    for i, ti in enumerate(t):
+        h = round(float(ti - prev), 13)
+        if h not in cache:
+            cache[h] = expm(A * h)
+        x = cache[h] @ x
+        prev = ti
+        y[i] = (Cm @ x)[0]
+    return y
+
+
+def _graded_edges(length: float) -> NDArray[np.float64]:
+    """Panel edges on ``[0, length]``: geometric towards 0 (where the response of a
+    fractional loop has its ``t^(1-mu)`` singularity), then half seconds."""
+    head = min(1.0, length)
+    edges = np.unique(np.r_[0.0, np.geomspace(1e-6 * head, head, 13),
+                            np.linspace(head, length, max(2, int(math.ceil(2 * length)) + 1))])
+    return edges[edges <= length]
+
+
+def _panel_count(length: float) -> int:
+    return 14 + max(1, int(math.ceil(2 * length)))
+
+
+def _graded_nodes(length: float, n_panel: int = 8) -> tuple[NDArray, NDArray]:
+    """Composite Gauss–Legendre nodes and weights on ``[0, length]``, graded towards 0."""
+    edges = _graded_edges(length)
+    x, w = np.polynomial.legendre.leggauss(n_panel)
+    a, b = edges[:-1], edges[1:]
+    nodes = ((b - a)[:, None] * (x + 1) / 2 + a[:, None]).ravel()
+    weights = ((b - a)[:, None] * w / 2).ravel()
+    return nodes, weights
+
+
+# 15-point Kronrod rule and its embedded 7-point Gauss rule (QUADPACK's QK15)
+_XK = np.array([0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+                0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+                0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+                0.207784955007898467600689403773245, 0.0])
+_WK = np.array([0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+                0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+                0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+                0.204432940075298892414161999234649, 0.209482141084727828012999174891714])
+_WG = np.array([0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+                0.381830050505118944950369775488975, 0.417959183673469387755102040816327])
+_GK_X = np.r_[-_XK[:-1], _XK[::-1]]
+_GK_W = np.r_[_WK[:-1], _WK[::-1]]
+_GK_G = np.zeros(15)
+_GK_G[1:15:2] = np.r_[_WG[:-1], _WG[::-1]]
+
+
+@dataclass
+class _Panels:
+    seg: NDArray  # 0: [t1, t2) after the first step, 1: [t2, T] after the second
+    a: NDArray
+    b: NDArray
+
+
+def _indices(t: NDArray, e: NDArray) -> NDArray:
+    """``e^2, |e|, t |e|, t e^2`` stacked (the order of :data:`OBJECTIVES`)."""
+    return np.stack([e * e, np.abs(e), t * np.abs(e), t * e * e])
+
+
+def _panel_values(G: FOTF, sc: Scenario, p: _Panels) -> tuple[NDArray, ...]:
+    t1, t2 = sc.step_times
+    gap = t2 - t1
+    tau = (p.a + p.b)[:, None] / 2 + (p.b - p.a)[:, None] / 2 * _GK_X
+    second = p.seg == 1
+    need = np.unique(np.r_[tau.ravel(), (tau[second] + gap).ravel()])
+    g = _impulse(G, need)
+    at = np.searchsorted(need, tau)
+    e = g[at]
+    if np.any(second):
+        e[second] = g[np.searchsorted(need, tau[second] + gap)] - e[second]
+    e = sc.amplitude * e
+    t = np.where(second[:, None], t2, t1) + tau
+    f = _indices(t, e)  # (4, panels, 15)
+    half = (p.b - p.a) / 2
+    kron = half * (f @ _GK_W)
+    gauss = half * (f @ _GK_G)
+    return t, e, half[:, None] * _GK_W, kron, np.abs(kron - gauss)
+
+
+def _scales(sc: Scenario, T: float) -> NDArray:
+    """Absolute floors of the four indices (1e-14 of their natural size)."""
+    A = abs(sc.amplitude)
+    return 1e-14 * np.array([A * A * T, A * T, A * T * T, A * A * T * T])
+
+
+def _adaptive(G: FOTF, sc: Scenario, T: float, rtol: float, which: int | None):
+    """Global adaptive Gauss–Kronrod (G7-K15) quadrature of the four indices of the
+    pulse error over ``[t1, T]``; panels are bisected where the error estimate is
+    above its share of the tolerance. Returns ``None`` when the panel budget is spent
+    before the estimate meets ``rtol`` (the caller then takes the slower route)."""
+    t1, t2 = sc.step_times
+    max_panels = int(get_default("objective.max_panels"))
+    lengths = [min(t2, T) - t1] + ([T - t2] if T > t2 else [])
+    need = sum(_panel_count(L) for L in lengths)
+    if need > max_panels:
+        raise ValueError(
+            f"the horizon of {T:g} s needs about {need} quadrature panels, above "
+            f"objective.max_panels={max_panels} (fotf.config): shorten the scenario's "
+            "t_final or raise the limit"
+        )
+    edges = [_graded_edges(L) for L in lengths]
+    p = _Panels(np.concatenate([np.full(e.size - 1, k) for k, e in enumerate(edges)]),
+                np.concatenate([e[:-1] for e in edges]), np.concatenate([e[1:] for e in edges]))
+    t, e, w, kron, err = _panel_values(G, sc, p)
+    floor = _scales(sc, T)
+    rows = slice(None) if which is None else slice(which, which + 1)
+    total_len = sum(lengths)
+    while True:
+        value = kron.sum(axis=1)
+        tol = np.maximum(rtol * np.abs(value), floor)
+        if np.all(err.sum(axis=1)[rows] <= tol[rows]):
+            break
+        share = (p.b - p.a) / total_len
+        split = np.any(err[rows] > 0.5 * tol[rows, None] * share, axis=0)
+        if p.a.size + np.count_nonzero(split) > max_panels:
+            return None
+        mid = (p.a[split] + p.b[split]) / 2
+        new = _Panels(np.r_[p.seg[split], p.seg[split]], np.r_[p.a[split], mid],
+                      np.r_[mid, p.b[split]])
+        nt, ne, nw, nk, nerr = _panel_values(G, sc, new)
+        keep = ~split
+        p = _Panels(np.r_[p.seg[keep], new.seg], np.r_[p.a[keep], new.a],
+                    np.r_[p.b[keep], new.b])
+        t, e, w = np.r_[t[keep], nt], np.r_[e[keep], ne], np.r_[w[keep], nw]
+        kron = np.c_[kron[:, keep], nk]
+        err = np.c_[err[:, keep], nerr]
+    order = np.argsort(t.ravel(), kind="stable")
+    return (t.ravel()[order], e.ravel()[order], w.ravel()[order], kron.sum(axis=1),
+            err.sum(axis=1))
+
+
+def _quadpack(G: FOTF, sc: Scenario, T: float, rtol: float, which: int):
+    """The slow exact route: QUADPACK's QAGS (R. Piessens et al., *QUADPACK*,
+    Springer 1983) on the exact response, point by point, its error estimate checked."""
+    t1, t2 = sc.step_times
+    gap = t2 - t1
+    A = sc.amplitude
+
+    def g(x: float) -> float:
+        return float(_impulse(G, np.array([x]))[0])
+
+    def f(tau: float, seg: int) -> float:
+        e = A * (g(tau) if seg == 0 else g(tau + gap) - g(tau))
+        return float(_indices(np.array([(t1, t2)[seg] + tau]), np.array([e]))[which, 0])
+
+    floor = _scales(sc, T)[which]
+    total, error = 0.0, 0.0
+    lengths = [min(t2, T) - t1] + ([T - t2] if T > t2 else [])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", integrate.IntegrationWarning)
+        for seg, L in enumerate(lengths):
+            try:
+                v, err = integrate.quad(f, 0.0, L, args=(seg,), limit=2000, epsrel=rtol,
+                                        epsabs=floor / 2)[:2]
+            except integrate.IntegrationWarning as exc:
+                raise FloatingPointError(f"QUADPACK did not converge: {exc}") from None
+            total, error = total + v, error + err
+    if not error <= max(rtol * abs(total), floor):
+        raise FloatingPointError(
+            f"QUADPACK's error estimate {error:.3g} is above the tolerance rtol={rtol:g}"
+        )
+    return total, error
+
+
+def _lyapunov_tail(G: FOTF, sc: Scenario, T: float) -> float:
+    """``int_T^inf e^2 dt`` of a rational loop: ``x(T)' P x(T)`` with
+    ``A' P + P A = -C' C`` (the observability Gramian)."""
+    from scipy.linalg import expm, solve_continuous_lyapunov
+
+    A, B, Cm = _rational_ss(G)  # type: ignore[misc]
+    t1, t2 = sc.step_times
+    Q = Cm.T @ Cm
+    with warnings.catch_warnings():
+        # a pole near 0 (ki -> 0) makes the solver perturb; the residual check decides
+        warnings.simplefilter("ignore", RuntimeWarning)
+        P = solve_continuous_lyapunov(A.T, -Q)
+    residual = np.abs(A.T @ P + P @ A + Q).max()
+    if not residual <= 1e-9 * (np.abs(A).max() * np.abs(P).max() + np.abs(Q).max()):
+        raise FloatingPointError(
+            f"the Lyapunov equation of the tail is ill conditioned (residual {residual:.3g})"
+        )
+    x = sc.amplitude * (expm(A * (T - t1)) @ B[:, 0] - expm(A * (T - t2)) @ B[:, 0])
+    return float(x @ P @ x)
+
+
+def _parseval_tail(G: FOTF, sc: Scenario, finite: float, rtol: float) -> float:
+    """``int_0^inf e^2 dt`` of a fractional loop by Parseval (QUADPACK's QAGI and QAWF),
+    error estimates checked."""
+    Gjw = _scalar_evaluator(G)
+
+    def power(w: float) -> float:
+        return abs(Gjw(w)) ** 2
+
+    gap = sc.step_times[1] - sc.step_times[0]
+    total, e1 = _quad(power)
+    cross, e2 = _quad(power, weight="cos", wvar=gap, limlst=200, epsabs=1e-12 * total)
+    value = 2 * sc.amplitude**2 / math.pi * (total - cross)
+    err = 2 * sc.amplitude**2 / math.pi * (e1 + e2)
+    if not err <= max(1e-7 * abs(value), 1e-14):
+        raise FloatingPointError(
+            f"the Parseval integral's error estimate {err:.3g} is above 1e-7 relative"
+        )
+    return float(value)
+
+
 def _terms(coef: NDArray, orders: NDArray, shift: float) -> list[tuple[complex, float]]:
     # c (jw)^o = c e^(j pi o / 2) w^o on the principal branch: one real power per term
     return [
@@ -379,184 +744,21 @@ def _scalar_evaluator(G: FOTF) -> Callable[[float], complex]:
     den = _terms(G.den, G.den_orders, shift)
 
     def value(w: float) -> complex:
-        w = max(w, 1e-12)
+        w = max(w, 1e-300)
         return sum(c * w**o for c, o in num) / sum(c * w**o for c, o in den)
 
     return value
 
 
-def _is_stable(G: FOTF) -> bool:
-    """Argument principle on the denominator of `G` (module docstring)."""
-    orders = G.den_orders - np.min(G.den_orders)
-    coef = G.den
-    if coef[-1] == 0 or orders[-1] != 0:
-        return False
-    if coef[-1] < 0:
-        return False
-    rot = coef * np.exp(0.5j * np.pi * orders)
-    for n in (1201, 12001, 120001):
-        w = np.geomspace(1e-9, 1e9, n)
-        powers = w[:, None] ** orders[None, :]
-        P = (powers * rot).sum(axis=1)
-        if np.min(np.abs(P) / (powers * np.abs(coef)).sum(axis=1)) <= 1e-12:  # zero on the axis
-            return False
-        phase = np.unwrap(np.angle(P))
-        if np.max(np.abs(np.diff(phase))) < np.pi / 3:  # fine enough to trust the unwrap
-            break
-    else:
-        # the phase still jumps between neighbours 1e-4 decades apart: a zero on (or
-        # within rounding of) the imaginary axis, at best marginally stable
-        return False
-    rise = phase[-1] - phase[0]
-    return bool(abs(rise - orders[0] * np.pi / 2) < np.pi / 4)
-
-
-def _require_stable(sysm: AxisSystem) -> None:
-    if not _is_stable(sysm.G):
-        raise UnstableLoopError(
-            f"the closed loop of the {sysm.kind} with {sysm.params} (variant "
-            f"{sysm.variant!r}) is not asymptotically stable: its characteristic "
-            "pseudo-polynomial has a zero in Re s >= 0",
-            dict(sysm.params),
-        )
-
-
-def _quad(f: Callable[[float], float], **kw: Any) -> float:
+def _quad(f: Callable[[float], float], **kw: Any) -> tuple[float, float]:
     with warnings.catch_warnings():
         warnings.simplefilter("error", integrate.IntegrationWarning)
         try:
-            value, err = integrate.quad(f, 0.0, np.inf, limit=400, **kw)[:2]
+            value, err = integrate.quad(f, 0.0, np.inf, limit=2000, epsrel=1e-10,
+                                        **({"epsabs": 0.0} | kw))[:2]
         except integrate.IntegrationWarning as exc:
             raise FloatingPointError(f"Parseval integral did not converge: {exc}") from exc
-    return value
-
-
-def _quadpack_ise(sysm: AxisSystem, scenario: Scenario) -> float:
-    """Parseval by QUADPACK (QAGI, QAWF): the reference for :func:`_parseval_ise`."""
-    Gjw = _scalar_evaluator(sysm.G)
-
-    def power(w: float) -> float:
-        return abs(Gjw(w)) ** 2
-
-    gap = scenario.step_times[1] - scenario.step_times[0]
-    total = _quad(power)
-    cross = _quad(power, weight="cos", wvar=gap, limlst=200)
-    return float(2 * scenario.amplitude**2 / math.pi * (total - cross))
-
-
-def _power_evaluator(G: FOTF) -> Callable[[NDArray], NDArray]:
-    """``w -> |G(jw)|^2`` on arrays: one real power per term and frequency."""
-    shift = float(min(np.min(G.den_orders), np.min(G.num_orders)))
-    rows = []
-    for coef, orders in ((G.num, G.num_orders), (G.den, G.den_orders)):
-        t = _terms(coef, orders, shift)
-        rows.append((np.array([c for c, _ in t]), np.array([o for _, o in t])))
-    (cn, on), (cd, od) = rows
-
-    def power(w: NDArray) -> NDArray:
-        # elementwise sums, not a matrix product: BLAS threads cost more than they save
-        lw = np.log(w)[:, None]
-        num = (np.exp(lw * on) * cn).sum(axis=1)
-        den = (np.exp(lw * od) * cd).sum(axis=1)
-        return np.abs(num / den) ** 2
-
-    return power
-
-
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
-
-
-def _gl(edges: NDArray) -> tuple[NDArray, NDArray]:
-    a, b = edges[:-1], edges[1:]
-    x = ((b - a)[:, None] * (_GL_X + 1) / 2 + a[:, None]).ravel()
-    return x, ((b - a)[:, None] * _GL_W / 2).ravel()
-
-
-def _parseval_ise(sysm: AxisSystem, scenario: Scenario) -> float:
-    """Parseval, vectorised: trapezoid in ``ln w`` for the energy, Gauss–Legendre
-    half-period panels for the cosine term, asymptotic tails; the trapezoid's
-    error is estimated from the half-step sum and refused above ``1e-9``."""
-    power = _power_evaluator(sysm.G)
-    gap = scenario.step_times[1] - scenario.step_times[0]
-    lo, hi = math.log(1e-9), math.log(1e9)
-    for n in (2049, 8193, 32769):
-        u = np.linspace(lo, hi, n)
-        f = power(np.exp(u)) * np.exp(u)
-        h = u[1] - u[0]
-        total = h * (f.sum() - 0.5 * (f[0] + f[-1]))
-        half = 2 * h * (f[::2].sum() - 0.5 * (f[0] + f[-1]))
-        if abs(total - half) <= 1e-9 * abs(total) + 1e-14:
-            break
-    else:
-        raise FloatingPointError(
-            f"the Parseval integral of {sysm.params} did not converge (trapezoid in ln w "
-            f"with {n} points: {total} vs {half} at half the points)"
-        )
-    total += f[-1]  # tail beyond 1e9 for |G|^2 ~ c / w^2
-    # cosine term: low band [0, w_c] graded in ln w (cos barely turns), then half periods
-    wc = 0.25 * math.pi / gap
-    lowx, loww = _gl(np.r_[0.0, np.geomspace(1e-12, wc, 60)])
-    W = 400.0 / gap * math.pi
-    highx, highw = _gl(np.linspace(wc, wc + W, int(round(W / (math.pi / gap))) + 1))
-    x = np.r_[lowx, highx]
-    w = np.r_[loww, highw]
-    fx = power(np.maximum(x, 1e-300))
-    cross = float(w @ (fx * np.cos(gap * x)))
-    end = wc + W
-    fe = power(np.array([end]))[0]
-    cross += -fe * math.sin(gap * end) / gap  # integration by parts, next term O(f/(w a^2))
-    return float(2 * scenario.amplitude**2 / math.pi * (total - cross))
-
-
-# ------------------------------------------------------------------ time domain
-def _graded_nodes(length: float, n_panel: int = 8) -> tuple[NDArray, NDArray]:
-    """Composite Gauss–Legendre nodes on ``[0, length]``, graded towards 0."""
-    edges = np.unique(
-        np.r_[0.0, np.geomspace(1e-6, min(1.0, length), 13), np.linspace(1.0, length,
-              max(2, int(math.ceil(2 * length)) + 1))]
-    )
-    edges = edges[edges <= length]
-    if edges[-1] < length:
-        edges = np.r_[edges, length]
-    x, w = np.polynomial.legendre.leggauss(n_panel)
-    a, b = edges[:-1], edges[1:]
-    nodes = ((b - a)[:, None] * (x + 1) / 2 + a[:, None]).ravel()
-    weights = ((b - a)[:, None] * w / 2).ravel()
-    return nodes, weights
-
-
-def _impulse(G: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Impulse response of `G` at `t`: matrix exponential for a rational `G`
-    (Oustaloup poles cluster too tightly for the Laplace inversion's pole
-    polishing), :func:`fotf.inverse_laplace_response` otherwise."""
-    orders = np.r_[G.num_orders, G.den_orders]
-    if np.all(np.mod(orders, 1.0) == 0):
-        shift = int(min(G.num_orders.min(), G.den_orders.min()))
-        num = np.zeros(int(G.num_orders.max()) - shift + 1)
-        den = np.zeros(int(G.den_orders.max()) - shift + 1)
-        num[(num.size - 1 - (G.num_orders - shift)).astype(int)] = G.num
-        den[(den.size - 1 - (G.den_orders - shift)).astype(int)] = G.den
-        sys = control.ss(control.tf(num, den))
-        A, B, Cm = np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C)
-        lam, V = np.linalg.eig(A)
-        if np.linalg.cond(V) < 1e6:  # well-conditioned modes: sum of exponentials
-            modes = (Cm @ V)[0] * np.linalg.solve(V, B[:, 0])
-            return (np.exp(np.outer(t, lam)) * modes).sum(axis=1).real
-        from scipy.linalg import expm
-
-        cache: dict[float, NDArray] = {}
-        x = B[:, 0].astype(float)
-        y = np.empty(t.size)
-        prev = 0.0
-        for i, ti in enumerate(t):
-            h = round(float(ti - prev), 12)  # GL nodes repeat their spacings panel to panel
-            if h not in cache:
-                cache[h] = expm(A * h)
-            x = cache[h] @ x
-            prev = ti
-            y[i] = (Cm @ x)[0]
-        return y
-    return fotf.inverse_laplace_response(G, t, kind="impulse")
+    return value, err
 
 
 @dataclass
@@ -570,9 +772,14 @@ class LoopResponse:
     e : numpy.ndarray
         Error at `t` (zero before the first step).
     weights : numpy.ndarray
-        Quadrature weights of `t` on ``[t_1, t_final]``.
+        Quadrature weights of `t` on ``[t_1, horizon]``.
     values : dict
-        ``ise``, ``iae``, ``itae``, ``itse`` of `e`.
+        ``ise``, ``iae``, ``itae``, ``itse`` of `e` over ``[0, horizon]``.
+    errors : dict
+        Error estimates of `values` (each below ``rtol`` relative or its absolute
+        floor for the index that was asked for; the others are by-products).
+    horizon : float
+        The end of the integrals, seconds (the scenario's ``t_final``).
     system : AxisSystem
         The loop.
 
@@ -580,15 +787,39 @@ class LoopResponse:
     --------
     >>> from analysis.objectives import loop_response
     >>> r = loop_response("fopid", None)
-    >>> round(r.values["ise"], 4)
-    0.691
+    >>> round(r.values["ise"], 4), r.horizon
+    (0.691, 60.0)
     """
 
     t: NDArray[np.float64]
     e: NDArray[np.float64]
     weights: NDArray[np.float64]
     values: dict[str, float]
+    errors: dict[str, float]
+    horizon: float
     system: AxisSystem
+
+
+def _check_rtol(rtol: Any) -> float:
+    value = get_default("objective.rtol", rtol)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (
+            1e-13 <= float(value) < 1e-2):
+        raise ValueError(f"rtol must be a real number in [1e-13, 1e-2), got {value!r}")
+    return float(value)
+
+
+def _response(G: FOTF, sc: Scenario, rtol: float, which: int | None):
+    T = sc.t_final
+    out = _adaptive(G, sc, T, rtol, which)
+    if out is not None:
+        t, e, w, values, errors = out
+        return t, e, w, dict(zip(OBJECTIVES, values.tolist(), strict=True)), dict(
+            zip(OBJECTIVES, errors.tolist(), strict=True))
+    # the panel budget was spent before the error estimate met rtol: the slow route
+    idx = 0 if which is None else which
+    v, err = _quadpack(G, sc, T, rtol, idx)
+    return (np.zeros(0), np.zeros(0), np.zeros(0), {OBJECTIVES[idx]: v},
+            {OBJECTIVES[idx]: err})
 
 
 def loop_response(
@@ -596,8 +827,10 @@ def loop_response(
     params: Mapping[str, float] | None,
     variant: str = "exact",
     scenario: Scenario | None = None,
+    *,
+    rtol: float | None = None,
 ) -> LoopResponse:
-    """Error of the decoupled loop over the scenario, exact horizon.
+    """Error of the decoupled loop over the scenario's horizon, and its four indices.
 
     Parameters
     ----------
@@ -608,17 +841,23 @@ def loop_response(
     variant : {"exact", "oustaloup", "simulink-filtered", "simulink"}, default "exact"
         Loop variant.
     scenario : Scenario, optional
-        Default the paper's.
+        Default the paper's; the integrals run over ``[0, scenario.t_final]``.
+    rtol : float, optional
+        Relative accuracy of the indices (default ``objective.rtol``, ``1e-9``).
 
     Returns
     -------
     LoopResponse
-        Error at Gauss–Legendre nodes and the four integral indices.
+        Error at the quadrature nodes and the four integral indices.
 
     Raises
     ------
     UnstableLoopError
         If the closed loop is not asymptotically stable.
+    FloatingPointError
+        If the stated accuracy cannot be reached (never a less accurate value).
+    ValueError
+        If the horizon needs more than ``objective.max_panels`` panels.
 
     Examples
     --------
@@ -628,28 +867,29 @@ def loop_response(
     2.6967
     """
     sysm = axis_system(kind, params, variant)
-    sc = PAPER_SCENARIO if scenario is None else scenario
+    sc = _check_scenario(scenario)
+    tol = _check_rtol(rtol)
     _require_stable(sysm)
-    t1, t2 = sc.step_times
-    n1, w1 = _graded_nodes(t2 - t1)
-    if sc.t_final > t2:
-        n2, w2 = _graded_nodes(sc.t_final - t2)
-    else:
-        n2, w2 = np.zeros(0), np.zeros(0)
-    need = np.unique(np.r_[n1, n2, n2 + (t2 - t1)])
-    g = _impulse(sysm.G, need)
-    ga = np.interp(n1, need, g)
-    gb = np.interp(n2 + (t2 - t1), need, g) - np.interp(n2, need, g)
-    t = np.r_[n1 + t1, n2 + t2]
-    e = sc.amplitude * np.r_[ga, gb]
-    w = np.r_[w1, w2]
-    values = {
-        "ise": float(w @ e**2),
-        "iae": float(w @ np.abs(e)),
-        "itae": float(w @ (t * np.abs(e))),
-        "itse": float(w @ (t * e**2)),
-    }
-    return LoopResponse(t, e, w, values, sysm)
+    out = _adaptive(sysm.G, sc, sc.t_final, tol, None)
+    if out is None:
+        raise FloatingPointError(
+            f"the loop response of {sysm.params} needs more than objective.max_panels "
+            "panels for all four indices; ask objective() for one index"
+        )
+    t, e, w, values, errors = out
+    return LoopResponse(t, e, w, dict(zip(OBJECTIVES, values.tolist(), strict=True)),
+                        dict(zip(OBJECTIVES, errors.tolist(), strict=True)),
+                        float(sc.t_final), sysm)
+
+
+def _check_scenario(scenario: Any) -> Scenario:
+    sc = PAPER_SCENARIO if scenario is None else scenario
+    if not isinstance(sc, Scenario):
+        raise TypeError(
+            f"scenario must be an analysis.Scenario (a reference pulse), got "
+            f"{type(sc).__name__}: {sc!r}"
+        )
+    return sc
 
 
 # ------------------------------------------------------------------ simulation
@@ -674,14 +914,17 @@ def _simulate(kind: str, p: dict[str, float], variant: str, sc: Scenario, **opti
 
 def objective(
     kind: str,
-    params: Mapping[str, float] | None,
+    params: Mapping[str, float] | None = None,
     objective: str = "ise",
     evaluate: str = "loop",
     variant: str = "exact",
     scenario: Scenario | None = None,
     method: str = "auto",
+    *,
+    horizon: str = "scenario",
+    rtol: float | None = None,
 ) -> float | NDArray[np.float64]:
-    """ISE, IAE, ITAE or ITSE of a parameter set on the paper's scenario.
+    """ISE, IAE, ITAE or ITSE of a parameter set on a scenario.
 
     Parameters
     ----------
@@ -698,9 +941,17 @@ def objective(
         of :data:`uam.paper.VARIANTS`.
     scenario : Scenario, optional
         Default the paper's (:data:`PAPER_SCENARIO`).
-    method : {"auto", "parseval", "time"}, default "auto"
-        Loop method (module docstring); ``"auto"`` is ``"parseval"`` for the ISE
-        and ``"time"`` otherwise. Ignored for ``"simulation"``.
+    method : {"auto", "time", "parseval"}, default "auto"
+        Loop route (module docstring): ``"time"`` is the adaptive quadrature of the
+        exact response; ``"parseval"`` (ISE, ``horizon="infinite"``, fractional loops)
+        the frequency-domain energy; ``"auto"`` picks ``"time"`` for the scenario's
+        horizon. Ignored for ``"simulation"``.
+    horizon : {"scenario", "infinite"}, default "scenario"
+        ``"scenario"``: the integral over ``[0, scenario.t_final]``, the horizon of
+        the paper's ISE and of the simulation; ``"infinite"`` (ISE of the loop only):
+        over ``[0, inf)``.
+    rtol : float, optional
+        Relative accuracy of the loop value (default ``objective.rtol``, ``1e-9``).
 
     Returns
     -------
@@ -710,19 +961,24 @@ def objective(
     Raises
     ------
     ValueError
-        For an unknown name or bad parameter (the message lists the valid ones).
+        For an unknown name or bad parameter (the message lists the valid ones), or a
+        horizon beyond ``objective.max_panels``.
     UnstableLoopError
         ``"loop"``: the closed loop is not asymptotically stable.
+    FloatingPointError
+        ``"loop"``: the stated accuracy could not be reached (no value is returned).
     uam.SimulationDivergedError
         ``"simulation"``: the run diverged.
 
     Examples
     --------
     >>> from analysis import objective
-    >>> round(objective("fopid", None), 4)                  # Parseval
+    >>> round(objective("fopid", None), 4)                          # over the 60 s
     0.691
-    >>> round(objective("fopid", None, method="time"), 4)   # exact 60 s horizon
-    0.691
+    >>> round(objective("pid", {"kp": 0.1, "ki": 0.5, "kd": 5}), 3)
+    39.822
+    >>> round(objective("pid", {"kp": 0.1, "ki": 0.5, "kd": 5}, horizon="infinite"), 3)
+    60.03
     >>> objective("fopid", None, objective="ise2")
     Traceback (most recent call last):
     ...
@@ -731,10 +987,11 @@ def objective(
     objective = _choice(objective, "objective", OBJECTIVES)
     evaluate = _choice(evaluate, "evaluate", _EVALUATE)
     method = _choice(method, "method", _METHODS)
-    sc = PAPER_SCENARIO if scenario is None else scenario
-    if not isinstance(sc, Scenario):
-        raise TypeError(f"scenario must be an analysis.objectives.Scenario, got {sc!r}")
+    horizon = _choice(horizon, "horizon", HORIZONS)
+    sc = _check_scenario(scenario)
     if evaluate == "simulation":
+        if horizon != "scenario":
+            raise ValueError("horizon='infinite' needs evaluate='loop' (a run ends)")
         p = check_params(kind, params)
         _choice(variant, "variant", tuple(paper.VARIANTS))
         res = _simulate(kind, p, variant, sc)
@@ -744,10 +1001,24 @@ def objective(
             f"variant must be one of {list(LOOP_VARIANTS)} with evaluate='loop' (the others "
             f"exist only in discrete time: use evaluate='simulation'), got {variant!r}"
         )
-    if method == "parseval" and objective != "ise":
-        raise ValueError(f"method='parseval' computes the ISE only, got objective={objective!r}")
-    if objective == "ise" and method in ("auto", "parseval"):
-        sysm = axis_system(kind, params, variant)
-        _require_stable(sysm)
-        return _parseval_ise(sysm, sc)
-    return loop_response(kind, params, variant, sc).values[objective]
+    if horizon == "infinite" and objective != "ise":
+        raise ValueError(
+            f"horizon='infinite' is available for the ISE only, got objective={objective!r}"
+        )
+    if method == "parseval" and horizon != "infinite":
+        raise ValueError(
+            "method='parseval' is the ISE over [0, inf): it needs horizon='infinite'"
+        )
+    tol = _check_rtol(rtol)
+    sysm = axis_system(kind, params, variant)
+    _require_stable(sysm)
+    rational = _rational_ss(sysm.G) is not None
+    if horizon == "infinite" and (method == "parseval" or not rational):
+        if rational:
+            raise ValueError("method='parseval' is for fractional loops; use method='auto'")
+        return _parseval_tail(sysm.G, sc, 0.0, tol)
+    which = OBJECTIVES.index(objective)
+    value = _response(sysm.G, sc, tol, which)[3][objective]
+    if horizon == "infinite":
+        value += _lyapunov_tail(sysm.G, sc, sc.t_final)
+    return float(value)
