@@ -89,6 +89,7 @@ from scipy import integrate
 import fotf
 from fotf import FOTF
 from fotf.config import get_default, register_default
+from fotf.fopid import ORDER_RANGE
 from uam import paper
 
 __all__ = [
@@ -201,7 +202,8 @@ def check_params(kind: str, params: Mapping[str, float] | None) -> dict[str, flo
     kind : {"pid", "fopid"}
         Controller.
     params : mapping, optional
-        ``kp, ki, kd`` (``>= 0``) and for ``"fopid"`` ``lam, mu`` (in ``[0, 1]``).
+        ``kp, ki, kd`` (``>= 0``) and for ``"fopid"`` ``lam, mu`` (in ``[0, 2]``, as
+        :class:`fotf.FOPID` accepts).
 
     Returns
     -------
@@ -211,7 +213,7 @@ def check_params(kind: str, params: Mapping[str, float] | None) -> dict[str, flo
     Raises
     ------
     ValueError
-        For an unknown kind or name, a negative gain or an order outside ``[0, 1]``.
+        For an unknown kind or name, a negative gain or an order outside ``[0, 2]``.
     TypeError
         For a value that is not a real number.
 
@@ -239,8 +241,9 @@ def check_params(kind: str, params: Mapping[str, float] | None) -> dict[str, flo
             raise TypeError(f"params[{key!r}] must be a real number, got {value!r}")
         v = float(value)
         if key in ("lam", "mu"):
-            if not 0 <= v <= 1:
-                raise ValueError(f"params[{key!r}] must be in [0, 1], got {v}")
+            lo, hi = ORDER_RANGE
+            if not lo <= v <= hi:
+                raise ValueError(f"params[{key!r}] must be in [{lo:g}, {hi:g}], got {v}")
         elif not (math.isfinite(v) and v >= 0):
             raise ValueError(f"params[{key!r}] must be a finite gain >= 0, got {v}")
         out[key] = v
@@ -368,107 +371,46 @@ def axis_system(
 register_default("objective.rtol", 1e-9)
 #: most Gauss-Kronrod panels one loop objective may use (decided before the work)
 register_default("objective.max_panels", 20_000)
-#: most frequencies the stability test may sample
-register_default("objective.max_stability_points", 400_000)
 
 #: the horizons of the loop objective
 HORIZONS = ("scenario", "infinite")
 
 
 # ------------------------------------------------------------------ stability
-def _band(coef: NDArray, orders: NDArray, eps: float = 1e-6) -> tuple[float, float]:
-    """Log-frequencies below/above which the lowest/highest-order term of
-    ``sum c_k (jw)^orders_k`` dominates the others to ``eps`` (clipped to
-    ``[-700, 700]``)."""
-    i0, i1 = int(np.argmin(orders)), int(np.argmax(orders))
-    a0, a1 = orders[i0], orders[i1]
-    l0, l1 = math.log(abs(coef[i0])), math.log(abs(coef[i1]))
-    shift = math.log(eps / len(coef))
-    lo, hi = 0.0, 0.0
-    for c, a in zip(np.abs(coef), orders, strict=True):
-        if a > a0:
-            lo = min(lo, (shift + l0 - math.log(c)) / (a - a0))
-        if a < a1:
-            hi = max(hi, (math.log(c) - l1 - shift) / (a1 - a))
-    return max(lo, -700.0), min(hi, 700.0)
+def _cancel_origin(G: FOTF) -> FOTF:
+    """`G` with the power of ``s`` common to numerator and denominator cancelled (the
+    ``s^lam`` the FOPID loop carries when ``ki = 0`` is no pole at the origin)."""
+    shift = float(min(np.min(G.den_orders), np.min(G.num_orders)))
+    if shift == 0:
+        return G
+    return FOTF(G.num, G.num_orders - shift, G.den, G.den_orders - shift)
+
+
+def _stability(G: FOTF) -> fotf.StabilityResult:
+    """:func:`fotf.stability` of `G` (Matignon's test for commensurate orders, the
+    certified argument principle otherwise: no commensurate order needed)."""
+    return fotf.stability(_cancel_origin(G))
 
 
 def _is_stable(G: FOTF) -> bool:
-    """Whether the denominator of `G` has no zero in ``Re s >= 0`` (principal sheet).
-
-    A common power ``s^a`` of numerator and denominator is cancelled first; a
-    remaining factor ``s^a`` of the denominator is a pole at the origin. Then the
-    argument principle (module docstring): the phase of ``P(j w)`` must rise by
-    ``alpha pi / 2`` from ``w = 0`` to ``inf``. The frequency band is chosen from the
-    coefficients so that the lowest- and highest-order terms dominate at its ends (no
-    fixed band: a pole at ``1e-13`` or ``1e12`` rad/s is seen), and the grid is
-    refined wherever the phase moves more than ``pi/8`` between neighbours.
-
-    Raises
-    ------
-    FloatingPointError
-        If the phase cannot be resolved within ``objective.max_stability_points``.
-    """
-    shift = float(min(np.min(G.den_orders), np.min(G.num_orders)))
-    orders = np.asarray(G.den_orders, dtype=float) - shift
-    coef = np.asarray(G.den, dtype=float)
-    keep = coef != 0
-    coef, orders = coef[keep], orders[keep]
-    if coef.size == 0 or np.min(orders) > 0:
-        return False  # a pole at s = 0
-    if coef.size == 1:
-        return True  # a constant
-    if coef[np.argmin(orders)] * coef[np.argmax(orders)] < 0:
-        return False  # P(0) and P(+inf) differ in sign: a positive real zero
-    lo, hi = _band(coef, orders)
-    rot = np.exp(0.5j * np.pi * orders) * np.sign(coef)
-    logc = np.log(np.abs(coef))
-    budget = int(get_default("objective.max_stability_points"))
-
-    def phase_at(u: NDArray) -> tuple[NDArray, NDArray]:
-        # terms scaled by the largest one at each frequency: no overflow at 1e300 rad/s
-        logs = logc[None, :] + u[:, None] * orders[None, :]
-        powers = np.exp(logs - logs.max(axis=1, keepdims=True))
-        return (powers * rot).sum(axis=1), powers.sum(axis=1)
-
-    u = np.linspace(lo, hi, max(200, int(20 * (hi - lo))))
-    P, scale = phase_at(u)
-    while True:
-        if np.min(np.abs(P) / scale) <= 1e-12:
-            return False  # a zero on (or within rounding of) the imaginary axis
-        step = np.abs(np.angle(P[1:] / P[:-1]))
-        bad = np.flatnonzero(step > np.pi / 8)
-        if bad.size == 0:
-            break
-        if np.min(u[bad + 1] - u[bad]) < 1e-9 or u.size + bad.size > budget:
-            raise FloatingPointError(
-                "the stability test could not resolve the phase of the characteristic "
-                f"pseudo-polynomial within objective.max_stability_points={budget} (a zero "
-                "within rounding of the imaginary axis?)"
-            )
-        mid = 0.5 * (u[bad] + u[bad + 1])
-        Pm, sm = phase_at(mid)
-        order = np.argsort(np.r_[u, mid], kind="stable")
-        u = np.r_[u, mid][order]
-        P = np.r_[P, Pm][order]
-        scale = np.r_[scale, sm][order]
-    rise = float(np.sum(np.angle(P[1:] / P[:-1])))
-    # the ends are within eps of the asymptotes' phases 0 and alpha pi / 2
-    return bool(abs(rise - (np.max(orders) - np.min(orders)) * np.pi / 2) < np.pi / 4)
+    """Whether `G` is asymptotically stable; ``FloatingPointError`` if undecided."""
+    res = _stability(G)
+    if res.stable is None:
+        raise FloatingPointError(res.reason)
+    return bool(res.stable)
 
 
 def _require_stable(sysm: AxisSystem) -> None:
-    try:
-        ok = _is_stable(sysm.G)
-    except FloatingPointError as exc:
+    res = _stability(sysm.G)
+    if res.stable is None:
         raise FloatingPointError(
-            f"the stability of the {sysm.kind} loop with {sysm.params} is undecided: {exc}"
-        ) from exc
-    if not ok:
+            f"the stability of the {sysm.kind} loop with {sysm.params} is undecided: "
+            f"{res.reason}"
+        )
+    if not res.stable:
         raise UnstableLoopError(
             f"the closed loop of the {sysm.kind} with {sysm.params} (variant "
-            f"{sysm.variant!r}) is not asymptotically stable: its characteristic "
-            "pseudo-polynomial has a zero in Re s >= 0",
+            f"{sysm.variant!r}) is not asymptotically stable ({res.reason})",
             dict(sysm.params),
         )
 
@@ -494,8 +436,8 @@ def _impulse(G: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
     Rational `G`: the sum of its modes when the eigenvectors are well conditioned,
     else matrix exponentials of the state space (Oustaloup poles cluster too tightly
     for the Laplace inversion's pole polishing); fractional `G`:
-    :func:`fotf.inverse_laplace_response`, which needs commensurate orders (within
-    ``stability.max_degree``).
+    :func:`fotf.inverse_laplace_response`, which needs the poles on the principal
+    sheet (:func:`fotf.poles`, any orders); ``ValueError`` when they cannot be located.
     """
     t = np.asarray(t, dtype=float)
     ss = _rational_ss(G)
@@ -503,11 +445,7 @@ def _impulse(G: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
         try:
             return fotf.inverse_laplace_response(G, t, kind="impulse")
         except ValueError as exc:
-            if "commensurate" not in str(exc):
-                raise
-            raise ValueError(
-                f"the exact time response of {G} needs commensurate orders: {exc}"
-            ) from None
+            raise ValueError(f"no exact time response of the loop's error: {exc}") from None
     A, B, Cm = ss
     lam, V = np.linalg.eig(A)
     if np.linalg.cond(V) < 1e6:  # well-conditioned modes: sum of exponentials
@@ -581,24 +519,68 @@ def _indices(t: NDArray, e: NDArray) -> NDArray:
     return np.stack([e * e, np.abs(e), t * np.abs(e), t * e * e])
 
 
+def _g_at(G: FOTF, x: NDArray) -> NDArray:
+    """:func:`_impulse` at any array of times (sorted and made unique first)."""
+    u, inv = np.unique(x, return_inverse=True)
+    return _impulse(G, u)[inv].reshape(x.shape)
+
+
+def _error_at(G: FOTF, sc: Scenario, seg: NDArray, tau: NDArray) -> NDArray:
+    """The pulse error at ``tau`` after the step of `seg` (0: ``t1``, 1: ``t2``), both
+    arrays of one shape."""
+    gap = sc.step_times[1] - sc.step_times[0]
+    second = seg == 1
+    both = _g_at(G, np.r_[tau.ravel(), tau[second] + gap])
+    e = both[: tau.size].reshape(tau.shape)
+    e[second] = both[tau.size:] - e[second]
+    return sc.amplitude * e
+
+
 def _panel_values(G: FOTF, sc: Scenario, p: _Panels) -> tuple[NDArray, ...]:
     t1, t2 = sc.step_times
-    gap = t2 - t1
     tau = (p.a + p.b)[:, None] / 2 + (p.b - p.a)[:, None] / 2 * _GK_X
-    second = p.seg == 1
-    need = np.unique(np.r_[tau.ravel(), (tau[second] + gap).ravel()])
-    g = _impulse(G, need)
-    at = np.searchsorted(need, tau)
-    e = g[at]
-    if np.any(second):
-        e[second] = g[np.searchsorted(need, tau[second] + gap)] - e[second]
-    e = sc.amplitude * e
-    t = np.where(second[:, None], t2, t1) + tau
+    e = _error_at(G, sc, np.repeat(p.seg[:, None], 15, axis=1), tau)
+    t = np.where((p.seg == 1)[:, None], t2, t1) + tau
     f = _indices(t, e)  # (4, panels, 15)
     half = (p.b - p.a) / 2
     kron = half * (f @ _GK_W)
     gauss = half * (f @ _GK_G)
     return t, e, half[:, None] * _GK_W, kron, np.abs(kron - gauss)
+
+
+def _sign_changes(G: FOTF, sc: Scenario, p: _Panels, e: NDArray) -> _Panels:
+    """`p` split at the zeros of the error (where ``|e|`` has a kink, which the
+    Gauss–Kronrod estimate can miss): brackets from sign changes between neighbouring
+    nodes, zeros by the Illinois variant of regula falsi to ``1e-14`` relative."""
+    tau = (p.a + p.b)[:, None] / 2 + (p.b - p.a)[:, None] / 2 * _GK_X
+    order = np.lexsort((tau[:, 0], p.seg))
+    tau, e, seg = tau[order].ravel(), e[order].ravel(), np.repeat(p.seg[order], 15)
+    k = np.flatnonzero((np.sign(e[:-1]) * np.sign(e[1:]) < 0) & (seg[:-1] == seg[1:]))
+    if k.size == 0:
+        return p
+    lo, hi, flo, fhi, sg = tau[k], tau[k + 1], e[k], e[k + 1], seg[k]
+    side = np.zeros(k.size)
+    for _ in range(60):
+        x = np.clip(hi - fhi * (hi - lo) / (fhi - flo), lo, hi)
+        fx = _error_at(G, sc, sg, x)
+        left = np.sign(fx) == np.sign(flo)
+        # Illinois: halve the value kept twice on the same side
+        flo_new = np.where(left, fx, np.where(side == -1, flo / 2, flo))
+        fhi_new = np.where(~left, fx, np.where(side == 1, fhi / 2, fhi))
+        lo, hi = np.where(left, x, lo), np.where(left, hi, x)
+        side = np.where(left, 1, -1)
+        flo, fhi = flo_new, fhi_new
+        if np.all((hi - lo <= 1e-14 * np.maximum(1.0, hi)) | (fx == 0)):
+            break
+    roots = np.where(np.abs(flo) < np.abs(fhi), lo, hi)
+    segs, starts, ends = [], [], []
+    for s_id in np.unique(p.seg):
+        mine = p.seg == s_id
+        edges = np.unique(np.r_[p.a[mine], p.b[mine], roots[sg == s_id]])
+        segs.append(np.full(edges.size - 1, s_id))
+        starts.append(edges[:-1])
+        ends.append(edges[1:])
+    return _Panels(np.concatenate(segs), np.concatenate(starts), np.concatenate(ends))
 
 
 def _scales(sc: Scenario, T: float) -> NDArray:
@@ -626,6 +608,11 @@ def _adaptive(G: FOTF, sc: Scenario, T: float, rtol: float, which: int | None):
     p = _Panels(np.concatenate([np.full(e.size - 1, k) for k, e in enumerate(edges)]),
                 np.concatenate([e[:-1] for e in edges]), np.concatenate([e[1:] for e in edges]))
     t, e, w, kron, err = _panel_values(G, sc, p)
+    if which in (None, 1, 2):  # |e|: panels end at the zeros of e
+        split_p = _sign_changes(G, sc, p, e)
+        if split_p.a.size != p.a.size:
+            p = split_p
+            t, e, w, kron, err = _panel_values(G, sc, p)
     floor = _scales(sc, T)
     rows = slice(None) if which is None else slice(which, which + 1)
     total_len = sum(lengths)
