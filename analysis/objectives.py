@@ -100,6 +100,9 @@ __all__ = [
     "AxisSystem",
     "HORIZONS",
     "LoopResponse",
+    "LoopSystem",
+    "controller_family",
+    "loop_system",
     "UnstableLoopError",
     "axis_system",
     "check_params",
@@ -694,7 +697,7 @@ def _lyapunov_tail(G: FOTF, sc: Scenario, T: float) -> float:
     return float(x @ P @ x)
 
 
-def _parseval_tail(G: FOTF, sc: Scenario, finite: float, rtol: float) -> float:
+def _parseval_tail(G: FOTF, sc: Scenario, rtol: float) -> float:
     """``int_0^inf e^2 dt`` of a fractional loop by Parseval (QUADPACK's QAGI and QAWF),
     error estimates checked."""
     Gjw = _scalar_evaluator(G)
@@ -748,6 +751,154 @@ def _quad(f: Callable[[float], float], **kw: Any) -> tuple[float, float]:
     return value, err
 
 
+# ------------------------------------------------------------------ any loop
+@dataclass(frozen=True)
+class LoopSystem:
+    """The error and command systems of an :class:`analysis.Loop` under a reference pulse.
+
+    Attributes
+    ----------
+    kind : str
+        The controller's family (``"pid"``, ``"fopid"``, ... or ``"fixed"``).
+    variant : str
+        ``"exact"`` (the loop as given).
+    params : dict
+        The controller's parameters.
+    C, L : FOTF
+        Controller and open loop ``C P``.
+    G : FOTF
+        Error after a unit reference jump, ``e = g * delta``: ``S(s)/s`` with
+        ``S = 1/(1 + L)`` (``g`` is the step response of ``S``).
+    V : FOTF
+        Command after a unit reference jump: ``C S / s``.
+    chi : FOTF
+        ``1 / (N_C N_P + D_C D_P)``: the characteristic pseudo-polynomial of the
+        loop from the unreduced controller and plant (an unstable pole of the plant
+        cancelled by a zero of the controller is still seen).
+    loop : analysis.Loop
+        The loop.
+
+    Examples
+    --------
+    >>> from analysis import Loop
+    >>> from analysis.objectives import loop_system
+    >>> print(loop_system(Loop("1/(s + 1)", "2")).G)
+       s + 1
+    -----------
+    s^2 + 3 s
+    """
+
+    kind: str
+    variant: str
+    params: dict[str, float]
+    C: FOTF
+    L: FOTF
+    G: FOTF
+    V: FOTF
+    chi: FOTF
+    loop: Any
+
+
+def _pp_mul(a: NDArray, ao: NDArray, b: NDArray, bo: NDArray) -> tuple[NDArray, NDArray]:
+    """Product of two pseudo-polynomials (coefficients, orders)."""
+    return np.outer(a, b).ravel(), np.add.outer(ao, bo).ravel()
+
+
+def controller_family(controller: Any) -> str:
+    """The family of a controller object: its ``family`` attribute, or for a
+    :class:`fotf.FOPID` ``"pid"`` (integer orders) or ``"fopid"``; ``"fixed"`` for a
+    system without parameters.
+
+    Parameters
+    ----------
+    controller : controller object or fixed system
+        See :class:`analysis.Loop`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> from fotf import FOPID
+    >>> from analysis.objectives import controller_family
+    >>> controller_family(FOPID(3, 0.1, 1, 0.1, 0.8)), controller_family(FOPID.pid(1, 1, 1))
+    ('fopid', 'pid')
+    """
+    family = getattr(controller, "family", None)
+    if isinstance(family, str):
+        return family
+    if isinstance(controller, fotf.FOPID):
+        return "pid" if controller.lam == 1.0 and controller.mu == 1.0 else "fopid"
+    return "fixed"
+
+
+def loop_system(loop: Any) -> LoopSystem:
+    """Error, command and characteristic systems of a loop (:class:`LoopSystem`).
+
+    Parameters
+    ----------
+    loop : analysis.Loop
+        The loop (unity negative feedback, reference pulse at the input of ``C``'s
+        error).
+
+    Returns
+    -------
+    LoopSystem
+
+    Raises
+    ------
+    TypeError
+        If `loop` is not an :class:`analysis.Loop`.
+    ValueError
+        If the loop has a delay (its exact time response is not an FOTF's; see
+        :meth:`analysis.Loop.pulse_response`) or the plant is improper.
+    """
+    from .loop import Loop
+
+    if not isinstance(loop, Loop):
+        raise TypeError(f"loop must be an analysis.Loop, got {type(loop).__name__}")
+    P, C, L = loop.plant, loop.C, loop.L
+    if L.delay or P.delay or C.delay:
+        raise ValueError(
+            f"loop {loop.name!r} has a delay: the objective integrates the exact time "
+            "response of S(s)/s, which is not yet available for delayed loops"
+        )
+    if P.relative_order() < 0:
+        raise ValueError(
+            f"plant must be proper (relative order >= 0), got relative order "
+            f"{P.relative_order():g} for {P}"
+        )
+    N, No, D, Do = L.num, L.num_orders, L.den, L.den_orders
+    G = FOTF(D, Do, np.r_[D, N], np.r_[Do + 1.0, No + 1.0])
+    # numerators and denominators with orders >= 0 (FOTF keeps 1/s as s^-1 / 1)
+    cs = -min(0.0, float(C.num_orders.min()), float(C.den_orders.min()))
+    ps = -min(0.0, float(P.num_orders.min()), float(P.den_orders.min()))
+    a, ao = _pp_mul(C.num, C.num_orders + cs, P.num, P.num_orders + ps)
+    b, bo = _pp_mul(C.den, C.den_orders + cs, P.den, P.den_orders + ps)
+    chi = FOTF([1.0], [0.0], np.r_[a, b], np.r_[ao, bo])
+    params = dict(loop.params)
+    return LoopSystem(controller_family(loop.controller), "exact", params, C, L, G, C * G,
+                      chi, loop)
+
+
+def _require_stable_loop(sysm: LoopSystem) -> None:
+    res = _stability(sysm.chi)
+    name = sysm.loop.name
+    if res.stable is None:
+        raise FloatingPointError(f"the stability of loop {name!r} is undecided: {res.reason}")
+    if not res.stable:
+        raise UnstableLoopError(
+            f"loop {name!r} is not asymptotically stable (characteristic pseudo-polynomial "
+            f"N_C N_P + D_C D_P: {res.reason})", dict(sysm.params))
+
+
+def _is_loop(x: Any) -> bool:
+    from .loop import Loop
+
+    return isinstance(x, Loop)
+
+
 @dataclass
 class LoopResponse:
     """The per-axis error of the decoupled loop on a scenario.
@@ -767,7 +918,7 @@ class LoopResponse:
         floor for the index that was asked for; the others are by-products).
     horizon : float
         The end of the integrals, seconds (the scenario's ``t_final``).
-    system : AxisSystem
+    system : AxisSystem or LoopSystem
         The loop.
 
     Examples
@@ -784,7 +935,7 @@ class LoopResponse:
     values: dict[str, float]
     errors: dict[str, float]
     horizon: float
-    system: AxisSystem
+    system: Any
 
 
 def _check_rtol(rtol: Any) -> float:
@@ -810,8 +961,8 @@ def _response(G: FOTF, sc: Scenario, rtol: float, which: int | None):
 
 
 def loop_response(
-    kind: str,
-    params: Mapping[str, float] | None,
+    loop: Any,
+    params: Mapping[str, float] | None = None,
     variant: str = "exact",
     scenario: Scenario | None = None,
     *,
@@ -821,12 +972,12 @@ def loop_response(
 
     Parameters
     ----------
-    kind : {"pid", "fopid"}
-        Controller.
+    loop : analysis.Loop or {"pid", "fopid"}
+        Any loop, or the paper's per-axis loop with that controller.
     params : mapping, optional
-        Parameters (missing ones are the paper's).
+        Parameter changes (for the paper's kinds, missing ones are the paper's).
     variant : {"exact", "oustaloup", "simulink-filtered", "simulink"}, default "exact"
-        Loop variant.
+        The paper's loop variant (``"exact"`` for a Loop).
     scenario : Scenario, optional
         Default the paper's; the integrals run over ``[0, scenario.t_final]``.
     rtol : float, optional
@@ -853,10 +1004,16 @@ def loop_response(
     >>> round(r.values["ise"], 4)            # docs/reproducibility.rst: 2.6967
     2.6967
     """
-    sysm = axis_system(kind, params, variant)
     sc = _check_scenario(scenario)
     tol = _check_rtol(rtol)
-    _require_stable(sysm)
+    if _is_loop(loop):
+        if variant != "exact":
+            raise ValueError(f"the variants are the paper's loop's, got {variant!r}")
+        sysm = loop_system(loop.with_params(**params) if params else loop)
+        _require_stable_loop(sysm)
+    else:
+        sysm = axis_system(loop, params, variant)
+        _require_stable(sysm)
     out = _adaptive(sysm.G, sc, sc.t_final, tol, None)
     if out is None:
         raise FloatingPointError(
@@ -900,7 +1057,7 @@ def _simulate(kind: str, p: dict[str, float], variant: str, sc: Scenario, **opti
 
 
 def objective(
-    kind: str,
+    loop: Any,
     params: Mapping[str, float] | None = None,
     objective: str = "ise",
     evaluate: str = "loop",
@@ -911,14 +1068,17 @@ def objective(
     horizon: str = "scenario",
     rtol: float | None = None,
 ) -> float | NDArray[np.float64]:
-    """ISE, IAE, ITAE or ITSE of a parameter set on a scenario.
+    """ISE, IAE, ITAE or ITSE of a loop on a scenario (a reference pulse).
 
     Parameters
     ----------
-    kind : {"pid", "fopid"}
-        Controller.
+    loop : analysis.Loop or {"pid", "fopid"}
+        Any loop (its controller's parameters, changed by `params`), or the paper's
+        per-axis loop with that controller (``evaluate="simulation"``: the UAM).
     params : mapping, optional
-        ``kp, ki, kd`` (and ``lam, mu``); missing names take the paper's values.
+        Parameter changes. For ``"pid"``/``"fopid"``: ``kp, ki, kd`` (and ``lam,
+        mu``), missing names take the paper's values; for a Loop: names of
+        ``loop.params`` (:meth:`analysis.Loop.with_params`).
     objective : {"ise", "iae", "itae", "itse"}, default "ise"
         The index (:func:`uam.compute_metrics`'s definitions).
     evaluate : {"loop", "simulation"}, default "loop"
@@ -966,6 +1126,10 @@ def objective(
     39.822
     >>> round(objective("pid", {"kp": 0.1, "ki": 0.5, "kd": 5}, horizon="infinite"), 3)
     60.03
+    >>> from analysis import Loop
+    >>> from fotf import FOPID
+    >>> round(objective(Loop("1/(s^0.5 + 1)", FOPID.pid(1, 1, 0.1))), 4)
+    4.2313
     >>> objective("fopid", None, objective="ise2")
     Traceback (most recent call last):
     ...
@@ -976,6 +1140,14 @@ def objective(
     method = _choice(method, "method", _METHODS)
     horizon = _choice(horizon, "horizon", HORIZONS)
     sc = _check_scenario(scenario)
+    generic = _is_loop(loop)
+    if generic and (evaluate != "loop" or variant != "exact"):
+        raise ValueError(
+            "evaluate='simulation' and the variants are the paper's UAM: pass 'pid' or "
+            f"'fopid' as loop, not an analysis.Loop (got evaluate={evaluate!r}, "
+            f"variant={variant!r})"
+        )
+    kind = loop
     if evaluate == "simulation":
         if horizon != "scenario":
             raise ValueError("horizon='infinite' needs evaluate='loop' (a run ends)")
@@ -997,13 +1169,17 @@ def objective(
             "method='parseval' is the ISE over [0, inf): it needs horizon='infinite'"
         )
     tol = _check_rtol(rtol)
-    sysm = axis_system(kind, params, variant)
-    _require_stable(sysm)
+    if generic:
+        sysm = loop_system(loop.with_params(**params) if params else loop)
+        _require_stable_loop(sysm)
+    else:
+        sysm = axis_system(kind, params, variant)
+        _require_stable(sysm)
     rational = _rational_ss(sysm.G) is not None
     if horizon == "infinite" and (method == "parseval" or not rational):
         if rational:
             raise ValueError("method='parseval' is for fractional loops; use method='auto'")
-        return _parseval_tail(sysm.G, sc, 0.0, tol)
+        return _parseval_tail(sysm.G, sc, tol)
     which = OBJECTIVES.index(objective)
     value = _response(sysm.G, sc, tol, which)[3][objective]
     if horizon == "infinite":
