@@ -19,13 +19,23 @@ error, target)``:
     Comma-separated conditions on the fields ``seconds``, ``ratio`` and ``error``,
     e.g. ``"seconds <= 0.1, error <= 1e-8"`` (``""`` for an informational row).
 
-Each row is marked PASS or MISS (a condition on a missing value is a MISS). The
-exit status is 0 whenever every module ran, so that a slow shared machine does not
+Each row is marked PASS, MISS or INFO:
+
+* MISS when a condition fails, when a condition is on a missing value, when the row
+  measured a ratio below 1 (a slow-down is never a pass, whatever the target says),
+  or when the target accepts a slow-down (a condition ``ratio >= b`` or ``ratio > b``
+  with ``b < 1``, or any upper bound on the ratio);
+* INFO for a row without a target (and no slow-down);
+* PASS otherwise.
+
+The exit status is 0 whenever every module ran, so that a slow shared machine does not
 break the build; a benchmark that raises is reported and the exit status is 1.
 Usage: ``python benchmarks/run.py [--json PATH] [substring ...]`` runs the modules
 whose name contains one of the substrings (all by default); ``--json PATH`` also
-writes the table (with the machine's CPU count and load) as JSON, which ``make bench``
-saves as ``benchmarks/results.json`` for the documentation's performance page.
+writes the table (with the machine's CPU count and load) as JSON. ``make bench``
+writes it to the untracked ``benchmarks/latest.json`` (or ``BENCH_OUT=path``);
+``make bench-publish`` copies that run to the committed ``benchmarks/results.json``
+that the documentation's performance page reads.
 """
 
 from __future__ import annotations
@@ -58,11 +68,10 @@ def best_of(fun, repeat: int = 3) -> tuple[float, object]:
     return best, out
 
 
-def check(row: tuple) -> bool:
-    """Whether a row meets its target (see the module docstring)."""
-    values = dict(zip(("name", "seconds", "baseline", "ratio", "error"), row[:5], strict=True))
-    target = row[5] or ""
-    for cond in filter(None, (c.strip() for c in target.split(","))):
+def _conditions(target: str) -> list[tuple[str, str, float]]:
+    """``[(field, operator, bound)]`` of a target string such as ``"ratio >= 1"``."""
+    out = []
+    for cond in filter(None, (c.strip() for c in (target or "").split(","))):
         for sym in ("<=", ">=", "<", ">"):
             if sym in cond:
                 field, bound = (p.strip() for p in cond.split(sym, 1))
@@ -71,10 +80,35 @@ def check(row: tuple) -> bool:
             raise ValueError(f"cannot parse target condition {cond!r}")
         if field not in _FIELDS:
             raise ValueError(f"target field must be one of {_FIELDS}, got {field!r}")
+        out.append((field, sym, float(bound)))
+    return out
+
+
+def status(row: tuple) -> str:
+    """``"PASS"``, ``"MISS"`` or ``"INFO"`` for a row (rules in the module docstring).
+
+    ``row`` is ``(name, seconds, baseline, ratio, error, target)``.
+
+    >>> status(("a", 1.0, 0.9, 0.9, None, "error <= 1"))  # a slow-down: never a pass
+    'MISS'
+    >>> status(("a", 1.0, 2.0, 2.0, None, "ratio >= 0.8"))  # the target accepts one
+    'MISS'
+    >>> status(("a", 1.0, 2.0, 2.0, None, "ratio >= 1.5")), status(("a", 1.0, None, None,
+    ...        None, ""))
+    ('PASS', 'INFO')
+    """
+    values = dict(zip(("name", "seconds", "baseline", "ratio", "error"), row[:5], strict=True))
+    conditions = _conditions(row[5])
+    ratio = values["ratio"]
+    if ratio is not None and not ratio >= 1:  # a measured slow-down (or NaN)
+        return "MISS"
+    for field, sym, bound in conditions:
+        if field == "ratio" and (sym in ("<", "<=") or bound < 1):
+            return "MISS"  # the target itself accepts a slow-down
         value = values[field]
-        if value is None or value != value or not _OPS[sym](value, float(bound)):
-            return False
-    return True
+        if value is None or value != value or not _OPS[sym](value, bound):
+            return "MISS"
+    return "PASS" if conditions else "INFO"
 
 
 def _fmt(x: float | None, spec: str) -> str:
@@ -87,7 +121,7 @@ def _write_json(path: Path, rows: list[tuple], load: float) -> None:
     keys = ("module", "name", "seconds", "baseline", "ratio", "error", "target")
     records = [dict(zip(keys, r, strict=True)) for r in rows]
     for rec, row in zip(records, rows, strict=True):
-        rec["status"] = "PASS" if check(tuple(row[1:])) else "MISS"
+        rec["status"] = status(tuple(row[1:]))
     data = {"cpus": os.cpu_count(), "load": round(load, 2), "rows": records}
     path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
 
@@ -125,9 +159,8 @@ def main(argv: list[str]) -> int:
     print("-" * len(header))
     for mod_name, *row in rows:
         name, sec, base, ratio, err, target = row
-        status = "PASS" if check(tuple(row)) else "MISS"
         print(f"{mod_name:<{wmod}} {name:<{wname}} {_fmt(sec, '9.4f')} {_fmt(base, '9.3f')} "
-              f"{_fmt(ratio, '9.1f')} {_fmt(err, '9.1e')}  {status:<6}  {target}")
+              f"{_fmt(ratio, '9.2f')} {_fmt(err, '9.1e')}  {status(tuple(row)):<6}  {target}")
     if json_path is not None:
         _write_json(json_path, rows, load)
     return 1 if failed else 0
