@@ -89,8 +89,10 @@ from scipy import integrate
 import fotf
 from fotf import FOTF
 from fotf.config import get_default, register_default
-from fotf.fopid import ORDER_RANGE
 from uam import paper
+
+#: the orders' range the FOPID class accepts
+ORDER_RANGE = fotf.FOPID.ORDER_RANGE
 
 __all__ = [
     "OBJECTIVES",

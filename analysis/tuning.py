@@ -222,12 +222,12 @@ class TuneResult:
 def _accepted(controller: Any, names: tuple[str, ...]) -> dict[str, tuple[float, float]]:
     """What the controller class accepts for each parameter: ``controller.bounds``
     (the controller protocol), for :class:`fotf.FOPID` (or the paper's kinds) gains
-    ``>= 0`` and orders in :data:`fotf.fopid.ORDER_RANGE`."""
+    ``>= 0`` and orders in ``fotf.FOPID.ORDER_RANGE``."""
     own = getattr(controller, "bounds", None)
     if isinstance(own, Mapping):
         return {n: tuple(float(v) for v in own[n]) if n in own else (-math.inf, math.inf)
                 for n in names}
-    from fotf.fopid import ORDER_RANGE
+    ORDER_RANGE = fotf.FOPID.ORDER_RANGE
 
     return {n: ORDER_RANGE if n in ("lam", "mu") else (0.0, math.inf) for n in names}
 
