@@ -15,6 +15,7 @@ from -180 degrees.
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Sequence
 from typing import Any
 
@@ -37,6 +38,10 @@ __all__ = [
 ]
 
 _COLORS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+
+#: the closed-loop magnitudes (dB) of python-control's Nichols grid
+_NICHOLS_MAGS = (-40.0, -20.0, -12.0, -6.0, -3.0, -1.0, -0.5, 0.0, 0.25, 0.5, 1.0, 3.0, 6.0,
+                 12.0)
 
 
 def _omega(omega: ArrayLike | None) -> NDArray[np.float64]:
@@ -144,7 +149,7 @@ def margin_bode_plot(
     am.legend(fontsize=8, loc="best")
     am.set_title("Bode plot of L(jω) (exact) with crossovers and margins")
     fig = am.figure
-    fig.tight_layout()
+    fig.tight_layout(h_pad=1.5)  # the end tick labels of the two axes do not touch
     return control.ControlPlot(np.array(lines, dtype=object), axs, fig)
 
 
@@ -268,17 +273,25 @@ def nichols_chart(
     hi = max(0.0, 45 * math.ceil(all_ph.max() / 45))
     a.set_xlim(lo, hi)
     a.set_ylim(max(-40.0, float(all_mag.min()) - 5), min(40.0, float(all_mag.max()) + 5))
-    control.nichols_grid(ax=a)
+    # python-control's grid (it sets the limits; its default list repeats -40 dB). Its
+    # phase labels sit on the lowest contour, as the label of that contour does at 0°:
+    # they go below it, in a strip added at the bottom
+    *_, phase_labels = control.nichols_grid(cl_mags=np.array(_NICHOLS_MAGS), ax=a)
+    for label in phase_labels:
+        label.set_verticalalignment("top")
+        label.set_y(label.get_position()[1] - 1.5)  # dB: clear of the contour label
+    a.set_ylim(min(_NICHOLS_MAGS) - 8.0, a.get_ylim()[1])
     for k, (rep, (mag, ph)) in enumerate(zip(reps, data, strict=True)):
         c = _COLORS[k % len(_COLORS)]
-        line, = a.plot(ph, mag, color=c, lw=1.8, label=rep.name)
-        lines.append(line)
         m = rep.margins
+        # the phase margin goes in the legend: next to the marks, the labels of loops
+        # with nearby crossovers would overlap
+        pm = f"PM = {fmt_angle(m.pm)}°" if math.isfinite(m.pm) else "no gain crossover"
+        line, = a.plot(ph, mag, color=c, lw=1.8, label=f"{rep.name}: {pm}")
+        lines.append(line)
         if math.isfinite(m.wgc):
             p_gc = float(np.interp(np.log(m.wgc), np.log(w), ph))
             a.plot([p_gc], [0.0], "o", color=c)
-            a.annotate(f"PM = {fmt_angle(m.pm)}°", (p_gc, 0.0), xytext=(-20, -16),
-                       textcoords="offset points", color=c, fontsize=8)
         if math.isfinite(m.wpc):
             g_pc = float(np.interp(np.log(m.wpc), np.log(w), mag))
             a.plot([-180.0], [g_pc], "s", color=c)
@@ -286,7 +299,9 @@ def nichols_chart(
     a.set_xlabel("arg L(jω) (deg)")
     a.set_ylabel("|L(jω)| (dB)")
     a.set_title("Nichols chart (exact), closed-loop |T| contours dotted")
-    a.legend(fontsize=8, loc="lower right")
+    # below the axes: inside, it covers the contour labels at the right edge, and at
+    # the side long names would narrow the chart until its phase labels collide
+    a.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1))
     fig = a.figure
     fig.tight_layout()
     return control.ControlPlot(np.array(lines, dtype=object), axs, fig)
@@ -338,13 +353,14 @@ def sensitivity_plot(
         ):
             mag = 20 * np.log10(np.abs(np.asarray(sys(1j * w), dtype=complex)))
             db = 20 * math.log10(peak)
-            label = f"{rep.name}: {name} = {fmt_value(peak)} ({fmt_value(db)} dB)"
+            # where the peak is goes in the legend, not next to the mark: two loops'
+            # peaks at the same height would put their labels on top of each other
+            at = f"ω = {fmt_value(w_peak)} rad/s" if math.isfinite(w_peak) else "ω → ∞"
+            label = f"{rep.name}: {name} = {fmt_value(peak)} ({fmt_value(db)} dB) at {at}"
             line, = a.semilogx(w, mag, color=c, label=label)
             pair.append(line)
             if math.isfinite(w_peak):
                 a.plot([w_peak], [20 * math.log10(peak)], "o", color=c)
-                a.annotate(f"{name} at {fmt_value(w_peak)} rad/s", (w_peak, 20 * math.log10(peak)),
-                           xytext=(5, 5), textcoords="offset points", fontsize=7, color=c)
             elif math.isfinite(peak):
                 a.axhline(20 * math.log10(peak), color=c, ls=":", lw=1)
         lines.append(pair)
@@ -357,7 +373,7 @@ def sensitivity_plot(
         a.grid(True, which="both", alpha=0.3)
         a.legend(fontsize=7, loc="lower center")
     fig = a_s.figure
-    fig.tight_layout()
+    fig.tight_layout(w_pad=2.0)  # the end tick labels of the two axes do not touch
     return control.ControlPlot(np.array(lines, dtype=object), axs, fig)
 
 
@@ -419,7 +435,11 @@ def wplane_plot(
     a.grid(True, alpha=0.3)
     a.set_xlabel("Re w")
     a.set_ylabel("Im w")
-    a.set_title(f"{title}: w = s^{q:g}, {verdict} (margin {result.min_margin:.3g} rad)",
+    # the name on its own lines, wrapped to the axes' width: long controller names
+    # would otherwise run into the titles of the neighbouring subplots
+    width = max(20, int(a.get_window_extent().width / 6.5))  # about 6.5 px per character
+    head = textwrap.wrap(title, width) or [""]
+    a.set_title("\n".join([*head, f"w = s^{q:g}, {verdict} (margin {result.min_margin:.3g} rad)"]),
                 fontsize=9)
     a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12))
     fig = a.figure

@@ -29,6 +29,7 @@ shown to fail when it should.
 from __future__ import annotations
 
 import ast
+import functools
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -398,8 +399,9 @@ def test_checker_resolves_relative_imports():
 # the project
 
 
-def _project_violations() -> list[Violation]:
-    return check(module_sources(ROOT))
+@functools.cache
+def _project_violations() -> tuple[Violation, ...]:
+    return tuple(check(module_sources(ROOT)))
 
 
 def test_project_modules_are_found():

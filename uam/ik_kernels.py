@@ -158,7 +158,7 @@ def resolve_nb(
 ) -> float:  # pragma: no cover - compiled
     """Singularity-robust ``U = J^+ v + (I - J^+ J) u0`` (numba kernel).
 
-    Same mathematics as :func:`resolve` for a ``3 x n`` ``J``, computed as
+    Same mathematics as :func:`uam.ik.resolve` for a ``3 x n`` ``J``, computed as
     ``U = u0 + W^-1 J^T A^-1 (v - J u0)`` with
     ``A = J W^-1 J^T + lambda^2 I`` and the damping
     ``lambda^2 = lam_max^2 (1 - (sigma_min/eps)^2)`` when

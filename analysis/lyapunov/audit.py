@@ -108,7 +108,9 @@ class FOPIDAudit:
         def cell(x: str) -> str:
             return x.replace("|", "\\|").replace("*", "\\*")  # sympy's * is not emphasis
 
-        rows = ["| step | claim | holds? | reason | counterexample |", "|---|---|---|---|---|"]
+        # text columns aligned left (the report's tables right-align numbers by default)
+        rows = ["| step | claim | holds? | reason | counterexample |",
+                "|:---|:---|:---|:---|:---|"]
         for s in self.steps:
             mark = {True: "yes", False: "**no**", None: "undecided"}[s.holds]
             rows.append(f"| {s.step} | {cell(s.claim)} | {mark} | {cell(s.reason)} | "

@@ -60,6 +60,28 @@ def _biproper_remark(rep: LoopReport) -> str:
     return text
 
 
+def _table_note(reports: Sequence[LoopReport]) -> str:
+    """What an infinite "stability margin" next to a finite Ms means (python-control's
+    ``sm`` is a stationary minimum of ``|1 + L|``; without one it is ``inf``)."""
+    unbounded = [r for r in reports if np.isinf(r.margins.sm) and np.isfinite(r.ms)]
+    if not unbounded:
+        return ""
+    cases = "; ".join(
+        f"{r.name}: Ms = {fmt_value(r.ms)}"
+        + (" (at ∞)" if np.isinf(r.w_ms) else f" (at {fmt_value(r.w_ms)} rad/s)")
+        + f", distance {fmt_value(1 / r.ms)} to -1"
+        for r in unbounded
+    )
+    return (
+        "*Reading the table:* \"stability margin\" is python-control's `sm`, the value of "
+        "|1 + L(jω)| at its stationary minimum, the distance of the Nyquist curve to -1 "
+        "there; it is ∞ when |1 + L(jω)| has no stationary minimum at a finite ω, which "
+        "is not an infinite distance. The distance is then 1/Ms, where Ms = max |S| is a "
+        "supremum; \"at ∞\" means a limit as ω → ∞, approached and not reached "
+        f"({cases})."
+    )
+
+
 def summary_cells(rep: LoopReport) -> dict[str, str]:
     """Summary-table cells of one loop: margins, Ms/Mt and bandwidth.
 
@@ -185,6 +207,8 @@ crossover).
 {intro.strip()}
 
 {markdown_table(reports)}
+
+{_table_note(reports)}
 
 {remark}
 

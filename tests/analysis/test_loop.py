@@ -195,6 +195,11 @@ def test_section_builder(tmp_path, fopid_brute):
     pm = float(np.degrees(np.angle(_fopid_loop_direct(np.array([wgc]))))[0] + 180)
     assert f"| {fmt_angle(pm)} | {fmt_value(wgc)} |" in sec.markdown
     assert f"| {fmt_value(1 / (1 + KD))} (at ∞) |" in sec.markdown  # PID Ms
+    # the table's note: the PID's "stability margin inf" is no infinite distance to -1,
+    # |1 + L(jω)| tends to 1 + kd as ω → ∞
+    note = sec.markdown.split("*Reading the table:*")[1].split("\n\n")[0]
+    assert f"PID: Ms = {fmt_value(1 / (1 + KD))} (at ∞), distance {fmt_value(1 + KD)} to -1" \
+        in note
     # the verdicts are in the stability section
     stab = stability_section.build(tmp_path).markdown
     assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in stab

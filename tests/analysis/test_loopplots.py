@@ -112,3 +112,91 @@ def test_bad_arguments_are_refused(reports):
         sensitivity_plot(reports, omega=[1.0, -1.0])
     with pytest.raises(ValueError, match="radius must be"):
         critical_nyquist_plot(reports, radius=0)
+
+
+# --- no text of a report figure sits on another -----------------------------------------
+
+
+def _text_boxes(fig):
+    """Window extents of everything written on `fig` once drawn: titles, labels,
+    annotations, the tick labels inside the view, and each legend as one box."""
+    from matplotlib.legend import Legend
+    from matplotlib.text import Text
+
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes, skip = [], set()
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            slack = 1e-9 * (abs(lo) + abs(hi))
+            for tick in [*axis.get_major_ticks(), *axis.get_minor_ticks()]:
+                skip.update({id(tick.label1), id(tick.label2)})
+                shown = ax.get_visible() and lo - slack <= tick.get_loc() <= hi + slack
+                for label in (tick.label1, tick.label2):
+                    if shown and label.get_visible() and label.get_text():
+                        boxes.append((label.get_text(), label.get_window_extent(renderer)))
+    for legend in fig.findobj(Legend):
+        skip.update(id(t) for t in legend.findobj(Text))
+        if legend.get_visible():
+            boxes.append(("legend", legend.get_window_extent(renderer)))
+    for text in fig.findobj(Text):
+        if id(text) in skip or not text.get_visible() or not text.get_text().strip():
+            continue
+        if text.axes is not None and not text.axes.get_visible():
+            continue
+        boxes.append((text.get_text(), text.get_window_extent(renderer)))
+    return boxes
+
+
+def _overlaps(fig):
+    boxes = _text_boxes(fig)
+    return [(a[:40], b[:40]) for i, (a, box_a) in enumerate(boxes)
+            for b, box_b in boxes[i + 1:] if box_a.overlaps(box_b)]
+
+
+def test_the_overlap_check_sees_overlapping_text():
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    ax.text(0.5, 0.5, "Mt at 0.08727 rad/s")
+    ax.text(0.52, 0.5, "Mt at 0.003986 rad/s")
+    ax.plot([0, 1], label="a legend")
+    ax.legend(loc="center")
+    found = _overlaps(fig)
+    assert ("Mt at 0.08727 rad/s", "Mt at 0.003986 rad/s") in found
+    assert any("legend" in pair for pair in found)
+    # ticks outside the view are not drawn, so they are not counted
+    ax.set_xlim(0.2, 0.3)
+    assert all(box.x0 >= ax.get_window_extent().x0 - 50 for _, box in _text_boxes(fig))
+    plt.close(fig)
+
+
+LONG_NAMES = ["fopid:kp=3.25,ki=0.125,kd=1.5,lam=0.85,mu=0.75", "pid:kp=2.5,ki=0.25,kd=0.5",
+              "fopid:kp=1.75,ki=0.5,kd=0.25,lam=0.5,mu=0.45"]
+
+
+@pytest.mark.parametrize("controllers", [None, LONG_NAMES], ids=["paper", "long-names"])
+def test_report_figures_have_no_overlapping_text(controllers, tmp_path, monkeypatch):
+    # the figures exactly as the loop and stability sections draw them, caught on saving
+    import matplotlib.pyplot as plt
+
+    from analysis.loopspec import make_loops
+    from analysis.sections import loop_section, stability_section
+
+    drawn = {}
+
+    def keep(fig, path, dpi=110):
+        fig.set_dpi(dpi)
+        drawn[path.name] = fig
+        return path
+
+    monkeypatch.setattr(loop_section, "save_figure", keep)
+    monkeypatch.setattr(stability_section, "save_figure", keep)
+    loops = make_loops(controllers) if controllers else None
+    loop_section.build(tmp_path, loops)
+    stability_section.build(tmp_path, loops)
+    assert {"bode.png", "nichols.png", "sensitivity.png", "wplane.png"} <= set(drawn)
+    found = {name: _overlaps(fig) for name, fig in drawn.items()}
+    plt.close("all")
+    assert found == {name: [] for name in drawn}

@@ -102,6 +102,16 @@ def test_markdown_table_has_one_row_per_step(audit):
     assert len(md) == 2 + len(audit.steps)
 
 
+def test_markdown_table_text_is_left_aligned_in_the_report(audit):
+    # the report's CSS right-aligns cells; the audit's columns are all text
+    import markdown
+
+    html = markdown.markdown(audit.to_markdown(), extensions=["tables"])
+    cells = html.count("<td")
+    assert cells == 5 * len(audit.steps)
+    assert html.count('<td style="text-align: left;">') == cells
+
+
 def test_bad_gains():
     with pytest.raises(ValueError, match="lam must be in"):
         paper_fopid_audit({"lam": 1.5})
