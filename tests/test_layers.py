@@ -48,7 +48,8 @@ EXCEPTIONS: dict[tuple[str, str], str] = {
     ("private", "analysis.loop imports fotf.parse._to_fotf"): (
         "its public replacement fotf.as_fotf(x, name) comes with issue 19 (entry rule)"
     ),
-    # fotf.core imports these inside its methods; they import fotf.core at module level
+    # each closed by an import inside a function (fotf.core's methods import stability
+    # and symbolic, display and lti import fotf.core, lti imports margins)
     ("deferred cycle", "fotf.core -> fotf.display -> fotf.core"): _ENTRY_RULE,
     ("deferred cycle", "fotf.core -> fotf.lti -> fotf.core"): _ENTRY_RULE,
     ("deferred cycle", "fotf.core -> fotf.lti -> fotf.margins -> fotf.core"): _ENTRY_RULE,
