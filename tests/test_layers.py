@@ -29,6 +29,7 @@ shown to fail when it should.
 from __future__ import annotations
 
 import ast
+import functools
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -47,7 +48,8 @@ EXCEPTIONS: dict[tuple[str, str], str] = {
     ("private", "analysis.loop imports fotf.parse._to_fotf"): (
         "its public replacement fotf.as_fotf(x, name) comes with issue 19 (entry rule)"
     ),
-    # fotf.core imports these inside its methods; they import fotf.core at module level
+    # each closed by an import inside a function (fotf.core's methods import stability
+    # and symbolic, display and lti import fotf.core, lti imports margins)
     ("deferred cycle", "fotf.core -> fotf.display -> fotf.core"): _ENTRY_RULE,
     ("deferred cycle", "fotf.core -> fotf.lti -> fotf.core"): _ENTRY_RULE,
     ("deferred cycle", "fotf.core -> fotf.lti -> fotf.margins -> fotf.core"): _ENTRY_RULE,
@@ -398,8 +400,9 @@ def test_checker_resolves_relative_imports():
 # the project
 
 
-def _project_violations() -> list[Violation]:
-    return check(module_sources(ROOT))
+@functools.cache
+def _project_violations() -> tuple[Violation, ...]:
+    return tuple(check(module_sources(ROOT)))
 
 
 def test_project_modules_are_found():
