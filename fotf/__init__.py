@@ -21,7 +21,7 @@ from .approx import (
     to_ss,
 )
 from .config import defaults, get_default, reset_defaults, set_defaults
-from .controllers import FOPID, PID, Controller
+from .controllers import FOPID, PID, TID, Controller, FOLeadLag, ParametricFOTF
 from .convert import as_fotf, fotf
 from .core import FOTF
 from .discretize import DiscretizationInfo, discretize, discretize_ss
@@ -82,8 +82,11 @@ __all__ = [
     "ApproximationInfo",
     "DiscretizationInfo",
     "Controller",
+    "FOLeadLag",
     "FOPID",
     "PID",
+    "ParametricFOTF",
+    "TID",
     "approximate",
     "approximation_error",
     "carlson",

@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike
 
 from .core import FOTF
 
-__all__ = ["FOPID", "PID", "Controller"]
+__all__ = ["FOPID", "PID", "TID", "Controller", "FOLeadLag", "ParametricFOTF"]
 
 _INF = math.inf
 
@@ -99,7 +99,11 @@ class Controller:
 
     @property
     def bounds(self) -> dict[str, tuple[float, float]]:
-        """For each parameter the closed range ``(lo, hi)`` the class accepts."""
+        """For each parameter the closed range ``(lo, hi)`` the class accepts.
+
+        A lower bound of 0 on a parameter that must be positive (a corner frequency of
+        :class:`FOLeadLag`) is the exception: 0 itself is refused.
+        """
         raise NotImplementedError
 
     def _settings(self) -> dict[str, Any]:
@@ -130,14 +134,22 @@ class Controller:
         >>> import fotf
         >>> fotf.FOPID(3, 0.1, 1, 0.1, 0.8).with_params(mu=0.9).mu
         0.9
+        >>> C = fotf.ParametricFOTF("K/(s + p)", {"K": 1, "p": 2})
+        >>> C.with_params(p=3).params
+        {'K': 1.0, 'p': 3.0}
         """
-        unknown = sorted(set(changes) - set(self._param_names))
+        params = self.params
+        unknown = sorted(set(changes) - set(params))
         if unknown:
             raise ValueError(
-                f"unknown parameter(s) {', '.join(unknown)} of {type(self).__name__}; "
-                f"its parameters are {', '.join(self._param_names)}"
+                f"unknown parameter(s) {', '.join(unknown)} of {self.name}; "
+                f"its parameters are {', '.join(params)}"
             )
-        return type(self)(**{**self.params, **changes}, **self._settings())
+        return self._replace({**params, **changes})
+
+    def _replace(self, params: dict[str, float]) -> Controller:
+        """A new controller of this class at `params`, with the same settings."""
+        return type(self)(**params, **self._settings())
 
     def to_fotf(self) -> FOTF:
         """The controller as an exact :class:`~fotf.FOTF` (implemented by each family)."""
@@ -505,3 +517,311 @@ class PID(FOPID):
     def bounds(self) -> dict[str, tuple[float, float]]:
         """Gains in ``[0, inf)``."""
         return {"kp": (0.0, _INF), "ki": (0.0, _INF), "kd": (0.0, _INF)}
+
+
+class TID(Controller):
+    r"""Tilt-integral-derivative controller ``C(s) = kt s^(-1/n) + ki/s + kd s``.
+
+    Lurie's TID controller replaces the proportional term of a PID by the "tilted"
+    term ``kt s^(-1/n)``, whose gain falls by ``20/n`` dB per decade: between the
+    proportional (0) and the integral (-20 dB/decade) terms for ``n >= 1``, which is
+    the range the class accepts (Lurie recommends ``n`` between 2 and 3). Source:
+    B. J. Lurie, "Three-parameter tunable tilt-integral-derivative (TID)
+    controller", US Patent 5,371,670 (1994). The form and its parameters are those of
+    FOMCON's ``tid(Kt, n, Ki, Kd)`` (Tepljakov, FOMCON toolbox for MATLAB,
+    ``controllers/tid/tid.m``); the argument order here follows the terms.
+
+    Parameters
+    ----------
+    kt, ki, kd : float
+        Tilt, integral and derivative gains, finite and ``>= 0``.
+    n : float
+        Tilt index, finite and ``>= 1``: the tilt term is ``s^(-1/n)``.
+
+    Attributes
+    ----------
+    kt, ki, kd, n : float
+        The parameters.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> C = fotf.TID(2.0, 0.5, 0.1, 3.0)
+    >>> s = 1j
+    >>> bool(abs(C(s) - (2 * s ** (-1 / 3) + 0.5 / s + 0.1 * s)) < 1e-12)
+    True
+    >>> C.name
+    'TID(kt=2, ki=0.5, kd=0.1, n=3)'
+    """
+
+    family: ClassVar[str] = "tid"
+    _param_names: ClassVar[tuple[str, ...]] = ("kt", "ki", "kd", "n")
+
+    def __init__(self, kt: float, ki: float, kd: float, n: float) -> None:
+        self.kt = _real_in(kt, "kt", 0.0, _INF)
+        self.ki = _real_in(ki, "ki", 0.0, _INF)
+        self.kd = _real_in(kd, "kd", 0.0, _INF)
+        self.n = _real_in(n, "n", 1.0, _INF)
+
+    @property
+    def bounds(self) -> dict[str, tuple[float, float]]:
+        """Gains in ``[0, inf)``, the tilt index ``n`` in ``[1, inf)``."""
+        return {"kt": (0.0, _INF), "ki": (0.0, _INF), "kd": (0.0, _INF), "n": (1.0, _INF)}
+
+    def to_fotf(self) -> FOTF:
+        """The controller as an exact :class:`~fotf.FOTF`.
+
+        Returns
+        -------
+        FOTF
+            ``(kd s + kt s^(-1/n) + ki s^-1) / 1``.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> print(fotf.TID(2.0, 0.5, 0.1, 2.0).to_fotf())
+        0.1 s^2 + 2 s^0.5 + 0.5
+        -----------------------
+                   s
+        """
+        return FOTF([self.kd, self.kt, self.ki], [1.0, -1.0 / self.n, -1.0], [1.0], [0.0])
+
+
+class FOLeadLag(Controller):
+    r"""Fractional lead-lag compensator ``C(s) = K ((s/wb)^a + 1) / ((s/wh)^a + 1)``.
+
+    A lead for ``wb < wh`` (phase lead between the corners, the gain rising by
+    ``20 a`` dB per decade from ``K`` to ``K (wh/wb)^a``), a lag for ``wb > wh``.
+
+    FOMCON's fractional lead-lag ``frlc(K, x, lam, alpha, w)`` (Tepljakov, FOMCON
+    toolbox, ``controllers/leadlag/frlc.m``, after C. A. Monje et al.,
+    "Fractional-order Systems and Controls", Springer, 2010, ch. 6) is
+    ``K ((lam s + 1)/(x lam s + 1))^alpha``: the order on the whole first-order
+    ratio. That is not a ratio of sums of powers of ``s``, so it has no exact FOTF;
+    FOMCON itself only evaluates its frequency response. This class puts the order on
+    ``s`` in each factor, the exact FOTF family named in the fotf issues; with
+    ``wb = 1/lam`` and ``wh = 1/(x lam)`` both forms have the same corners, the same
+    asymptotic gains ``K`` and ``K x^-alpha`` and coincide at ``a = alpha = 1``.
+
+    Parameters
+    ----------
+    K : float
+        Low-frequency gain, finite and ``>= 0``.
+    a : float
+        Order in ``[0, 2]`` (``a = 1``: the integer lead-lag).
+    wb, wh : float
+        Corner frequencies of the numerator and the denominator in rad/s, finite and
+        ``> 0``.
+
+    Attributes
+    ----------
+    K, a, wb, wh : float
+        The parameters.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> C = fotf.FOLeadLag(2.0, 0.5, 1.0, 10.0)
+    >>> s = 3j
+    >>> bool(abs(C(s) - 2 * ((s / 1) ** 0.5 + 1) / ((s / 10) ** 0.5 + 1)) < 1e-12)
+    True
+    >>> C.name
+    'FOLeadLag(K=2, α=0.5, ωb=1, ωh=10)'
+    """
+
+    family: ClassVar[str] = "fo-lead-lag"
+    _param_names: ClassVar[tuple[str, ...]] = ("K", "a", "wb", "wh")
+    _labels: ClassVar[Mapping[str, str]] = {"a": "α", "wb": "ωb", "wh": "ωh"}
+
+    def __init__(self, K: float, a: float, wb: float, wh: float) -> None:
+        self.K = _real_in(K, "K", 0.0, _INF)
+        self.a = _real_in(a, "a", 0.0, 2.0)
+        self.wb = _real_in(wb, "wb", 0.0, _INF, lo_open=True)
+        self.wh = _real_in(wh, "wh", 0.0, _INF, lo_open=True)
+
+    @property
+    def bounds(self) -> dict[str, tuple[float, float]]:
+        """``K`` in ``[0, inf)``, ``a`` in ``[0, 2]``, the corners in ``(0, inf)`` (0 excluded)."""
+        return {"K": (0.0, _INF), "a": (0.0, 2.0), "wb": (0.0, _INF), "wh": (0.0, _INF)}
+
+    def to_fotf(self) -> FOTF:
+        """The compensator as an exact :class:`~fotf.FOTF`.
+
+        Returns
+        -------
+        FOTF
+            ``(K wb^-a s^a + K) / (wh^-a s^a + 1)``.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> print(fotf.FOLeadLag(2.0, 0.5, 4.0, 16.0).to_fotf())
+          s^0.5 + 2
+        --------------
+        0.25 s^0.5 + 1
+        """
+        a = self.a
+        return FOTF([self.K * self.wb**-a, self.K], [a, 0.0], [self.wh**-a, 1.0], [a, 0.0])
+
+
+def _repr_float(value: float) -> str:
+    """An eval-able literal of `value` (``float('inf')`` for the infinities)."""
+    return repr(value) if math.isfinite(value) else f"float('{value}')"
+
+
+class ParametricFOTF(Controller):
+    """A transfer function in fotf's string syntax with named free parameters.
+
+    ``ParametricFOTF("K*s^a/(s^a + p)", {"K": 1, "a": 0.5, "p": 1})`` is the family
+    ``K s^a / (s^a + p)`` at ``K = 1, a = 0.5, p = 1``. A parameter may stand wherever
+    a number may: a gain, an exponent (``s^a``), a delay (``exp(-T*s)``). The text is
+    parsed by :func:`fotf.parse` with the values substituted (never evaluated as
+    Python); :meth:`to_fotf` is the exact FOTF at the current values.
+
+    Parameters
+    ----------
+    expr : str
+        The expression in ``s`` with parameter names (letters, digits and ``_``, not
+        starting with a digit; not ``s`` or ``exp``).
+    params : mapping of str to float
+        The value of every name in `expr` (finite reals); the order is kept.
+    bounds : mapping of str to (float, float), optional
+        The closed range ``(lo, hi)`` of each parameter (``-inf``/``inf`` allowed);
+        parameters not listed are unbounded. Values outside are refused.
+
+    Attributes
+    ----------
+    expr : str
+        The expression.
+
+    Raises
+    ------
+    ValueError
+        A name in `expr` without a value, a parameter that `expr` does not use, a bound
+        for an unknown parameter or a value outside its bounds: each message names the
+        parameters.
+    FOTFParseError
+        (a ``ValueError``) for an expression that does not parse, or that is not a
+        system at the given values (a negative delay, a division by zero); the message
+        gives the values.
+
+    Examples
+    --------
+    >>> import fotf
+    >>> C = fotf.ParametricFOTF("K*s^a/(s^a + p)", {"K": 2, "a": 0.5, "p": 1})
+    >>> s = 4j
+    >>> bool(abs(C(s) - 2 * s**0.5 / (s**0.5 + 1)) < 1e-12)
+    True
+    >>> C.with_params(a=1.0).to_fotf() == fotf.fotf("2*s/(s + 1)")
+    True
+    >>> C.name
+    "ParametricFOTF('K*s^a/(s^a + p)', K=2, a=0.5, p=1)"
+    """
+
+    family: ClassVar[str] = "parametric"
+
+    def __init__(
+        self,
+        expr: str,
+        params: Mapping[str, float],
+        bounds: Mapping[str, tuple[float, float]] | None = None,
+    ) -> None:
+        from .parse import FOTFParseError, _check_params, _names, parse
+
+        if not isinstance(expr, str):
+            raise TypeError(f"expr must be a string, got {type(expr).__name__}")
+        values = _check_params(params)
+        used = _names(expr)
+        missing = [k for k in used if k not in values]
+        if missing:
+            raise ValueError(
+                f"expr {expr!r} uses the name(s) {', '.join(missing)} without a value in "
+                f"params (given: {', '.join(values) or 'none'})"
+            )
+        unused = [k for k in values if k not in used]
+        if unused:
+            raise ValueError(
+                f"params {', '.join(unused)} do not appear in expr {expr!r} "
+                f"(its names: {', '.join(used) or 'none'})"
+            )
+        self.expr = expr
+        self._values = values
+        self._given_bounds = self._check_bounds(bounds, values)
+        try:
+            self._fotf = parse(expr, values)
+        except FOTFParseError as err:  # the same error, with the values it was parsed at
+            at = ", ".join(f"{k}={_fmt(v)}" for k, v in values.items())
+            raise FOTFParseError(f"{err.message} (at {at})", err.text, err.position) from err
+
+    @staticmethod
+    def _check_bounds(bounds: Any, values: dict[str, float]) -> dict[str, tuple[float, float]]:
+        if bounds is None:
+            return {}
+        if not isinstance(bounds, Mapping):
+            raise TypeError(f"bounds must be a mapping name -> (lo, hi), got {bounds!r}")
+        out: dict[str, tuple[float, float]] = {}
+        for name, pair in bounds.items():
+            if name not in values:
+                raise ValueError(
+                    f"bounds name {name!r} is not a parameter (parameters: {', '.join(values)})"
+                )
+            try:
+                lo, hi = (float(b) for b in pair)
+            except (TypeError, ValueError) as exc:
+                raise TypeError(f"bounds[{name!r}] must be a pair (lo, hi), got {pair!r}") from exc
+            if math.isnan(lo) or math.isnan(hi) or lo > hi:
+                raise ValueError(f"bounds[{name!r}] must satisfy lo <= hi, got {pair!r}")
+            if not lo <= values[name] <= hi:
+                raise ValueError(
+                    f"{name} must be in [{lo:g}, {hi:g}] (its bounds), got {values[name]:g}"
+                )
+            out[name] = (lo, hi)
+        return out
+
+    @property
+    def params(self) -> dict[str, float]:
+        """The parameter values, in the order given."""
+        return dict(self._values)
+
+    @property
+    def bounds(self) -> dict[str, tuple[float, float]]:
+        """Each parameter's range: as given, ``(-inf, inf)`` for those not given."""
+        return {k: self._given_bounds.get(k, (-_INF, _INF)) for k in self._values}
+
+    def _replace(self, params: dict[str, float]) -> ParametricFOTF:
+        return ParametricFOTF(self.expr, params, self._given_bounds or None)
+
+    def to_fotf(self) -> FOTF:
+        """The expression at the current values, an exact :class:`~fotf.FOTF`.
+
+        Returns
+        -------
+        FOTF
+            :func:`fotf.parse` of :attr:`expr` with the values substituted.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> print(fotf.ParametricFOTF("exp(-T*s)/(s^a + 1)", {"T": 0.5, "a": 0.5}).to_fotf())
+                          1
+        exp(-0.5*s) * ---------
+                      s^0.5 + 1
+        """
+        return self._fotf
+
+    @property
+    def name(self) -> str:
+        """Readable name, e.g. ``"ParametricFOTF('K/(s + p)', K=1, p=2)"``."""
+        values = ", ".join(f"{k}={_fmt(v)}" for k, v in self._values.items())
+        return f"ParametricFOTF({self.expr!r}, {values})"
+
+    def __repr__(self) -> str:
+        values = ", ".join(f"{k!r}: {_repr_float(v)}" for k, v in self._values.items())
+        text = f"ParametricFOTF({self.expr!r}, {{{values}}}"
+        if self._given_bounds:
+            pairs = ", ".join(
+                f"{k!r}: ({_repr_float(lo)}, {_repr_float(hi)})"
+                for k, (lo, hi) in self._given_bounds.items()
+            )
+            text += f", bounds={{{pairs}}}"
+        return text + ")"

@@ -6,11 +6,13 @@ Grammar (recursive descent, no ``eval``)::
     term    := unary (("*" | "/") unary | primary-starting-with-s-exp-or-paren)*
     unary   := ("+" | "-") unary | power
     power   := primary (("^" | "**") unary)?        # exponent: a real constant
-    primary := NUMBER | "s" | "exp" "(" expr ")" | "(" expr ")"
+    primary := NUMBER | "s" | NAME | "exp" "(" expr ")" | "(" expr ")"
 
 Juxtaposition is multiplication (``2s``, ``2 s^0.5``, ``(s+1)(s+2)``), so ``-s^2``
 means ``-(s^2)`` and ``s^-0.5`` is allowed. ``exp(arg)`` is a delay: ``arg`` must
-be ``-tau*s`` with ``tau >= 0``. The two-line output of ``str(G)`` (numerator,
+be ``-tau*s`` with ``tau >= 0``. A ``NAME`` other than ``s`` and ``exp`` is a
+named parameter: :func:`parse` substitutes its value from ``params`` (anywhere a
+number may stand: a gain, an exponent, a delay). The two-line output of ``str(G)`` (numerator,
 a line of dashes with an optional ``exp(-tau*s) *`` prefix, denominator) is read
 back as well.
 """
@@ -18,7 +20,9 @@ back as well.
 from __future__ import annotations
 
 import math
+import numbers
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -116,9 +120,42 @@ _ONE = FOTF([1.0], [0.0], [1.0], [0.0])
 _S = FOTF([1.0], [1.0], [1.0], [0.0])
 
 
+#: the names the grammar itself uses
+_RESERVED = frozenset({"s", "exp"})
+
+
+def _names(text: str) -> list[str]:
+    """The parameter names in `text` (names other than ``s`` and ``exp``), first use first."""
+    seen: dict[str, None] = {}
+    for tok in _tokenise(_join_fraction(text)):
+        if tok.kind == "name" and tok.text not in _RESERVED:
+            seen.setdefault(tok.text)
+    return list(seen)
+
+
+def _check_params(params: Any) -> dict[str, float]:
+    """`params` as ``{name: finite float}`` with names the tokeniser reads as one name."""
+    if not isinstance(params, Mapping):
+        raise TypeError(f"params must be a mapping name -> value, got {type(params).__name__}")
+    out: dict[str, float] = {}
+    for name, value in params.items():
+        if not (isinstance(name, str) and _NAME.fullmatch(name)) or name in _RESERVED:
+            raise ValueError(
+                f"params: {name!r} is not a parameter name (a letter or _ then letters, digits "
+                "or _; not 's' or 'exp')"
+            )
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise TypeError(f"params[{name!r}] must be a real number, got {value!r}")
+        if not math.isfinite(value):
+            raise ValueError(f"params[{name!r}] must be finite, got {value}")
+        out[name] = float(value)
+    return out
+
+
 class _Parser:
-    def __init__(self, text: str) -> None:
+    def __init__(self, text: str, params: Mapping[str, float]) -> None:
         self.text = text
+        self.params = params
         self.tokens = _tokenise(text)
         self.i = 0
         self.depth = 0
@@ -241,8 +278,11 @@ class _Parser:
                 self.expect(")")
                 self.depth -= 1
                 return self.delay_factor(arg, arg_pos)
+            if tok.text in self.params:
+                return FOTF([self.params[tok.text]], [0.0], [1.0], [0.0])
+            named = f" and the parameters {', '.join(self.params)}" if self.params else ""
             raise self.error(
-                f"unknown name {tok.text!r} (allowed: the variable 's' and 'exp')", tok.pos
+                f"unknown name {tok.text!r} (allowed: the variable 's', 'exp'{named})", tok.pos
             )
         if tok.kind == "op" and tok.text == "(":
             self.nested(tok)
@@ -286,7 +326,7 @@ def _join_fraction(text: str) -> str:
     return " ".join(ln.strip() for ln in lines)
 
 
-def parse(text: str) -> FOTF:
+def parse(text: str, params: Mapping[str, float] | None = None) -> FOTF:
     """Parse a transfer-function string into an :class:`FOTF`.
 
     Parameters
@@ -294,6 +334,11 @@ def parse(text: str) -> FOTF:
     text : str
         E.g. ``"(s^0.5+1)/(2s^1.3+0.5)"``, ``"1/(0.8*s**2.2 + 0.5*s**0.9 + 1)"``,
         ``"exp(-0.5*s)/(s^0.5 + 1)"``, or the two-line output of ``str(G)``.
+    params : mapping of str to float, optional
+        Values of named parameters in `text` (e.g. ``{"K": 2, "a": 0.5}`` for
+        ``"K*s^a/(s^a + 1)"``): each name is read as its number wherever it stands.
+        Names are letters, digits and ``_`` (not starting with a digit), other than
+        ``s`` and ``exp``; values are finite reals. The text is never evaluated.
 
     Returns
     -------
@@ -314,10 +359,15 @@ def parse(text: str) -> FOTF:
     >>> G = parse("2s^0.5/(s^1.5 + 1)")
     >>> G.num.tolist(), G.num_orders.tolist()
     ([2.0], [0.5])
+    >>> print(parse("K*exp(-T*s)/(s^a + 1)", params={"K": 2, "T": 0.1, "a": 0.5}))
+                  2
+    exp(-0.1*s) * ---------
+                  s^0.5 + 1
     """
     if not isinstance(text, str):
         raise TypeError(f"text must be a string, got {type(text).__name__}")
+    values = _check_params({} if params is None else params)
     joined = _join_fraction(text)
     if not joined.strip():
         raise FOTFParseError("empty expression", joined, 0)
-    return _Parser(joined).parse()
+    return _Parser(joined, values).parse()

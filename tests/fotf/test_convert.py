@@ -44,6 +44,17 @@ FORMS = {
         fotf.PID(1.0, 0.5, 0.2, N=10.0),
         FOTF([3.0, 10.5, 5.0], [1.0, 0.0, -1.0], [1.0, 10.0], [1.0, 0.0]),
     ),
+    # 2 s^-0.5 + 0.5 s^-1 (kd = 0: a strictly proper TID, so that time responses exist)
+    "TID": (fotf.TID(2.0, 0.5, 0.0, 2.0), FOTF([2.0, 0.5], [-0.5, -1.0], [1.0], [0.0])),
+    # 2 (s^0.5 + 1)/((s/10)^0.5 + 1)
+    "FOLeadLag": (
+        fotf.FOLeadLag(2.0, 0.5, 1.0, 10.0),
+        FOTF([2.0, 2.0], [0.5, 0.0], [10.0**-0.5, 1.0], [0.5, 0.0]),
+    ),
+    "ParametricFOTF": (
+        fotf.ParametricFOTF("K*s^a/(s^a + p)", {"K": 1.5, "a": 0.5, "p": 2.0}),
+        FOTF([1.5], [0.5], [1.0, 2.0], [0.5, 0.0]),
+    ),
 }
 
 T = np.linspace(0.0, 5.0, 11)
@@ -160,6 +171,9 @@ def test_the_hand_written_references_are_the_forms():
         "FOPID": 1 + 0.5 * s**-0.5 + 0.2 * s**0.6 * 10 / (s + 10),
         "PID": 1 + 0.5 / s + 0.2 * s * 10 / (s + 10),
         "number": np.full(W.shape, 2.0),
+        "TID": 2 * s**-0.5 + 0.5 / s,
+        "FOLeadLag": 2 * (s**0.5 + 1) / ((s / 10) ** 0.5 + 1),
+        "ParametricFOTF": 1.5 * s**0.5 / (s**0.5 + 2),
     }
     for label, value in closed.items():
         np.testing.assert_allclose(FORMS[label][1](s), value, rtol=1e-13)
