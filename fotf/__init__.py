@@ -7,7 +7,6 @@ norms on the exact frequency response, and turns itself into ordinary
 python-control systems through rational approximations.
 """
 
-from . import approx as _approx
 from .approx import (
     ApproximationErrorData,
     ApproximationInfo,
@@ -42,11 +41,6 @@ from .parse import FOTFParseError, parse
 from .stability import StabilityResult, commensurate_order, poles, stability, zeros
 from .symbolic import from_sympy, to_sympy
 from .timeresp import forced_response, impulse_response, step_response
-
-# The approximation methods of FOTF live with the approximations (fotf/approx.py),
-# which import fotf.core; attaching them here avoids a circular import.
-FOTF.approx = _approx._approx_method
-FOTF.to_ss = _approx._to_ss_method
 
 __all__ = [
     # core

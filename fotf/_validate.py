@@ -64,6 +64,25 @@ def _check_band(band: Any) -> tuple[float, float]:
     return lo, hi
 
 
+def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
+    """Convert ``x`` to a 1-D float array, rejecting non-real or non-finite input."""
+    if isinstance(x, str):
+        raise TypeError(f"{name} must be a sequence of real numbers, got the string {x!r}")
+    arr = np.atleast_1d(np.asarray(x))
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+    if arr.dtype.kind == "c":
+        if np.any(arr.imag != 0):
+            raise ValueError(f"{name} must be real, got complex values {arr!r}")
+        arr = arr.real
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{name} must hold real numbers, got dtype {arr.dtype}")
+    arr = arr.astype(float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
+    return arr
+
+
 def _check_timepts(timepts: ArrayLike) -> NDArray[np.float64]:
     """Times: 1-D, real, finite, ``>= 0``, strictly increasing, at most ``timeresp.max_points``."""
     if isinstance(timepts, str):

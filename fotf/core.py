@@ -22,9 +22,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import display as _display
+from ._orders import _snap_orders
+from ._validate import _as_real_vector
 from .lti import FractionalLTI
 
 if TYPE_CHECKING:  # pragma: no cover
+    import control
+
     from .stability import StabilityResult
 
 __all__ = ["FOTF"]
@@ -38,54 +42,12 @@ EQUALITY_RTOL = 1e-12
 #: sums of like terms below this many ulps of the summed magnitudes are round-off
 _CANCEL_ULPS = 8.0
 
-#: orders within ``ORDER_SNAP_TOL * max(1, |o|)`` of a 10-decimal number are snapped to it
-ORDER_SNAP_TOL = 1e-12
-
-
-def _snap_orders(orders: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Snap orders carrying round-off from arithmetic to the nearest short decimal.
-
-    ``0.8 + 0.1`` is ``0.9000000000000001`` in floating point; an order within
-    ``1e-12 * max(1, |o|)`` of a number with at most 10 decimals is replaced by it,
-    so results of arithmetic display, compare and rationalise as the orders the
-    user wrote. Orders such as ``1/3`` are more than ``1e-12`` from any 10-decimal
-    number and are left alone.
-    """
-    if orders.size == 0:
-        return orders
-    with np.errstate(over="ignore", invalid="ignore"):
-        short = np.round(orders, 10)
-    snap = (np.abs(orders) < 1e5) & (
-        np.abs(orders - short) <= ORDER_SNAP_TOL * np.maximum(1.0, np.abs(orders))
-    )
-    return np.where(snap, short, orders) + 0.0  # + 0.0 turns -0.0 into 0.0
-
-
 class _CoefficientRangeError(ValueError):
     """A coefficient of an arithmetic result is beyond the range of doubles."""
 
 
 #: smallest positive normal double: a product below it has lost digits or vanished
 _TINY = float(np.finfo(float).tiny)
-
-
-def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
-    """Convert ``x`` to a 1-D float array, rejecting non-real or non-finite input."""
-    if isinstance(x, str):
-        raise TypeError(f"{name} must be a sequence of real numbers, got the string {x!r}")
-    arr = np.atleast_1d(np.asarray(x))
-    if arr.ndim != 1:
-        raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
-    if arr.dtype.kind == "c":
-        if np.any(arr.imag != 0):
-            raise ValueError(f"{name} must be real, got complex values {arr!r}")
-        arr = arr.real
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must hold real numbers, got dtype {arr.dtype}")
-    arr = arr.astype(float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
-    return arr
 
 
 def _merge_into(
@@ -972,6 +934,84 @@ class FOTF(FractionalLTI):
         return to_sympy(self, s)
 
     # ---------------------------------------------------------------- display
+    # ---------------------------------------------------------- approximation
+    def approx(
+        self,
+        method: str | None = None,
+        band: tuple[float, float] | None = None,
+        order: int | None = None,
+        pade_order: int | None = None,
+        **options: Any,
+    ) -> control.TransferFunction:
+        """Rational approximation of this FOTF (see :func:`fotf.approximate`).
+
+        Parameters
+        ----------
+        method : str, optional
+            See :func:`fotf.approximate`.
+        band : (float, float), optional
+            See :func:`fotf.approximate`.
+        order : int, optional
+            See :func:`fotf.approximate`.
+        pade_order : int, optional
+            See :func:`fotf.approximate`.
+        **options
+            See :func:`fotf.approximate`.
+
+        Returns
+        -------
+        control.TransferFunction
+            The approximation.
+
+        Examples
+        --------
+        >>> from fotf import FOTF
+        >>> FOTF([1.0], [0.5], [1.0], [0.0]).approx(order=2).poles().size
+        5
+        """
+        from .approx import approximate  # approx imports this module: import at call time
+
+        return approximate(self, method, band, order, pade_order, **options)
+
+
+    def to_ss(
+        self,
+        method: str | None = None,
+        band: tuple[float, float] | None = None,
+        order: int | None = None,
+        pade_order: int | None = None,
+        **options: Any,
+    ) -> control.StateSpace:
+        """Well-conditioned StateSpace approximation (see :func:`fotf.to_ss`).
+
+        Parameters
+        ----------
+        method : str, optional
+            See :func:`fotf.to_ss`.
+        band : (float, float), optional
+            See :func:`fotf.to_ss`.
+        order : int, optional
+            See :func:`fotf.to_ss`.
+        pade_order : int, optional
+            See :func:`fotf.to_ss`.
+        **options
+            See :func:`fotf.to_ss`.
+
+        Returns
+        -------
+        control.StateSpace
+            The realisation.
+
+        Examples
+        --------
+        >>> from fotf import FOTF
+        >>> FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0]).to_ss(order=2).nstates
+        5
+        """
+        from .approx import to_ss  # approx imports this module: import at call time
+
+        return to_ss(self, method, band, order, pade_order, **options)
+
     def __str__(self) -> str:
         return _display.fraction_str(
             self.num, self.num_orders, self.den, self.den_orders, self.delay

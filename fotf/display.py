@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from numpy.typing import NDArray
 
+from ._orders import _snap_orders
+
 __all__: list[str] = []
 
 
@@ -56,8 +58,6 @@ def _terms(coef: NDArray, orders: NDArray, latex: bool = False) -> str:
 
 def _shifted(num_orders: NDArray, den_orders: NDArray) -> tuple[NDArray, NDArray]:
     """Multiply through by ``s^-m`` so that no order is negative when shown."""
-    from .core import _snap_orders  # core imports this module: import at call time
-
     low = min(0.0, float(num_orders.min()) if num_orders.size else 0.0)
     if low == 0.0:
         return num_orders, den_orders

@@ -27,12 +27,14 @@ is tabulated in the getting-started guide.
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
 
 import control
 import numpy as np
 from numpy.typing import ArrayLike
+
+from ._validate import _as_real_vector
+from .config import get_default
 
 __all__ = ["FractionalLTI", "PLOTS_NEED_RESPONSES", "RATIONAL_ONLY"]
 
@@ -75,33 +77,6 @@ def _signal_names(value: Any, name: str) -> Any:
         f"{name} must be one signal name (a str or a list of one str; an FOTF is SISO), "
         f"got {value!r}"
     )
-
-
-def _routed(module: str, func: str, returns: str, summary: str, example: str) -> Any:
-    """An ``LTI`` method that calls ``fotf.<func>(self, ...)`` (python-control's would fail)."""
-
-    def method(self: Any, *args: Any, **kwargs: Any) -> Any:
-        return getattr(importlib.import_module(f"fotf.{module}"), func)(self, *args, **kwargs)
-
-    method.__name__ = method.__qualname__ = func
-    method.__doc__ = f"""{summary}: :func:`fotf.{func}` (``G.{func}(...)``).
-
-        Parameters
-        ----------
-        *args, **kwargs
-            Passed to :func:`fotf.{func}`.
-
-        Returns
-        -------
-        {returns}
-            As :func:`fotf.{func}`.
-
-        Examples
-        --------
-        >>> import fotf
-        {example.replace(chr(10), chr(10) + " " * 8)}
-        """
-    return method
 
 
 class FractionalLTI(control.LTI):
@@ -204,9 +179,6 @@ class FractionalLTI(control.LTI):
         >>> bool(np.allclose(frd.frdata[0, 0], G(1j * np.array([0.1, 1.0, 10.0]))))
         True
         """
-        from .config import get_default
-        from .core import _as_real_vector
-
         if omega is None:
             lo, hi = get_default("freq.omega_limits")
             omega_arr = np.logspace(np.log10(lo), np.log10(hi), get_default("freq.omega_num"))
@@ -332,31 +304,144 @@ class FractionalLTI(control.LTI):
             "or G.to_ss(...) for a rational state-space approximation"
         )
 
-    step_response = _routed(
-        "timeresp", "step_response", "control.TimeResponseData", "Exact step response",
-        ">>> resp = fotf.fotf('1/(s + 1)').step_response([0.0, 1.0])\n"
-        ">>> round(float(resp.outputs[-1]), 3)\n0.632",
-    )
-    impulse_response = _routed(
-        "timeresp", "impulse_response", "control.TimeResponseData", "Exact impulse response",
-        ">>> resp = fotf.fotf('1/(s + 1)').impulse_response([0.5, 1.0])\n"
-        ">>> round(float(resp.outputs[-1]), 4)\n0.3679",
-    )
-    forced_response = _routed(
-        "timeresp", "forced_response", "control.TimeResponseData", "Exact forced response",
-        ">>> resp = fotf.fotf('1/(s + 1)').forced_response([0.0, 1.0], [1.0, 1.0])\n"
-        ">>> resp.outputs.shape\n(2,)",
-    )
-    bode_plot = _routed(
-        "freqplot", "bode_plot", "control.ControlPlot", "Bode plot of the exact response",
-        ">>> fotf.fotf('1/(s^0.5 + 1)').bode_plot().axes.shape\n(2, 1)",
-    )
-    nyquist_plot = _routed(
-        "freqplot", "nyquist_plot", "control.ControlPlot", "Nyquist plot of the exact response",
-        ">>> len(fotf.fotf('1/(s^0.5 + 1)').nyquist_plot().lines)\n1",
-    )
-    nichols_plot = _routed(
-        "freqplot", "nichols_plot", "control.ControlPlot", "Nichols plot of the exact response",
-        ">>> len(fotf.fotf('1/(s^0.5 + 1)').nichols_plot().lines)\n1",
-    )
+    def step_response(self, *args: Any, **kwargs: Any) -> Any:
+        """Exact step response: :func:`fotf.step_response` (``G.step_response(...)``).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            Passed to :func:`fotf.step_response`.
+
+        Returns
+        -------
+        control.TimeResponseData
+            As :func:`fotf.step_response`.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> resp = fotf.fotf('1/(s + 1)').step_response([0.0, 1.0])
+        >>> round(float(resp.outputs[-1]), 3)
+        0.632
+        """
+        from .timeresp import step_response  # imported at call time (it imports fotf.core)
+
+        return step_response(self, *args, **kwargs)
+
+    def impulse_response(self, *args: Any, **kwargs: Any) -> Any:
+        """Exact impulse response: :func:`fotf.impulse_response` (``G.impulse_response(...)``).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            Passed to :func:`fotf.impulse_response`.
+
+        Returns
+        -------
+        control.TimeResponseData
+            As :func:`fotf.impulse_response`.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> resp = fotf.fotf('1/(s + 1)').impulse_response([0.5, 1.0])
+        >>> round(float(resp.outputs[-1]), 4)
+        0.3679
+        """
+        from .timeresp import impulse_response  # imported at call time (it imports fotf.core)
+
+        return impulse_response(self, *args, **kwargs)
+
+    def forced_response(self, *args: Any, **kwargs: Any) -> Any:
+        """Exact forced response: :func:`fotf.forced_response` (``G.forced_response(...)``).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            Passed to :func:`fotf.forced_response`.
+
+        Returns
+        -------
+        control.TimeResponseData
+            As :func:`fotf.forced_response`.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> resp = fotf.fotf('1/(s + 1)').forced_response([0.0, 1.0], [1.0, 1.0])
+        >>> resp.outputs.shape
+        (2,)
+        """
+        from .timeresp import forced_response  # imported at call time (it imports fotf.core)
+
+        return forced_response(self, *args, **kwargs)
+
+    def bode_plot(self, *args: Any, **kwargs: Any) -> Any:
+        """Bode plot of the exact response: :func:`fotf.bode_plot` (``G.bode_plot(...)``).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            Passed to :func:`fotf.bode_plot`.
+
+        Returns
+        -------
+        control.ControlPlot
+            As :func:`fotf.bode_plot`.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> fotf.fotf('1/(s^0.5 + 1)').bode_plot().axes.shape
+        (2, 1)
+        """
+        from .freqplot import bode_plot  # imported at call time (it imports fotf.core)
+
+        return bode_plot(self, *args, **kwargs)
+
+    def nyquist_plot(self, *args: Any, **kwargs: Any) -> Any:
+        """Nyquist plot of the exact response: :func:`fotf.nyquist_plot` (``G.nyquist_plot(...)``).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            Passed to :func:`fotf.nyquist_plot`.
+
+        Returns
+        -------
+        control.ControlPlot
+            As :func:`fotf.nyquist_plot`.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> len(fotf.fotf('1/(s^0.5 + 1)').nyquist_plot().lines)
+        1
+        """
+        from .freqplot import nyquist_plot  # imported at call time (it imports fotf.core)
+
+        return nyquist_plot(self, *args, **kwargs)
+
+    def nichols_plot(self, *args: Any, **kwargs: Any) -> Any:
+        """Nichols plot of the exact response: :func:`fotf.nichols_plot` (``G.nichols_plot(...)``).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            Passed to :func:`fotf.nichols_plot`.
+
+        Returns
+        -------
+        control.ControlPlot
+            As :func:`fotf.nichols_plot`.
+
+        Examples
+        --------
+        >>> import fotf
+        >>> len(fotf.fotf('1/(s^0.5 + 1)').nichols_plot().lines)
+        1
+        """
+        from .freqplot import nichols_plot  # imported at call time (it imports fotf.core)
+
+        return nichols_plot(self, *args, **kwargs)
 

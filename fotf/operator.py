@@ -74,11 +74,11 @@ Caputo derivative. For integrals (``alpha < 0``) both definitions coincide.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 from typing import Any
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import fft as sfft
@@ -97,7 +97,27 @@ _DIRECT_MAX = 128
 
 
 # ----------------------------------------------------------------- numba kernels
-@numba.njit(cache=True)
+def _njit_on_first_call(func: Any) -> Any:
+    """``numba.njit(cache=True)(func)``, compiled (and numba imported) at the first call.
+
+    Importing numba costs about 0.2 s; ``import fotf`` should not pay it for users
+    who never build a :class:`FractionalOperator`.
+    """
+    dispatcher = None
+
+    @functools.wraps(func)
+    def call(*args: Any) -> Any:
+        nonlocal dispatcher
+        if dispatcher is None:
+            import numba
+
+            dispatcher = numba.njit(cache=True)(func)
+        return dispatcher(*args)
+
+    return call
+
+
+@_njit_on_first_call
 def _near_step(w, zb, i, F, out):  # pragma: no cover - compiled
     """out[c] = F[i, c] + sum_{j<=i} w[j] zb[i-j, c]."""
     nc = zb.shape[1]
@@ -108,7 +128,7 @@ def _near_step(w, zb, i, F, out):  # pragma: no cover - compiled
         out[c] = acc
 
 
-@numba.njit(cache=True)
+@_njit_on_first_call
 def _near_step_scalar(w, zb, i, F):  # pragma: no cover - compiled
     """F[i, 0] + sum_{j<=i} w[j] zb[i-j, 0] for a scalar signal."""
     acc = F[i, 0]
@@ -117,7 +137,7 @@ def _near_step_scalar(w, zb, i, F):  # pragma: no cover - compiled
     return acc
 
 
-@numba.njit(cache=True)
+@_njit_on_first_call
 def _near_block(w, zb, F, out):  # pragma: no cover - compiled
     """out[i, c] = F[i, c] + sum_{j<=i} w[j] zb[i-j, c] for a whole block."""
     nb, nc = zb.shape
@@ -129,7 +149,7 @@ def _near_block(w, zb, F, out):  # pragma: no cover - compiled
             out[i, c] = acc
 
 
-@numba.njit(cache=True)
+@_njit_on_first_call
 def _foh_filter(E, g0, g1, res, gain, zprev, zcur, state, out):  # pragma: no cover
     """One step of the diagonal first-order-hold filter for every channel."""
     npol = E.shape[0]

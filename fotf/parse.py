@@ -280,10 +280,10 @@ class _Parser:
                 return self.delay_factor(arg, arg_pos)
             if tok.text in self.params:
                 return FOTF([self.params[tok.text]], [0.0], [1.0], [0.0])
-            named = f" and the parameters {', '.join(self.params)}" if self.params else ""
-            raise self.error(
-                f"unknown name {tok.text!r} (allowed: the variable 's', 'exp'{named})", tok.pos
-            )
+            allowed = "the variable 's' and 'exp'"
+            if self.params:
+                allowed = f"the variable 's', 'exp' and the parameters {', '.join(self.params)}"
+            raise self.error(f"unknown name {tok.text!r} (allowed: {allowed})", tok.pos)
         if tok.kind == "op" and tok.text == "(":
             self.nested(tok)
             value = self.expr()

@@ -31,9 +31,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._orders import _snap_orders
 from .config import get_default, register_default
 from .convert import as_fotf
-from .core import FOTF, _snap_orders
+from .core import FOTF
 
 __all__ = ["StabilityResult", "commensurate_order", "poles", "stability", "zeros"]
 

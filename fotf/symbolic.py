@@ -5,18 +5,23 @@ simple fractions within round-off (``0.1 + 0.2 -> 3/10``, ``1/3``) become exact
 sympy ``Rational`` numbers, so ``s**0.5`` is ``sqrt(s)`` and the expression can be
 manipulated exactly; other floats (``sqrt(2)`` as a double) stay ``Float`` with
 full precision.
+
+sympy is imported when a function here is first called (it costs about 0.3 s, and
+``import fotf`` should not).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import sympy
 
 from .convert import as_fotf
 from .core import FOTF
 from .stability import _rational
+
+if TYPE_CHECKING:  # pragma: no cover
+    import sympy
 
 __all__ = ["from_sympy", "to_sympy"]
 
@@ -31,6 +36,8 @@ def _number(x: float) -> sympy.Expr:
     matches it within 4 ulp (so ``0.1 + 0.2`` gives ``3/10`` and
     ``1/3.`` gives ``1/3``), or if its shortest decimal has at most 12 digits.
     """
+    import sympy
+
     x = float(x)
     if x.is_integer() and abs(x) < 2.0**53:
         return sympy.Integer(int(x))
@@ -45,6 +52,8 @@ def _number(x: float) -> sympy.Expr:
 
 
 def _pseudo_poly(coef: Any, orders: Any, s: sympy.Symbol) -> sympy.Expr:
+    import sympy
+
     return sympy.Add(
         *(_number(c) * s ** _number(o) for c, o in zip(coef, orders, strict=True))
     )
@@ -72,6 +81,8 @@ def to_sympy(G: Any, s: sympy.Symbol | None = None) -> sympy.Expr:
     >>> to_sympy(fotf("exp(-0.5*s)*2/(s^0.1 + 1)"))
     2*exp(-s/2)/(s**(1/10) + 1)
     """
+    import sympy
+
     G = as_fotf(G, "G")
     if s is None:
         s = sympy.Symbol("s")
@@ -120,6 +131,8 @@ def from_sympy(expr: Any, s: sympy.Symbol) -> FOTF:
     ---------
     s^0.5 + 1
     """
+    import sympy
+
     if not isinstance(s, sympy.Symbol):
         raise TypeError(f"s must be a sympy.Symbol, got {type(s).__name__}")
     expr = sympy.sympify(expr)
@@ -127,6 +140,8 @@ def from_sympy(expr: Any, s: sympy.Symbol) -> FOTF:
 
 
 def _build(e: sympy.Expr, s: sympy.Symbol, whole: sympy.Expr) -> FOTF:
+    import sympy
+
     if e == s:
         return FOTF([1.0], [1.0], [1.0], [0.0])
     if e.is_number:
