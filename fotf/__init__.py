@@ -7,7 +7,6 @@ norms on the exact frequency response, and turns itself into ordinary
 python-control systems through rational approximations.
 """
 
-from . import approx as _approx
 from .approx import (
     ApproximationErrorData,
     ApproximationInfo,
@@ -24,7 +23,7 @@ from .approx import (
     to_ss,
 )
 from .config import defaults, get_default, reset_defaults, set_defaults
-from .controllers import FOPID, PID, Controller
+from .controllers import FOPID, PID, TID, Controller, FOLeadLag, ParametricFOTF
 from .convert import as_fotf, fotf
 from .core import FOTF
 from .discretize import DiscretizationInfo, discretize, discretize_ss
@@ -46,11 +45,6 @@ from .parse import FOTFParseError, parse
 from .stability import StabilityResult, commensurate_order, poles, stability, zeros
 from .symbolic import from_sympy, to_sympy
 from .timeresp import forced_response, impulse_response, step_response
-
-# The approximation methods of FOTF live with the approximations (fotf/approx.py),
-# which import fotf.core; attaching them here avoids a circular import.
-FOTF.approx = _approx._approx_method
-FOTF.to_ss = _approx._to_ss_method
 
 __all__ = [
     # core
@@ -87,10 +81,13 @@ __all__ = [
     "ApproximationInfo",
     "DiscretizationInfo",
     "Controller",
+    "FOLeadLag",
     "FOPID",
     "PID",
+    "ParametricFOTF",
     "PolynomialFormWarning",
     "ZpkApproximation",
+    "TID",
     "approximate",
     "approximate_zpk",
     "approximation_error",

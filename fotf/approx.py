@@ -15,14 +15,13 @@ from __future__ import annotations
 from .approx_error import ApproximationErrorData, approximation_error
 from .approx_methods import (
     ApproximationInfo,
-    _oustaloup_frac,
     carlson,
     crone,
     matsuda,
     oustaloup,
     refined_oustaloup,
 )
-from .approx_realize import _approx_method, _to_ss_method, to_ss
+from .approx_realize import to_ss
 from .approx_system import (
     PolynomialFormWarning,
     ZpkApproximation,
@@ -46,5 +45,3 @@ __all__ = [
     "ApproximationInfo",
 ]
 
-# private names other packages still import from here (uam.paper, uam.realisations)
-_REEXPORTED = (_approx_method, _to_ss_method, _oustaloup_frac)

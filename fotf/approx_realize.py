@@ -9,9 +9,8 @@ import control
 import numpy as np
 from numpy.typing import NDArray
 
-from .approx_system import _fotf_zpk, _prepare, approximate
+from .approx_system import _fotf_zpk, _prepare
 from .approx_zpk import _symmetrise, _Zpk, _zpk
-from .core import FOTF
 
 __all__ = ["to_ss"]
 
@@ -178,77 +177,3 @@ def to_ss(
         G, method, band, order, pade_order, options
     )
     return _zpk_to_ss(_fotf_zpk(G, method, band, order, pade_order, options))
-
-
-def _approx_method(
-    self: FOTF,
-    method: str | None = None,
-    band: tuple[float, float] | None = None,
-    order: int | None = None,
-    pade_order: int | None = None,
-    **options: Any,
-) -> control.TransferFunction:
-    """Rational approximation of this FOTF (see :func:`fotf.approximate`).
-
-    Parameters
-    ----------
-    method : str, optional
-        See :func:`fotf.approximate`.
-    band : (float, float), optional
-        See :func:`fotf.approximate`.
-    order : int, optional
-        See :func:`fotf.approximate`.
-    pade_order : int, optional
-        See :func:`fotf.approximate`.
-    **options
-        See :func:`fotf.approximate`.
-
-    Returns
-    -------
-    control.TransferFunction
-        The approximation.
-
-    Examples
-    --------
-    >>> from fotf import FOTF
-    >>> FOTF([1.0], [0.5], [1.0], [0.0]).approx(order=2).poles().size
-    5
-    """
-    return approximate(self, method, band, order, pade_order, **options)
-
-
-def _to_ss_method(
-    self: FOTF,
-    method: str | None = None,
-    band: tuple[float, float] | None = None,
-    order: int | None = None,
-    pade_order: int | None = None,
-    **options: Any,
-) -> control.StateSpace:
-    """Well-conditioned StateSpace approximation (see :func:`fotf.to_ss`).
-
-    Parameters
-    ----------
-    method : str, optional
-        See :func:`fotf.to_ss`.
-    band : (float, float), optional
-        See :func:`fotf.to_ss`.
-    order : int, optional
-        See :func:`fotf.to_ss`.
-    pade_order : int, optional
-        See :func:`fotf.to_ss`.
-    **options
-        See :func:`fotf.to_ss`.
-
-    Returns
-    -------
-    control.StateSpace
-        The realisation.
-
-    Examples
-    --------
-    >>> from fotf import FOTF
-    >>> FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0]).to_ss(order=2).nstates
-    5
-    """
-    return to_ss(self, method, band, order, pade_order, **options)
