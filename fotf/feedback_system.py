@@ -235,10 +235,9 @@ class FeedbackSystem(FractionalLTI):
         if stable and self.relative_order() < 0:
             stable, count = False, None
             reason = f"not BIBO stable: improper (relative order {self.relative_order():g} < 0)"
-        nan = float("nan")
         return StabilityResult(
-            stable=stable, q=nan, roots_w=np.zeros(0, dtype=complex), critical_arg=nan,
-            min_margin=nan, reason=reason, method="argument principle", rhp_zeros=count,
+            stable=stable, q=None, roots_w=np.zeros(0, dtype=complex), critical_arg=None,
+            min_margin=None, reason=reason, method="argument principle", rhp_zeros=count,
         )
 
     def is_stable(self, boundary_tol: float | None = None) -> bool:

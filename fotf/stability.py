@@ -425,6 +425,17 @@ def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     with ``|arg w| >= q pi`` belong to other sheets and are not poles of ``G`` as
     evaluated on the principal branch (for ``q = 1`` every root is a pole).
 
+    Without a commensurate order within ``stability.max_degree`` (orders such as
+    ``sqrt(2)`` with ``tol`` small) the poles are located on the principal sheet
+    directly: the argument principle counts the zeros of the exact denominator in
+    the cut plane ``|arg s| < pi`` (:func:`fotf.winding.sector_zero_count`),
+    Newton's iteration on the exact pseudo-polynomial, started from the roots for
+    orders rounded to a coarser commensurate order, finds them, and the list is
+    returned only if it holds as many distinct roots as counted (each with a last
+    Newton correction below ``1e-10 max(1, |s|)``, so about 10 correct digits for a
+    simple root); otherwise, or with a zero on the negative real axis, ``ValueError``.
+    A pole at ``s = 0`` then appears once.
+
     Parameters
     ----------
     G : FOTF, control.TransferFunction or float
@@ -444,6 +455,8 @@ def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     array([], dtype=complex128)
     >>> poles(fotf("1/(s^0.5 - 1)"))       # w = 1 -> s = 1
     array([1.+0.j])
+    >>> poles(fotf("1/(s^1.4142135 + 2*s^0.5 + 1)")).round(6)    # no commensurate order
+    array([-2.275532-0.118818j, -2.275532+0.118818j])
     """
     G = _convert(G, "G")
     try:
@@ -497,16 +510,16 @@ class StabilityResult:
     stable : bool or None
         ``True`` if ``G`` is BIBO (asymptotically) stable, ``False`` if not,
         ``None`` if the test could not decide within its budget (`reason` says why).
-    q : float
-        Commensurate order used (``nan`` when the argument principle decided
+    q : float or None
+        Commensurate order used (``None`` when the argument principle decided
         without one).
     roots_w : ndarray of complex
         Roots of the denominator polynomial in ``w = s^q`` (empty without ``q``).
-    critical_arg : float
-        ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg`` (``nan``
+    critical_arg : float or None
+        ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg`` (``None``
         without ``q``).
-    min_margin : float
-        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots, ``nan``
+    min_margin : float or None
+        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots, ``None``
         without ``q``); negative means unstable.
     reason : str
         Plain-language explanation.
@@ -533,10 +546,10 @@ class StabilityResult:
     """
 
     stable: bool | None
-    q: float
+    q: float | None
     roots_w: NDArray[np.complex128] = field(repr=False)
-    critical_arg: float
-    min_margin: float
+    critical_arg: float | None
+    min_margin: float | None
     reason: str
     approximated: bool = False
     method: str = "matignon"
@@ -706,7 +719,6 @@ def stability(
 
 def _stability_by_winding(G: FOTF, boundary_tol: float, note: str) -> StabilityResult:
     """The argument-principle verdict on the exact denominator of `G`."""
-    nan = float("nan")
     empty = np.zeros(0, dtype=complex)
     shift = -min(0.0, float(G.num_orders.min())) if G.num.size else 0.0
     if shift > 0:
@@ -719,6 +731,6 @@ def _stability_by_winding(G: FOTF, boundary_tol: float, note: str) -> StabilityR
     else:
         stable, count, reason = winding_verdict(G.den, G.den_orders, None, boundary_tol)
     return StabilityResult(
-        stable=stable, q=nan, roots_w=empty, critical_arg=nan, min_margin=nan,
+        stable=stable, q=None, roots_w=empty, critical_arg=None, min_margin=None,
         reason=reason + note, method="argument principle", rhp_zeros=count,
     )

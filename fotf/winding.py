@@ -209,8 +209,8 @@ def _root_radius(terms: QuasiPolynomial) -> float:
     lo, hi = -50.0, 50.0
     while f(hi) < 0:
         hi *= 2
-        if hi > 1e5:
-            raise ValueError("the characteristic function's zeros exceed any representable radius")
+        if hi > 700:  # exp(700) ~ 1e304: no double-precision radius encloses the zeros
+            return math.inf
     if f(lo) >= 0:
         return math.exp(lo)
     for _ in range(200):
@@ -285,7 +285,23 @@ def sector_zero_count(
         )
     if theta > math.pi / 2 and np.any(terms.delays):
         raise ValueError("internal: a delay term is only bounded in the right half plane")
+    # the count does not change with a common factor: scale the largest |c_k| to one
+    with np.errstate(under="ignore"):
+        scaled = terms.coef / np.max(np.abs(terms.coef))
+    if np.any(np.abs(scaled) < np.finfo(float).tiny):
+        return SectorCount(
+            None, None, math.nan, 0,
+            "the coefficients of the characteristic function span more than the range "
+            f"of doubles ({np.min(np.abs(terms.coef)):g} to {np.max(np.abs(terms.coef)):g})",
+        )
+    terms = QuasiPolynomial(scaled, terms.orders, terms.delays)
     radius = _root_radius(terms)
+    if not math.isfinite(radius):
+        return SectorCount(
+            None, None, radius, 0,
+            "the zeros of the characteristic function may lie beyond |s| = 1e304 (its "
+            "coefficients span too many decades for a double-precision contour)",
+        )
     p0, mag0, err0 = terms.on_ray(np.array([0.0]), theta)
     if abs(p0[0]) <= max(err0[0], boundary_tol * mag0[0]):
         return SectorCount(None, 0.0, radius, 1, "a zero at s = 0")
@@ -316,6 +332,10 @@ def sector_zero_count(
             lead = terms.coef[0] * np.exp(1j * terms.orders[0] * theta) * radius ** terms.orders[0]
             one_eps = val[-1] / lead
             n_float = (theta * terms.orders[0] + float(np.angle(one_eps)) - delta) / math.pi
+            if not math.isfinite(n_float):
+                return SectorCount(
+                    None, None, radius, r.size, "the winding number is not finite (overflow)"
+                )
             n = round(n_float)
             # the rounding errors of the two end values and of arg(1 + eps)
             slack = 4 * (err[0] / abs(val[0]) + err[-1] / abs(val[-1])) / math.pi + 1e-9
