@@ -24,6 +24,9 @@ from .lti import FractionalLTI
 
 __all__ = ["FeedbackSystem"]
 
+#: most points of a non-uniform grid for forced_response (it forms all differences)
+_MAX_NONUNIFORM = 2000
+
 
 class FeedbackSystem(FractionalLTI):
     r"""Closed loop ``G / (1 - sign G H)`` of two FOTFs, kept as a structure.
@@ -419,8 +422,9 @@ class FeedbackSystem(FractionalLTI):
         changes ``dm_j``) gives ``y(t_i) = u_0 S(t_i - t_0) + sum_{j<i} dm_j R(t_i -
         t_j)`` with the exact step and ramp responses ``S``, ``R`` (each by
         :meth:`step_response`'s inversion): exact for piecewise-linear inputs, as
-        python-control interpolates them. At most ``timeresp.max_points`` distinct
-        time differences.
+        python-control interpolates them. On a uniform grid the sum is one
+        convolution; a non-uniform grid (all pairwise differences) is limited to 2000
+        points.
 
         Parameters
         ----------
@@ -456,20 +460,28 @@ class FeedbackSystem(FractionalLTI):
             raise ValueError("U must be finite")
         slopes = np.diff(u) / np.diff(t)
         dm = np.diff(np.concatenate([[0.0], slopes]))  # slope changes at t_0 .. t_{n-2}
-        diffs = t[:, None] - t[None, :-1]
-        mask = diffs > 0
-        uniq, inv = np.unique(np.round(diffs[mask], 12), return_inverse=True)
-        limit = int(get_default("timeresp.max_points"))
-        if uniq.size > limit:
-            raise ValueError(
-                f"forced_response needs the ramp response at {uniq.size} distinct time "
-                f"differences, above timeresp.max_points={limit} (fotf.config); use a "
-                "uniform grid"
-            )
-        ramp = self._invert(uniq, 2, "forced response") if uniq.size else uniq
-        contrib = np.zeros(diffs.shape)
-        contrib[mask] = ramp[inv]
-        y = contrib @ dm
+        step = np.diff(t)
+        if np.max(np.abs(step - step[0])) <= 1e-9 * step[0]:
+            # uniform grid: y_i = sum_j dm_j R((i - j) h), one convolution
+            from scipy.signal import fftconvolve
+
+            ramp = np.concatenate([[0.0], self._invert(step[0] * np.arange(1, t.size), 2,
+                                                       "forced response")])
+            y = fftconvolve(dm, ramp)[: t.size] if t.size > 1 else np.zeros(1)
+        else:
+            if t.size > _MAX_NONUNIFORM:
+                raise ValueError(
+                    f"forced_response on a non-uniform grid forms all {t.size}^2 time "
+                    f"differences; at most {_MAX_NONUNIFORM} points are accepted: use a "
+                    "uniform grid (any length up to timeresp.max_points)"
+                )
+            diffs = t[:, None] - t[None, :-1]
+            mask = diffs > 0
+            uniq, inv = np.unique(diffs[mask], return_inverse=True)
+            ramp = self._invert(uniq, 2, "forced response")
+            contrib = np.zeros(diffs.shape)
+            contrib[mask] = ramp[inv]
+            y = contrib @ dm
         if u[0] != 0.0:
             y = y + u[0] * self._invert(t - t[0], 1, "forced response")
         return control.TimeResponseData(

@@ -93,9 +93,10 @@ def test_fopdt_pi_step_response_against_the_method_of_steps():
     assert np.median(np.abs(y - ref)) < 1e-11
 
 
-def test_fopdt_pi_forced_response_against_the_method_of_steps():
+@pytest.mark.parametrize("grid", ["uniform", "graded"])
+def test_fopdt_pi_forced_response_against_the_method_of_steps(grid):
     T = _fopdt_loop()
-    t = np.linspace(0.0, 8.0, 33)
+    t = np.linspace(0.0, 8.0, 33) if grid == "uniform" else 8.0 * np.linspace(0, 1, 30) ** 1.5
     u = np.sin(t) + 0.5 * t  # interpolated linearly between the samples, as python-control
     y = T.forced_response(t, u).outputs
     ref_fn = _method_of_steps(8.0, lambda tt: float(np.interp(tt, t, u)))
