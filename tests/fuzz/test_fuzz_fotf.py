@@ -108,7 +108,13 @@ def test_arithmetic_and_interconnection(G, H, c):
         lambda: fotf.parallel(G, H),
     ):
         out = assert_clean(op, names=names, seconds=LIMIT)
-        if not out.raised:
+        if out.raised:
+            continue
+        if isinstance(out.value, fotf.FeedbackSystem):  # a loop with a delay (issue 18)
+            assert G.delay + H.delay > 0
+            _finite_fotf(out.value.G)
+            _finite_fotf(out.value.H)
+        else:
             _finite_fotf(out.value)
 
 
