@@ -228,13 +228,13 @@ class FeedbackSystem(FractionalLTI):
         >>> res.stable, res.rhp_zeros
         (False, 2)
         """
-        from .stability import StabilityResult, winding_verdict
+        from .stability import StabilityResult, _winding_verdict
 
         boundary_tol = float(get_default("stability.boundary_tol", boundary_tol))
         if not boundary_tol >= 0:
             raise ValueError(f"boundary_tol must be >= 0, got {boundary_tol}")
         coef, orders, delays = self._characteristic()
-        stable, count, reason = winding_verdict(coef, orders, delays, boundary_tol)
+        stable, count, reason = _winding_verdict(coef, orders, delays, boundary_tol)
         if stable and self.relative_order() < 0:
             stable, count = False, None
             reason = f"not BIBO stable: improper (relative order {self.relative_order():g} < 0)"

@@ -439,6 +439,38 @@ def invert_checked(
     of the Fourier series); within about ``1e-3`` of a kink (a jump of a
     derivative, at multiples of a delay) it grows to ``1e-7 .. 1e-6``, and the
     difference of the two orders is of the size of that error.
+
+    Parameters
+    ----------
+    F : callable
+        ``F(s)`` for a complex array ``s`` (shape kept), analytic in ``Re s > 0``.
+    tau : ndarray
+        Times ``> 0``.
+    scale : float
+        Size of the response (the tolerance is relative to ``max(1, scale)``).
+    what : str
+        Name of the quantity, for the error message.
+    tol : float, optional
+        Tolerance (default ``laplace.dehoog_tol``).
+
+    Returns
+    -------
+    ndarray
+        ``L^{-1}[F](tau)``.
+
+    Raises
+    ------
+    ValueError
+        If the two orders disagree by more than the tolerance (or overflow).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fotf.laplace import invert_checked
+    >>> t = np.array([0.5, 1.0, 2.0])
+    >>> y = invert_checked(lambda s: 1 / (s * (s + 1)), t, 1.0, "step of 1/(s+1)")
+    >>> bool(np.allclose(y, 1 - np.exp(-t), rtol=0, atol=1e-10))
+    True
     """
     tol = float(get_default("laplace.dehoog_tol", tol))
     low = np.empty(tau.shape)

@@ -566,7 +566,7 @@ class StabilityResult:
         return self.stable
 
 
-def winding_verdict(
+def _winding_verdict(
     coef: NDArray, orders: NDArray, delays: NDArray | None, boundary_tol: float
 ) -> tuple[bool | None, int | None, str]:
     """Stability of ``sum c_k s^o_k e^{-tau_k s}`` (orders >= 0) by the argument principle.
@@ -729,7 +729,7 @@ def _stability_by_winding(G: FOTF, boundary_tol: float, note: str) -> StabilityR
         stable, count = False, None
         reason = f"not BIBO stable: improper (relative order {G.relative_order():.6g} < 0)"
     else:
-        stable, count, reason = winding_verdict(G.den, G.den_orders, None, boundary_tol)
+        stable, count, reason = _winding_verdict(G.den, G.den_orders, None, boundary_tol)
     return StabilityResult(
         stable=stable, q=None, roots_w=empty, critical_arg=None, min_margin=None,
         reason=reason + note, method="argument principle", rhp_zeros=count,

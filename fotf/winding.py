@@ -127,7 +127,7 @@ class QuasiPolynomial:
             np.array([k[1] for k in keys]),
         )
 
-    def on_ray(self, r: NDArray, theta: float) -> tuple[NDArray, NDArray, NDArray]:
+    def _on_ray(self, r: NDArray, theta: float) -> tuple[NDArray, NDArray, NDArray]:
         """``P(r e^{j theta})``, the magnitude sum ``sum |c_k| r^o_k`` and the error bound."""
         out = np.zeros(r.shape, dtype=complex)
         mag = np.zeros(r.shape)
@@ -149,7 +149,7 @@ class QuasiPolynomial:
             err += abs(c) * size * (4.0 + o * np.abs(log_r) + tau * r + o)
         return out, mag, 16 * _EPS * err + 16 * _EPS * mag
 
-    def variation(self, a: NDArray, b: NDArray) -> NDArray:
+    def _variation(self, a: NDArray, b: NDArray) -> NDArray:
         """Bound on ``|P(r e^{j theta}) - P(a e^{j theta})|`` for ``r`` in ``[a, b]``."""
         out = np.zeros(a.shape)
         pos = a > 0
@@ -184,6 +184,15 @@ class SectorCount:
         Grid points used on the ray.
     reason : str
         Why the count is what it is (or why it is undecided).
+
+    Examples
+    --------
+    >>> import math
+    >>> from fotf.winding import QuasiPolynomial, sector_zero_count
+    >>> res = sector_zero_count(QuasiPolynomial.from_terms([1.0, 0.0, 4.0], [2.0, 1.0, 0.0]),
+    ...                         math.pi / 2, boundary_tol=1e-9)     # s^2 + 4: zeros +-2j
+    >>> res.count, round(res.boundary, 6)
+    (None, 2.0)
     """
 
     count: int | None
@@ -302,7 +311,7 @@ def sector_zero_count(
             "the zeros of the characteristic function may lie beyond |s| = 1e304 (its "
             "coefficients span too many decades for a double-precision contour)",
         )
-    p0, mag0, err0 = terms.on_ray(np.array([0.0]), theta)
+    p0, mag0, err0 = terms._on_ray(np.array([0.0]), theta)
     if abs(p0[0]) <= max(err0[0], boundary_tol * mag0[0]):
         return SectorCount(None, 0.0, radius, 1, "a zero at s = 0")
     decades = max(1.0, math.log10(radius) + 12)
@@ -314,7 +323,7 @@ def sector_zero_count(
                 f"certifying the winding needs more than stability.winding_max_points="
                 f"{max_points} grid points (fotf.config); raise the limit",
             )
-        val, mag, err = terms.on_ray(r, theta)
+        val, mag, err = terms._on_ray(r, theta)
         near = np.abs(val) <= np.maximum(err, boundary_tol * mag)
         if np.any(near):
             k = int(np.argmin(np.abs(val) / np.where(mag > 0, mag, 1.0)))
@@ -324,7 +333,7 @@ def sector_zero_count(
                 f"(|P| = {abs(val[k]):.3g}, at most boundary_tol={boundary_tol:g} of the "
                 "size of its terms)",
             )
-        bound = terms.variation(r[:-1], r[1:])
+        bound = terms._variation(r[:-1], r[1:])
         bad = bound >= np.abs(val[:-1]) - err[:-1]
         if not np.any(bad):
             inc = np.angle(val[1:] / val[:-1])
