@@ -385,7 +385,10 @@ class FeedbackSystem(FractionalLTI):
     def impulse_response(self, timepts: ArrayLike) -> control.TimeResponseData:
         """Impulse response by numerical Laplace inversion of the exact closed loop.
 
-        As :meth:`step_response`, for ``T(s)``; needs a strictly proper loop.
+        As :meth:`step_response`, for ``T(s)``; needs a strictly proper loop. Where
+        the impulse response jumps (a loop of relative order 1 feeds the jump at the
+        forward delay back after each loop delay) the Fourier-type inversion cannot
+        be accurate, and the error check refuses times at or next to the jump.
 
         Parameters
         ----------

@@ -567,6 +567,18 @@ def _response(
     order: int | None,
     approx_options: dict[str, Any] | None,
 ) -> control.TimeResponseData:
+    from .feedback_system import FeedbackSystem
+
+    if isinstance(G, FeedbackSystem):  # a loop with a delay: its exact inversion
+        if method not in ("auto", "laplace") or order is not None or approx_options:
+            raise ValueError(
+                "a FeedbackSystem (a loop with a delay) has one method, its Laplace "
+                f"inversion: method must be 'auto' or 'laplace', got {method!r} (and no "
+                "order or approx_options)"
+            )
+        if kind == "forced":
+            return G.forced_response(timepts, U)
+        return G.step_response(timepts) if kind == "step" else G.impulse_response(timepts)
     sys = _as_system(G)
     t = _check_timepts(timepts)
     method = _check_method(method, kind, sys, t)

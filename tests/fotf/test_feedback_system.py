@@ -210,3 +210,25 @@ def test_fotf_stability_dispatches_to_the_loop():
     T = fotf.feedback(fotf.fotf("2*exp(-s)/s"))
     res = fotf.stability(T)
     assert res.stable is False and res.rhp_zeros == 2 and res.method == "argument principle"
+
+
+def test_fotf_time_response_functions_take_the_loop():
+    T = _fopdt_loop()
+    t = np.linspace(0.0, 5.0, 11)
+    assert np.array_equal(fotf.step_response(T, t).outputs, T.step_response(t).outputs)
+    # the impulse response jumps at t = 1 (the jump at the dead time 0.5, fed back):
+    # a Fourier-type inversion cannot be accurate there, and says so
+    with pytest.raises(ValueError, match=r"does not reach its tolerance .* t = 0.5 after"):
+        T.impulse_response(t)
+    ti = np.array([0.3, 0.7, 1.3, 1.7, 2.2, 3.3])
+    h = fotf.impulse_response(T, ti).outputs
+    assert np.array_equal(h, T.impulse_response(ti).outputs)
+    # the impulse response is the derivative of the step response (away from the jumps)
+    d = 1e-4
+    slope = (T.step_response(ti + d).outputs - T.step_response(ti - d).outputs) / (2 * d)
+    assert np.allclose(h, slope, rtol=0, atol=1e-6)
+    u = np.cos(t)
+    assert np.array_equal(fotf.forced_response(T, t, u).outputs,
+                          T.forced_response(t, u).outputs)
+    with pytest.raises(ValueError, match="method must be 'auto' or 'laplace', got 'flmm'"):
+        fotf.step_response(T, t, method="flmm")
