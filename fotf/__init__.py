@@ -39,6 +39,7 @@ from .interconnect import feedback, parallel, series
 from .laplace import inverse_laplace_response
 from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
 from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
+from .norms import norm
 from .operator import FractionalOperator
 from .parse import FOTFParseError, fotf, parse
 from .stability import StabilityResult, commensurate_order, poles, stability, zeros
@@ -70,6 +71,7 @@ __all__ = [
     "bandwidth",
     "h2_norm",
     "hinf_norm",
+    "norm",
     "margin",
     "stability_margins",
     # frequency responses and plots (python-control's, on exact responses)

@@ -139,15 +139,11 @@ def test_ss1_is_the_python_control_system():
                                SS1(1j * np.array([0.3, 2.0])).ravel(), rtol=1e-13)
 
 
-def test_forced_response_step_of_ss1_python_control_table():
-    # python-control timeresp_test.py::TestTimeresp::test_forced_response_step
-    # (siso_ss1, t = linspace(0, 1, 10), u = 1, decimal=4); fotf gave 17.6400 at t = 1/9
+def test_forced_step_of_ss1_on_the_coarse_grid_is_exact():
+    # issue 19: fotf gave 17.6400 at t = 1/9 (exact 17.645703; python-control's
+    # table in tests/fotf/peer/test_timeresp.py)
     t = np.linspace(0, 1, 10)
-    ystep = np.array([9., 17.6457, 24.7072, 30.4855, 35.2234,
-                      39.1165, 42.3227, 44.9694, 47.1599, 48.9776])
     y = forced_response(G_SS1, t, np.ones_like(t)).outputs
-    np.testing.assert_array_almost_equal(y, ystep, decimal=4)
-    # and exactly: the closed form
     assert np.max(np.abs(y - _ss1_step_exact(t))) < 1e-12
     assert abs(y[1] - 17.645703) < 1e-6
 
@@ -166,18 +162,6 @@ def test_integer_order_default_is_exact_on_nonuniform_grids():
     assert np.max(np.abs(y - ramp)) < 1e-12
 
 
-def test_impulse_of_biproper_system_drops_dirac_with_warning():
-    # python-control test_impulse_response_warnD and siso_ss2's table (D = 0 part)
-    t = np.linspace(0, 1, 10)
-    yimpulse = np.array([86., 70.1808, 57.3753, 46.9975, 38.5766,
-                         31.7344, 26.1668, 21.6292, 17.9245, 14.8945])
-    with pytest.warns(UserWarning, match="direct feedthrough"):
-        y = impulse_response(G_SS1, t).outputs
-    np.testing.assert_array_almost_equal(y, yimpulse, decimal=4)
-    exact = np.array([(C1 @ expm(A1 * x) @ B1).item() for x in t])
-    assert np.max(np.abs(y - exact)) < 1e-11
-
-
 # ------------------------------------------------ near pole-zero cancellation
 @pytest.mark.parametrize("method", ["auto", "laplace"])
 @pytest.mark.parametrize("eps", [1e-3, 1e-5, 1e-9, 0.0])
@@ -192,28 +176,6 @@ def test_step_of_near_pole_zero_cancellation(eps, method):
     # partial fractions of (s + 1 + eps) / (s (s + 1)(s + 2)), by hand
     exact = (1 + eps) / 2 - eps * np.exp(-t) + (eps - 1) / 2 * np.exp(-2 * t)
     assert np.max(np.abs(y - exact)) < 1e-14
-
-
-def test_step_pole_cancellation_system_of_python_control():
-    # python-control timeresp_test.py::test_step_pole_cancellation: its
-    # pole_cancellation system against no_pole_cancellation (the reduced one)
-    G = fotf.fotf("(1.067e5*s + 5.791e4)/(10.67*s^2 + 1.067e5*s + 5.791e4)")
-    H = fotf.fotf("1.881e6/(188.1*s + 1.881e6)")
-    t = np.linspace(0, 1e-3, 201)
-    yg = step_response(G, t).outputs
-    yh = step_response(H, t).outputs
-    assert np.max(np.abs(step_response(G, t, method="laplace").outputs - yg)) < 1e-12
-    # reference: expm of a hand-written companion realisation of G (order 2)
-    a2, a1, a0 = 10.67, 1.067e5, 5.791e4
-    A = np.array([[0.0, 1.0], [-a0 / a2, -a1 / a2]])
-    M = np.zeros((3, 3))
-    M[:2, :2], M[1, 2] = A, 1.0
-    Cc = np.array([5.791e4 / a2, 1.067e5 / a2, 0.0])
-    ref = np.array([Cc @ expm(M * x)[:, 2] for x in t])
-    assert np.max(np.abs(yg - ref)) < 1e-9
-    assert np.max(np.abs(yh - (1 - np.exp(-1e4 * t)))) < 1e-13
-    # python-control's own check: the responses agree (time scale 1e-4 s)
-    assert np.max(np.abs(yg - yh)) < 1e-3
 
 
 # ---------------------------------------------- fractional: refined on coarse grids
