@@ -23,7 +23,7 @@ from scipy.linalg import expm
 from scipy.special import erfcx
 
 import fotf
-from fotf import FOTF, forced_response, impulse_response, step_response
+from fotf import FOTF, forced_response, step_response
 
 HALF = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])  # 1 / (s^0.5 + 1)
 

@@ -7,6 +7,7 @@ import pytest
 
 import fotf
 
+
 def test_norm_1st_order_stable_system():
     # sysnorm_test.py::test_norm_1st_order_stable_system (MATLAB values, np.allclose)
     G1 = fotf.fotf("1/(s+1)")
