@@ -43,6 +43,7 @@ from .norms import norm
 from .operator import FractionalOperator
 from .parse import FOTFParseError, fotf, parse
 from .stability import StabilityResult, commensurate_order, poles, stability, zeros
+from .stepinfo import step_info
 from .symbolic import from_sympy, to_sympy
 from .timeresp import forced_response, impulse_response, step_response
 
@@ -107,6 +108,7 @@ __all__ = [
     "mittag_leffler",
     "mittag_leffler_derivative",
     "solve_fde",
+    "step_info",
     "step_response",
     # defaults
     "defaults",

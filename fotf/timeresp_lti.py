@@ -74,15 +74,21 @@ def _state_space(z: _Zpk, what: str) -> tuple[NDArray, NDArray, NDArray, float]:
 def _propagate(M: NDArray, x0: NDArray, ts: NDArray[np.float64]) -> NDArray:
     """States ``expm(M t_k) x0`` for increasing ``t_k >= 0`` (one exponential per step size)."""
     out = np.empty((ts.size, x0.size))
-    cache: dict[float, NDArray] = {}
+    steps = np.diff(ts)
     x = expm(M * ts[0]) @ x0 if ts[0] != 0 else x0.copy()
     out[0] = x
+    if steps.size and np.ptp(steps) <= 1e-12 * steps.mean():  # a uniform grid
+        P = expm(M * steps.mean())
+        for k in range(1, ts.size):
+            x = P @ x
+            out[k] = x
+        return out
+    cache: dict[float, NDArray] = {}
     for k in range(1, ts.size):
-        h = float(ts[k] - ts[k - 1])
-        key = round(h, 15)
-        P = cache.get(key)
+        h = float(steps[k - 1])
+        P = cache.get(h)
         if P is None:
-            P = cache[key] = expm(M * h)
+            P = cache[h] = expm(M * h)
         x = P @ x
         out[k] = x
     return out
@@ -142,12 +148,13 @@ def lti_forced(
     x = np.zeros(n)
     out = np.empty(t.size)
     out[0] = 0.0
+    hbar = float(t[-1] - t[0]) / (t.size - 1) if t.size > 1 else 0.0
     for k in range(1, t.size):
         h = float(t[k] - t[k - 1])
-        key = round(h, 15)
+        key = hbar if abs(h - hbar) <= 1e-12 * hbar else h  # one exponential if uniform
         blocks = cache.get(key)
         if blocks is None:
-            E = expm(M * h)
+            E = expm(M * key)
             blocks = cache[key] = (E[:n, :n], E[:n, n], E[:n, n + 1])
         P, G1, G2 = blocks
         x = P @ x + G1 * u[k - 1] + G2 * (u[k] - u[k - 1]) / h
