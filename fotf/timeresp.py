@@ -612,6 +612,34 @@ def _refined_grid(
         m, prev = 2 * m, cur
 
 
+def _without_feedthrough(G: FOTF) -> FOTF:
+    """`G` minus its direct feedthrough ``D = G(inf)`` (warned), if it is biproper.
+
+    python-control's convention for impulse responses: ``D delta(t)`` is left out
+    with a warning. ``G - D = (B - D A) / A``; the leading terms of ``B`` and
+    ``D A`` cancel exactly (they are dropped, not subtracted).
+    """
+    if G.is_zero() or G.relative_order() != 0:
+        return G
+    d = float(G.num[0] / G.den[0])
+    warnings.warn(
+        f"G has direct feedthrough (D = {d:.6g}): its impulse response contains "
+        "D delta(t), which is left out (as in control.impulse_response)",
+        UserWarning,
+        stacklevel=4,
+    )
+    terms: dict[float, float] = {}
+    for c, o in zip(G.num[1:], G.num_orders[1:], strict=True):
+        terms[float(o)] = terms.get(float(o), 0.0) + float(c)
+    for c, o in zip(G.den[1:], G.den_orders[1:], strict=True):
+        terms[float(o)] = terms.get(float(o), 0.0) - d * float(c)
+    kept = sorted(((o, c) for o, c in terms.items() if c != 0.0), reverse=True)
+    if not kept:
+        return FOTF([0.0], [0.0], [1.0], [0.0], delay=G.delay)
+    return FOTF([c for _, c in kept], [o for o, _ in kept], G.den, G.den_orders,
+                delay=G.delay)
+
+
 def _response(
     G: Any,
     timepts: ArrayLike,
@@ -624,6 +652,8 @@ def _response(
     sys = _as_system(G)
     t = _check_timepts(timepts)
     auto_grid = False
+    if kind == "impulse" and method == "auto" and not _is_rational(sys):
+        sys = _without_feedthrough(sys)
     if method == "auto" and order is None:
         method = _check_method(method, kind, sys, t)
         auto_grid = method == "flmm"

@@ -23,7 +23,7 @@ from scipy.linalg import expm
 from scipy.special import erfcx
 
 import fotf
-from fotf import FOTF, forced_response, step_response
+from fotf import FOTF, forced_response, impulse_response, step_response
 
 HALF = FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0])  # 1 / (s^0.5 + 1)
 
@@ -210,3 +210,18 @@ def test_fractional_rtol_is_a_default_and_refinement_has_a_budget():
             forced_response(HALF, t, np.ones_like(t))
     finally:
         fotf.reset_defaults()
+
+
+def test_impulse_of_biproper_fractional_system_drops_dirac_with_warning():
+    # python-control's convention (control.impulse_response warns and leaves out
+    # D delta(t)), for a fractional G: (s^0.5 + 2)/(s^0.5 + 1) = 1 + 1/(s^0.5 + 1),
+    # whose regular part is 1/sqrt(pi t) - erfcx(sqrt t)
+    t = np.linspace(0.25, 4, 16)
+    with pytest.warns(UserWarning, match=r"direct feedthrough \(D = 1\)"):
+        r = impulse_response(fotf.fotf("(s^0.5 + 2)/(s^0.5 + 1)"), t)
+    exact = 1 / np.sqrt(np.pi * t) - erfcx(np.sqrt(t))
+    assert np.max(np.abs(r.outputs - exact)) < 1e-12
+    # the grid methods still refuse the Dirac part when asked for explicitly
+    with pytest.raises(ValueError, match="Dirac"):
+        impulse_response(fotf.fotf("(s^0.5 + 2)/(s^0.5 + 1)"), np.linspace(0, 1, 11),
+                         method="flmm")
