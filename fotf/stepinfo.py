@@ -12,6 +12,7 @@ from scipy.optimize import brentq, minimize_scalar
 from .config import get_default, register_default
 from .core import FOTF
 from .margins import _as_fotf
+from .timegrid import settled_horizon
 from .timeresp import step_response
 
 __all__ = ["step_info"]
@@ -19,8 +20,6 @@ __all__ = ["step_info"]
 #: samples of the exact response per search interval of step_info (the crossings
 #: and extrema found on them are then refined on the exact response)
 register_default("stepinfo.points", 2000)
-#: most doublings of the time horizon while looking for the settled response
-_MAX_DOUBLINGS = 80
 
 
 def _nan_info(peak: float = math.inf) -> dict[str, float]:
@@ -42,20 +41,6 @@ def _response(G: FOTF) -> Any:
         return out[np.searchsorted(grid, t)]
 
     return y
-
-
-def _horizon(y: Any, yfinal: float, threshold: float, npts: int) -> float:
-    """Smallest ``T = 1e-6 * 2^k`` with the response within threshold/4 on ``[T/2, T]``."""
-    T = 1e-6
-    for _ in range(_MAX_DOUBLINGS):
-        t = np.linspace(T / 2, T, max(npts // 10, 50))
-        if np.all(np.abs(y(t) / yfinal - 1) < threshold / 4):
-            return T
-        T *= 2
-    raise ValueError(
-        f"step_info: the step response does not settle within {T:g} s (to "
-        f"SettlingTimeThreshold/4 of the DC gain {yfinal:g}); give timepts"
-    )
 
 
 def _first_crossing(y: Any, t: NDArray, v: NDArray, level: float, sgn: float) -> float:
@@ -175,7 +160,8 @@ def step_info(
     y = _response(G)
     if timepts is None:
         # the horizon is where the response has settled to its DC gain
-        T = _horizon(y, dc if math.isfinite(dc) and dc != 0 else inf_value, thr, npts)
+        yfinal = dc if math.isfinite(dc) and dc != 0 else inf_value
+        T = settled_horizon(y, yfinal, thr / 4, max(npts // 10, 50))
     else:
         T = float(np.max(np.atleast_1d(np.asarray(timepts, dtype=float))))
         if not (math.isfinite(T) and T > 0):

@@ -72,6 +72,7 @@ from .core import FOTF, _from_transfer_function, _undelayed
 from .laplace import _check_timepts as _check_times
 from .laplace import inverse_laplace_response
 from .stability import _commensurate
+from .timegrid import default_timepts
 from .timeresp_lti import _is_rational, _rational_zpk, check_finite, lti_forced, lti_step_impulse
 from .weights import lubich_weights
 
@@ -612,6 +613,37 @@ def _refined_grid(
         m, prev = 2 * m, cur
 
 
+def _timepts(
+    G: Any, kind: str, timepts: Any, timepts_num: Any, T: Any, T_num: Any
+) -> NDArray[np.float64]:
+    """The time points of a step/impulse response: given, or the default grid.
+
+    ``T`` and ``T_num`` are python-control's legacy names of `timepts` and
+    `timepts_num`. A scalar is the final time of the default grid.
+    """
+    if T is not None:
+        if timepts is not None:
+            raise TypeError("timepts and its legacy name T both given")
+        timepts = T
+    if T_num is not None:
+        if timepts_num is not None:
+            raise TypeError("timepts_num and its legacy name T_num both given")
+        timepts_num = T_num
+    if timepts is not None and np.ndim(timepts) > 0:
+        if timepts_num is not None:
+            raise ValueError(
+                "timepts_num (T_num) applies to the default grid only (timepts None or "
+                f"a final time), got {np.size(timepts)} timepts as well"
+            )
+        return timepts
+    tfinal = None if timepts is None else float(timepts)
+
+    def exact_step(sys: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.asarray(_response(sys, t, "step", None, "auto", None, None).outputs)
+
+    return default_timepts(_as_system(G), kind, tfinal, timepts_num, exact_step)
+
+
 def _without_feedthrough(G: FOTF) -> FOTF:
     """`G` minus its direct feedthrough ``D = G(inf)`` (warned), if it is biproper.
 
@@ -706,10 +738,14 @@ def _response(
 # ---------------------------------------------------------------- public API
 def step_response(
     G: Any,
-    timepts: ArrayLike,
+    timepts: ArrayLike | float | None = None,
     method: str = "auto",
     order: int | None = None,
     approx_options: dict[str, Any] | None = None,
+    *,
+    timepts_num: int | None = None,
+    T: ArrayLike | float | None = None,  # noqa: N803 (python-control's legacy name)
+    T_num: int | None = None,  # noqa: N803
 ) -> control.TimeResponseData:
     r"""Step response of a fractional transfer function.
 
@@ -718,9 +754,12 @@ def step_response(
     G : FOTF
         The system (a FOPID or anything with ``to_fotf()`` is converted; a SISO
         continuous :class:`control.TransferFunction` too).
-    timepts : array_like
+    timepts : array_like or float, optional
         Times ``>= 0``, increasing; uniform and starting at 0 for ``"flmm"`` and
         ``"gl"``; at most ``"timeresp.max_points"`` (2e6, :mod:`fotf.config`) points.
+        Default (``None``) or a final time (a float): python-control's default grid
+        for a rational `G`, else ``"timeresp.default_num"`` points up to where the
+        exact step response has settled (see :mod:`fotf.timegrid`).
     method : {"auto", "lti", "flmm", "gl", "laplace", "approx"}, optional
         See the module docstring; ``"auto"`` is ``"lti"`` for a proper rational
         `G`, else ``"laplace"`` where the inversion applies, else ``"flmm"``
@@ -730,6 +769,10 @@ def step_response(
     approx_options : dict, optional
         Keyword arguments for :func:`fotf.approximate` (``"approx"`` only; the
         default approximation method is ``"oustaloup"``).
+    timepts_num : int, optional
+        Number of points of the default grid.
+    T, T_num : optional
+        python-control's legacy names of `timepts` and `timepts_num`.
 
     Returns
     -------
@@ -779,15 +822,20 @@ def step_response(
     >>> bool(np.max(np.abs(r.outputs - (1 - erfcx(np.sqrt(t))))) < 1e-8)
     True
     """
+    timepts = _timepts(G, "step", timepts, timepts_num, T, T_num)
     return _response(G, timepts, "step", None, method, order, approx_options)
 
 
 def impulse_response(
     G: Any,
-    timepts: ArrayLike,
+    timepts: ArrayLike | float | None = None,
     method: str = "auto",
     order: int | None = None,
     approx_options: dict[str, Any] | None = None,
+    *,
+    timepts_num: int | None = None,
+    T: ArrayLike | float | None = None,  # noqa: N803 (python-control's legacy name)
+    T_num: int | None = None,  # noqa: N803
 ) -> control.TimeResponseData:
     r"""Impulse response of a strictly proper fractional transfer function.
 
@@ -796,9 +844,10 @@ def impulse_response(
     G : FOTF
         The system; a relative order ``<= 0`` (a Dirac component) raises
         ``ValueError`` for the grid methods.
-    timepts : array_like
+    timepts : array_like or float, optional
         Times ``>= 0``, increasing; uniform and starting at 0 for grid methods; at
-        most ``"timeresp.max_points"`` points.
+        most ``"timeresp.max_points"`` points. Default or a final time: as for
+        :func:`step_response`.
     method : {"auto", "lti", "flmm", "gl", "laplace", "approx"}, optional
         ``"auto"`` is ``"lti"`` for a proper rational `G`, else ``"laplace"``
         where the inversion applies, else ``"flmm"`` refined to
@@ -807,6 +856,10 @@ def impulse_response(
         Order of the ``"flmm"`` method (default 3).
     approx_options : dict, optional
         Keyword arguments for :func:`fotf.approximate` (``"approx"`` only).
+    timepts_num : int, optional
+        Number of points of the default grid.
+    T, T_num : optional
+        python-control's legacy names of `timepts` and `timepts_num`.
 
     Returns
     -------
@@ -825,6 +878,7 @@ def impulse_response(
     >>> bool(np.max(np.abs(r.outputs - np.exp(-t))) < 1e-6)
     True
     """
+    timepts = _timepts(G, "impulse", timepts, timepts_num, T, T_num)
     return _response(G, timepts, "impulse", None, method, order, approx_options)
 
 

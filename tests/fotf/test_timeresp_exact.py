@@ -225,3 +225,21 @@ def test_impulse_of_biproper_fractional_system_drops_dirac_with_warning():
     with pytest.raises(ValueError, match="Dirac"):
         impulse_response(fotf.fotf("(s^0.5 + 2)/(s^0.5 + 1)"), np.linspace(0, 1, 11),
                          method="flmm")
+
+
+def test_default_grid_of_a_fractional_system_reaches_its_settling():
+    # 1/(s^0.5 + 1): y = 1 - erfcx(sqrt t) settles algebraically; the default horizon
+    # is the first 1e-6 * 2^k after whose half y stays within 0.5 % of the DC gain
+    r = step_response(HALF)
+    T = r.time[-1]
+    assert r.time.size == 1000 and r.time[0] == 0.0
+    settled = 1 - (1 - erfcx(np.sqrt(np.linspace(T / 2, T, 400))))
+    assert np.all(settled < 0.005)
+    assert not np.all(1 - (1 - erfcx(np.sqrt(np.linspace(T / 4, T / 2, 400)))) < 0.005)
+    assert np.max(np.abs(r.outputs - (1 - erfcx(np.sqrt(r.time))))) < 1e-12
+    with pytest.raises(TypeError, match="legacy name T both given"):
+        step_response(HALF, [0.0, 1.0], T=[0.0, 1.0])
+    with pytest.raises(ValueError, match="default grid only"):
+        step_response(HALF, [0.0, 1.0], timepts_num=5)
+    with pytest.raises(ValueError, match="DC gain is inf"):
+        step_response(fotf.fotf("1/s^0.5"))

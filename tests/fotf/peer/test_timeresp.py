@@ -97,3 +97,30 @@ def test_step_pole_cancellation():
     t = np.linspace(0, 1e-3, 201)
     np.testing.assert_allclose(step_response(G, t).outputs, step_response(H, t).outputs,
                                atol=1e-3)
+
+
+@pytest.mark.parametrize("tfsys, tfinal", [(control.tf(1, [1, .5]), 13.81551),
+                                           (control.tf(1, [1, .5, 0]), 25)])
+def test_auto_generated_time_vector_tfinal(tfsys, tfinal):
+    # timeresp_test.py::TestTimeresp::test_auto_generated_time_vector_tfinal
+    # (continuous cases): a pole at 0.5 simulates for 13.81551 s, with a pole at 0
+    # as well for 25 s (rtol 1e-4)
+    G = fotf.FOTF([1.0], [0.0], np.asarray(tfsys.den[0][0], float),
+                  np.arange(len(tfsys.den[0][0]))[::-1].astype(float))
+    t = step_response(G).time
+    np.testing.assert_allclose(t[-1], tfinal, rtol=1e-4)
+    assert t[0] == 0.0 and np.all(np.diff(t) > 0)
+
+
+@pytest.mark.parametrize("fun", [step_response, impulse_response])
+def test_default_timevector_functions_c(fun):
+    # timeresp_test.py::TestTimeresp::test_default_timevector_functions_c
+    G = fotf.fotf("1/(s^2 + 0.5*s)")
+    assert len(fun(G, T_num=10).time) == 10  # the legacy names T_num, T
+    assert len(fun(G, timepts_num=10).time) == 10
+    t = fun(G, T=100.0).time
+    np.testing.assert_allclose(t[-1], 100.0, atol=0.5 * np.diff(t).max())
+    # python-control's own grid, point for point
+    ref = (control.step_response if fun is step_response else control.impulse_response)(
+        control.tf(1, [1, 0.5, 0]))
+    np.testing.assert_allclose(fun(G).time, ref.time, rtol=1e-12)
