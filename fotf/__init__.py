@@ -25,6 +25,7 @@ from .approx import (
 )
 from .config import defaults, get_default, reset_defaults, set_defaults
 from .core import FOTF
+from .crossings import phase_crossover_frequencies
 from .discretize import DiscretizationInfo, discretize, discretize_ss
 from .fde import FDEResult, solve_fde
 from .fopid import FOPID
@@ -74,6 +75,7 @@ __all__ = [
     "hinf_norm",
     "norm",
     "margin",
+    "phase_crossover_frequencies",
     "stability_margins",
     # frequency responses and plots (python-control's, on exact responses)
     "bode_plot",

@@ -397,7 +397,8 @@ def _gain_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
     return np.sort(np.array(roots, dtype=float))
 
 
-def _phase_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
+def _real_axis_crossings(G: FOTF, w: NDArray, L: NDArray) -> list[tuple[float, complex]]:
+    """``(omega, G(j omega))`` where ``Im G(j omega) = 0`` (either sign), ``omega > 0``."""
     with np.errstate(invalid="ignore", divide="ignore"):
         f = L.imag / np.abs(L)
     f[~np.isfinite(L) | (L == 0)] = np.nan
@@ -413,9 +414,12 @@ def _phase_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
         val = complex(G(1j * root))
         # a jump of the phase (zero or pole on the axis) is not a crossing
         if np.isfinite(val) and val != 0 and abs(val.imag) <= 1e-6 * abs(val):
-            if val.real < 0:
-                found.append(root)
-    out = sorted(found)
+            found.append((root, val))
+    return found
+
+
+def _phase_crossings(G: FOTF, w: NDArray, L: NDArray) -> NDArray:
+    out = sorted(root for root, val in _real_axis_crossings(G, w, L) if val.real < 0)
     # the crossing at omega = 0 counted by python-control: L(0) real and <= 0
     L0 = complex(G(0.0))
     if np.isfinite(L0) and L0.real <= 0 and not G.is_zero():
