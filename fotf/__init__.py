@@ -26,6 +26,7 @@ from .config import defaults, get_default, reset_defaults, set_defaults
 from .controllers import FOPID, PID, TID, Controller, FOLeadLag, ParametricFOTF
 from .convert import as_fotf, fotf
 from .core import FOTF
+from .crossings import phase_crossover_frequencies
 from .discretize import DiscretizationInfo, discretize, discretize_ss
 from .fde import FDEResult, solve_fde
 from .feedback_system import FeedbackSystem
@@ -40,9 +41,11 @@ from .interconnect import feedback, parallel, series
 from .laplace import inverse_laplace_response
 from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
 from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
+from .norms import norm
 from .operator import FractionalOperator
 from .parse import FOTFParseError, parse
 from .stability import StabilityResult, commensurate_order, poles, stability, zeros
+from .stepinfo import step_info
 from .symbolic import from_sympy, to_sympy
 from .timeresp import forced_response, impulse_response, step_response
 
@@ -68,7 +71,9 @@ __all__ = [
     "bandwidth",
     "h2_norm",
     "hinf_norm",
+    "norm",
     "margin",
+    "phase_crossover_frequencies",
     "stability_margins",
     # frequency responses and plots (python-control's, on exact responses)
     "bode_plot",
@@ -108,6 +113,7 @@ __all__ = [
     "mittag_leffler",
     "mittag_leffler_derivative",
     "solve_fde",
+    "step_info",
     "step_response",
     # defaults
     "defaults",
