@@ -76,6 +76,8 @@ from .solvers import OK, OVERFLOW, SINGULAR, SOLVERS, STATE_LIMIT, TABLEAUX, Gri
 from .trajectory import Trajectory
 
 register_default("uam.simulate.max_bytes", 2.0**31)
+#: smallest step: the kernels divide by powers of dt (dt^2 underflows below ~1e-154)
+register_default("uam.simulate.min_dt", 1e-12)
 
 __all__ = ["SimulationDivergedError", "SimulationResult", "simulate", "simulate_batch"]
 
@@ -511,7 +513,7 @@ def simulate_batch(
     t_final : float
         Horizon in s, an integer multiple of `dt`.
     dt : float
-        Step in s.
+        Step in s, at least ``uam.simulate.min_dt`` (1e-12, a fotf.config knob).
     solver : {"euler", "heun", "bogacki-shampine", "rk4"}, default "rk4"
         See :func:`simulate`.
     q0 : array_like, optional
@@ -565,6 +567,11 @@ def simulate_batch(
         )
     t_final = _positive_real(t_final, "t_final")
     dt = _positive_real(dt, "dt")
+    min_dt = float(get_default("uam.simulate.min_dt"))
+    if dt < min_dt:
+        raise ValueError(
+            f"dt must be at least {min_dt:g} s (the knob fotf.config 'uam.simulate.min_dt'; "
+            f"the integrators divide by powers of dt), got dt={dt!r}")
     spec = _stack_specs(controllers)
     exact = spec["i_kind"] == EXACT or spec["d_kind"] == EXACT
     lag = velocity_lag is not None

@@ -732,3 +732,10 @@ def test_bad_null_task(kwargs, exc, match):
         PIDController(1, 0, 0, **kwargs)
     with pytest.raises(exc, match=match):
         FOPIDController(1, 0, 1, 0.5, 0.5, **kwargs)
+
+
+@pytest.mark.parametrize("dt", [5e-324, 1e-200, 9.9e-13])
+def test_subnormal_step_is_refused_naming_dt(model, dt):
+    # issue 21: dt = t_final = 5e-324 raised ZeroDivisionError inside the kernel
+    with pytest.raises(ValueError, match=r"dt must be at least .*uam\.simulate\.min_dt"):
+        simulate(model, PIDController(1, 0, 0), helix(), dt, dt)
