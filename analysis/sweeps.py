@@ -22,9 +22,10 @@ import inspect
 import itertools
 import math
 import numbers
+import pickle
 import sys
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import Executor, Future, wait
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
@@ -252,6 +253,14 @@ def sweep(
             points[i], i, _frame(rows),
         ) from exc
 
+    if isinstance(executor, ProcessPoolExecutor):
+        try:
+            pickle.dumps(function)
+        except Exception as exc:  # noqa: BLE001 - any pickling failure, re-raised as SweepError
+            bar.close()
+            fail(0, TypeError(f"function {getattr(function, '__qualname__', function)!r} "
+                              "cannot be pickled for a ProcessPoolExecutor (define it at "
+                              f"module level, not as a lambda or local function): {exc}"))
     with bar:
         if executor is None:
             for i, point in enumerate(points):
@@ -287,10 +296,14 @@ def sweep(
                     other.cancel()
                 # keep what the chunks still running finish: nothing computed is lost
                 for other in pending:
-                    if not other.cancelled():
+                    if other.cancelled():
+                        continue
+                    try:
                         results, _ = other.result()
-                        for k, out in enumerate(results):
-                            rows[futures[other] + k] = _row(points[futures[other] + k], out)
+                    except Exception:  # noqa: BLE001 - this chunk failed too; the first is reported
+                        continue
+                    for k, out in enumerate(results):
+                        rows[futures[other] + k] = _row(points[futures[other] + k], out)
                 fail(*failure)
     return _frame(rows)
 

@@ -18,3 +18,8 @@ def fails_at_three(a):
 def pid_of(a):
     """The worker process that ran the task."""
     return {"pid": os.getpid()}
+
+
+def unpicklable_result_at_three(a):
+    """A result that cannot travel back from a worker process for a == 3."""
+    return {"sq": a * a, "extra": (lambda: a) if a == 3 else 0}

@@ -98,3 +98,25 @@ def test_chunked_tasks_keep_the_rows_before_the_failure():
     assert part.loc[[0, 1], "sq"].tolist() == [1, 4]
     with pytest.raises(ValueError, match="chunksize must be"):
         sweep(affine, {"a": [1], "b": [1]}, ThreadPoolExecutor(1), chunksize=0)
+
+
+# --- issue 21: a process pool and an unpicklable function or result: SweepError, rows kept ---
+
+
+def test_lambda_on_a_process_pool_is_a_sweep_error():
+    with ProcessPoolExecutor(2) as ex:
+        with pytest.raises(SweepError, match="cannot be pickled") as info:
+            sweep(lambda a: {"x": a}, {"a": [1, 2, 3]}, ex, progress=False)
+    assert info.value.partial.empty and info.value.index == 0
+
+
+def test_unpicklable_result_keeps_the_other_rows():
+    from tests.analysis.sweep_tasks import unpicklable_result_at_three
+
+    with ProcessPoolExecutor(2) as ex:
+        with pytest.raises(SweepError) as info:
+            sweep(unpicklable_result_at_three, {"a": [1, 2, 3, 4, 5]}, ex, progress=False,
+                  chunksize=1)
+    part = info.value.partial
+    assert 2 not in part.index  # the point whose result could not come back
+    assert len(part) >= 1 and all(part.loc[i, "sq"] == (i + 1) ** 2 for i in part.index)
