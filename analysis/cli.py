@@ -219,33 +219,47 @@ def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
         yield pool
 
 
-def _tuning_kind(args: argparse.Namespace) -> str:
-    """The controller family tuned: ``pid`` or ``fopid`` around the paper's plant."""
-    from .paper_runs import fotf_plant
+def _tuning_target(args: argparse.Namespace) -> Any:
+    """What tune and sweep work on: the paper's ``"pid"``/``"fopid"``, or a Loop.
 
-    spec = args.controller or "fopid"
-    kind = spec.partition(":")[0].strip().lower()
-    if kind not in ("pid", "fopid"):
-        raise UsageError(f"--controller: tune and sweep take the families pid and fopid, "
-                         f"got {kind!r}")
-    if args.plant is not None:
-        import fotf
+    A bare family name without ``--plant`` is the paper's per-axis loop (variants and
+    the simulation apply); a bare family with ``--plant`` is that controller from the
+    paper's values around the plant; a full SPEC is that controller, its values the
+    starting point (or the fixed values of a sweep).
+    """
+    from .loop import Loop
+    from .paper_runs import paper_loop
 
-        if fotf.fotf(args.plant) != fotf_plant():
-            raise UsageError(
-                f"--plant {args.plant!r}: tune and sweep work on the paper's plant 1/s only "
-                "in this version (analysis.tune(loop) for any plant is not merged yet)"
-            )
-    return kind
+    spec = (args.controller or "fopid").strip()
+    family = spec.lower()
+    if family in ("pid", "fopid") and args.plant is None:
+        return family
+    try:
+        if family in ("pid", "fopid"):
+            return paper_loop(family, plant=args.plant)
+        from .loopspec import FAMILIES
+
+        if family in FAMILIES:
+            raise ValueError(f"--controller {spec!r}: give the {family} parameters as a "
+                             f"SPEC ({family}:key=value,...), the starting point")
+        from .loopspec import parse_controller
+        from .paper_runs import PAPER_PLANT
+
+        return Loop(PAPER_PLANT if args.plant is None else args.plant,
+                    parse_controller(spec))
+    except (TypeError, ValueError) as err:
+        raise UsageError(str(err)) from None
 
 
-def objective_point(kind: str, objective_name: str, evaluate: str, variant: str,
+def objective_point(loop: Any, objective_name: str, evaluate: str, variant: str,
                     **params: float) -> dict[str, Any]:
     """One sweep point: the objective (per axis for a simulation) and stability.
 
     Parameters
     ----------
-    kind, objective_name, evaluate, variant : str
+    loop : analysis.Loop or {"pid", "fopid"}
+        As for :func:`analysis.objectives.objective`.
+    objective_name, evaluate, variant : str
         As for :func:`analysis.objectives.objective`.
     **params : float
         Controller parameters.
@@ -267,7 +281,7 @@ def objective_point(kind: str, objective_name: str, evaluate: str, variant: str,
     from .objectives import UnstableLoopError, objective
 
     try:
-        value = objective(kind, params, objective_name, evaluate, variant)
+        value = objective(loop, params, objective_name, evaluate, variant)
     except (UnstableLoopError, SimulationDivergedError):
         value, stable = math.nan, False
     else:
@@ -287,21 +301,31 @@ def _write(args: argparse.Namespace, table: Any) -> None:
         print(f"wrote {write_table(table, args.out)}")
 
 
-def _check_tuning_input(kind: str, args: argparse.Namespace) -> None:
+def _check_tuning_input(target: Any, args: argparse.Namespace) -> None:
+    """Bounds, constraints and grid values refused before any work (a usage error)."""
     from .constraints import check_constraints
     from .objectives import check_params
+
+    def check(name: str, value: float) -> None:
+        if isinstance(target, str):
+            check_params(target, {name: value})
+        else:
+            target.with_params(**{name: value})  # names and the class's ranges
 
     try:
         for name, (lo, hi) in getattr(args, "bounds", []):
             if lo > hi:
                 raise ValueError(f"--bounds {name}={lo:g}:{hi:g}: the lower bound is above "
                                  "the upper")
-            check_params(kind, {name: lo})
-            check_params(kind, {name: hi})
+            check(name, lo)
+            check(name, hi)
         check_constraints(dict(getattr(args, "constraint", [])))
         for name, values in getattr(args, "grid", []):
             for value in values:
-                check_params(kind, {name: value})
+                check(name, value)
+        if not isinstance(target, str) and (args.evaluate != "loop" or args.variant != "exact"):
+            raise ValueError("--evaluate simulation and --variant are the paper's UAM: use "
+                             "--controller pid or fopid without --plant")
     except (TypeError, ValueError) as err:
         raise UsageError(str(err)) from None
 
@@ -311,16 +335,17 @@ def _run_tune(args: argparse.Namespace) -> int:
 
     from .tuning import tune
 
-    kind = _tuning_kind(args)
-    _check_tuning_input(kind, args)
+    target = _tuning_target(args)
+    _check_tuning_input(target, args)
     with _executor(args) as ex:  # from here on a failure is a computation error
-        res = tune(kind, args.objective, args.evaluate, args.variant, args.strategy,
+        res = tune(target, args.objective, args.evaluate, args.variant, args.strategy,
                    bounds=dict(args.bounds), constraints=dict(args.constraint),
                    seed=args.seed, progress=not args.no_progress, executor=ex,
                    maxiter=args.maxiter, popsize=args.popsize)
     print(res)
-    paper_p = {k: paper.GAINS[k] for k in res.params}
-    print("  paper: " + ", ".join(f"{k} = {v:g}" for k, v in paper_p.items()))
+    if isinstance(target, str):  # the paper's loop: its parameters beside the result
+        paper_p = {k: paper.GAINS[k] for k in res.params}
+        print("  paper: " + ", ".join(f"{k} = {v:g}" for k, v in paper_p.items()))
     _write(args, res.history)
     return 0
 
@@ -330,9 +355,9 @@ def _run_sweep(args: argparse.Namespace) -> int:
 
     if not args.grid:
         raise UsageError("give at least one --grid NAME=VALUES")
-    kind = _tuning_kind(args)
-    _check_tuning_input(kind, args)
-    func = functools.partial(objective_point, kind, args.objective, args.evaluate,
+    target = _tuning_target(args)
+    _check_tuning_input(target, args)
+    func = functools.partial(objective_point, target, args.objective, args.evaluate,
                              args.variant)
     try:
         with _executor(args) as ex:
@@ -555,9 +580,10 @@ def build_parser() -> argparse.ArgumentParser:
                      help="add the paper's tuning and robustness studies (slower)")
 
     tun = add("tune", _run_tune, help="tune a PID/FOPID for ISE, IAE, ITAE or ITSE",
-              description="Tune the controller (differential evolution, then "
-              "Nelder-Mead) and print the result beside the paper's parameters.")
-    _loop_options(tun, False, "fopid; a bare family name pid or fopid is accepted", True)
+              description="Tune the loop's controller (differential evolution, then "
+              "Nelder-Mead) for any plant; for the paper's loop, beside its parameters.")
+    _loop_options(tun, False, "fopid: the paper's per-axis loop; a bare pid or fopid with "
+                  "--plant starts from the paper's values", True)
     _tuning_options(tun)
     tun.add_argument("--strategy", choices=STRATEGIES, default="sequential")
     tun.add_argument("--bounds", action="append", default=[], type=_assignment("LO:HI"),
@@ -570,8 +596,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     swp = add("sweep", _run_sweep, help="sweep the objective over a grid of parameters",
               description="Evaluate the objective on the Cartesian product of --grid "
-              "values (other parameters are the paper's).")
-    _loop_options(swp, False, "fopid; a bare family name pid or fopid is accepted", True)
+              "values (other parameters: the SPEC's, or the paper's).")
+    _loop_options(swp, False, "fopid: the paper's per-axis loop; a SPEC gives the values "
+                  "of the parameters not swept", True)
     _tuning_options(swp)
     swp.add_argument("--grid", action="append", default=[], type=_assignment("VALUES"),
                      help="NAME=a,b,c or NAME=start:stop:count; repeatable")

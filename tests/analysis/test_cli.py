@@ -162,7 +162,7 @@ def test_sweep_and_tune_subcommands(tmp_path, capsys):
     ["tune", "--bounds", "kp=3:1"],
     ["tune", "--constraint", "phase=45"],
     ["sweep", "--grid", "foo=1"],
-    ["sweep", "--grid", "lam=0.1,2"],
+    ["sweep", "--grid", "lam=0.1,2.5"],
     ["sweep"],
 ])
 def test_tune_and_sweep_errors_are_usage_errors(argv, capsys):
@@ -205,7 +205,6 @@ def test_a_computation_error_is_one_line_without_usage(capsys, monkeypatch):
 
 @pytest.mark.parametrize("argv,match", [
     (["tune", "--controller", "lqr"], "family must be one of"),
-    (["tune", "--controller", "tid:kt=1,n=2"], "tune and sweep take the families pid and fopid"),
     (["report", "--plant", "1/(s+"], "argument --plant"),
     (["report", "--plant", "0"], "is zero"),
     (["report", "--controller", "fotf:K/(s+1);K=1,q=1"], "has no parameter q"),
@@ -232,3 +231,30 @@ def test_report_of_a_users_loop_has_only_the_loop_sections(tmp_path, capsys):
     assert "Per-axis" not in text and "(paper)" not in text and "Table 1" not in text
     summary = text.split("## Contents")[0]
     assert "stable (PM" in summary and "certified (lmi)" in summary
+
+
+def test_tune_a_users_plant_under_a_phase_margin(capsys):
+    assert cli.main(["tune", "--plant", "1/(s^0.5 + 1)", "--controller", "pid",
+                     "--constraint", "pm=60", "--maxiter", "3", "--popsize", "4",
+                     "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "paper:" not in out  # not the paper's loop
+    pm = out.split("constraints: pm = ")[1].split()[0]
+    assert float(pm) >= 60
+
+
+@pytest.mark.parametrize("argv,match", [
+    (["tune", "--plant", "1/(s+1)", "--controller", "pid:kp=1", "--bounds", "kq=1:2"],
+     "kq not a parameter"),
+    (["tune", "--plant", "1/(s+1)", "--controller", "pid:kp=1", "--evaluate", "simulation"],
+     "the paper's UAM"),
+    (["tune", "--controller", "tid"], "give the tid parameters as a SPEC"),
+    (["sweep", "--controller", "fopid:kp=1,lam=0.5,mu=0.5", "--plant", "1/(s+1)",
+      "--grid", "mu=3"], "mu"),
+])
+def test_tune_and_sweep_bad_loop_input_is_a_usage_error(argv, match, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "usage:" in err and match in err
