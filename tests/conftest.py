@@ -1,7 +1,15 @@
-"""Shared fixtures: close figures, and check that no test leaves defaults changed."""
+"""Shared fixtures: close figures, check that no test leaves defaults changed, and
+the full report built once per run (``full_report``).
+
+A test that takes ``full_report`` is marked ``slow`` (``make quick`` leaves it out):
+building the report is the suite's longest single step; so is every test of the
+fuzz suite (tests/fuzz). The simulator's kernels are
+loaded once per run by the repository's conftest.py (``compiled_kernels``).
+"""
 
 import copy
 import os
+from pathlib import Path
 
 import matplotlib
 
@@ -39,3 +47,21 @@ def _defaults_unchanged():
 def _close_figures():
     yield
     plt.close("all")
+
+
+_FUZZ = Path(__file__).resolve().parent / "fuzz"  # the fuzz suite: slow as a whole
+
+
+@pytest.fixture(scope="session")
+def full_report(tmp_path_factory):
+    """The ReportResult of one ``fopid-uam report`` run with the defaults, shared."""
+    from tests.analysis.report_run import run_report
+
+    return run_report(tmp_path_factory.mktemp("full_report"))
+
+
+@pytest.hookimpl(tryfirst=True)  # before -m "not slow" deselects
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if "full_report" in getattr(item, "fixturenames", ()) or _FUZZ in item.path.parents:
+            item.add_marker(pytest.mark.slow)

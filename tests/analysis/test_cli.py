@@ -11,6 +11,7 @@ from analysis import cli
 from analysis.report import Section
 
 
+@pytest.mark.slow  # a new process importing the whole package
 def test_console_script_help():
     exe = shutil.which("fopid-uam") or shutil.which("fopid-uam", path=sys.prefix + "/bin")
     assert exe is not None, "the fopid-uam console script is not installed"
@@ -126,6 +127,7 @@ def test_every_subcommand_accepts_debug():
     assert parser.parse_args(["table1"]).debug is False
 
 
+@pytest.mark.slow  # a new process importing the whole package
 def test_console_script_prints_no_traceback(tmp_path):
     exe = shutil.which("fopid-uam") or shutil.which("fopid-uam", path=sys.prefix + "/bin")
     blocker = tmp_path / "a_file"

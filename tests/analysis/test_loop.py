@@ -21,6 +21,7 @@ from analysis.loop import (
     markdown_table,
 )
 from analysis.sections import loop_section, stability_section
+from tests.analysis.report_run import section as report_section
 
 KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
 
@@ -210,11 +211,12 @@ def test_plots_draw_on_given_axes():
     assert nyq.figure is fig2
 
 
-def test_section_builder(tmp_path, fopid_brute):
-    sec = loop_section.build(tmp_path)
+def test_section_builder(full_report, fopid_brute):
+    # the sections as the report of the whole suite built them (tests/conftest.py)
+    sec = report_section(full_report, loop_section.TITLE)
     assert sec.title == "Per-axis loop: exact frequency analysis"
     for name in ("bode.png", "nyquist.png"):
-        path = tmp_path / name
+        path = full_report.markdown.parent / name
         assert path.is_file() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert f"]({name})" in sec.markdown
     # numbers computed independently (brute force / closed form) appear in the text
@@ -226,7 +228,7 @@ def test_section_builder(tmp_path, fopid_brute):
     assert f"| {fmt_angle(pm)} | {fmt_value(wgc)} |" in sec.markdown
     assert f"| {fmt_value(1 / (1 + KD))} (at ∞) |" in sec.markdown  # PID Ms
     # the verdicts are in the stability section
-    stab = stability_section.build(tmp_path).markdown
+    stab = report_section(full_report, stability_section.TITLE).markdown
     assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in stab
     assert "2 s^2 + 3 s + 0.1" in stab
     assert stab.count("**stable**") == 2

@@ -4,6 +4,7 @@ import re
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 import scipy.linalg
 
 from analysis.cli import REPORT_SECTIONS
@@ -23,6 +24,7 @@ class _Run:
         self.pid = SimpleNamespace(t=t, e=np.stack([e, e, e], axis=1))
 
 
+@pytest.mark.slow  # the whole Lyapunov section: audit, certificates, figure
 def test_section_builds_figure_and_tables(tmp_path, monkeypatch):
     from analysis import paper_runs
 

@@ -1,6 +1,7 @@
 """The generated report, read back as a reader's browser would: parse index.html.
 
-One full ``fopid-uam report`` run (module fixture) is parsed with the standard
+One full ``fopid-uam report`` run (the session fixture ``full_report``, shared with
+the other tests that read the report) is parsed with the standard
 library's :mod:`html.parser` (no extra dependency) and checked against the sections
 the run returned: every section heading with its anchor, every figure embedded as
 the bytes of its PNG, every Markdown table row rendered as a table row, and every
@@ -18,7 +19,7 @@ from pathlib import Path
 import pytest
 
 from analysis import cli
-from analysis.report import write_report
+from tests.analysis.report_run import run_report as _run
 
 
 class _Page(HTMLParser):
@@ -109,28 +110,6 @@ def _markdown_tables(text: str) -> list[list[list[str]]]:
     return tables
 
 
-def _run(out: Path, *extra: str):
-    results = []
-
-    def capture(outdir, builders, **kw):
-        res = write_report(outdir, builders, **kw)
-        results.append(res)
-        return res
-
-    mp = pytest.MonkeyPatch()
-    mp.setattr("analysis.report.write_report", capture)
-    try:
-        assert cli.main(["report", "--out", str(out), *extra]) == 0
-    finally:
-        mp.undo()
-    return results[0]
-
-
-@pytest.fixture(scope="module")
-def full_report(tmp_path_factory):
-    return _run(tmp_path_factory.mktemp("report"))
-
-
 def test_every_section_is_a_heading_with_its_anchor(full_report):
     page = _parse(full_report.html)
     titles = [s.title for s in full_report.sections]
@@ -204,6 +183,7 @@ def test_second_run_gives_identical_markdown_and_figures(full_report, tmp_path):
         assert b"Software" not in (tmp_path / name).read_bytes()[:200]
 
 
+@pytest.mark.slow  # a report of its own (three sections)
 def test_user_given_controllers_and_plant(tmp_path, monkeypatch):
     monkeypatch.setattr(cli, "REPORT_SECTIONS", cli.REPORT_SECTIONS[:3])
     res = _run(

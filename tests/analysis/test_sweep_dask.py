@@ -10,6 +10,8 @@ from analysis import sweep
 from analysis.studies import _ise_point
 from tests.analysis.sweep_tasks import pid_of
 
+pytestmark = pytest.mark.slow  # starts a LocalCluster of worker processes
+
 
 @pytest.fixture(scope="module")
 def client():

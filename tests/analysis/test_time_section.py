@@ -9,8 +9,10 @@ import pytest
 from analysis.loopspec import make_loops
 from analysis.sections import time_section
 from analysis.sections.time_section import step_metrics
+from tests.analysis.report_run import section as report_section
 
 
+@pytest.mark.slow  # python-control's step response on 300001 points
 def test_step_metrics_of_an_underdamped_second_order_system():
     zeta, wn = 0.3, 2.0
     t = np.linspace(0, 30, 300001)
@@ -30,8 +32,8 @@ def test_unsettled_response_and_bad_final_value():
         step_metrics(t, t, 0.0)
 
 
-def test_pid_step_matches_python_control_on_the_rational_loop(tmp_path):
-    sec = time_section.build(tmp_path)
+def test_pid_step_matches_python_control_on_the_rational_loop(full_report):
+    sec = report_section(full_report, time_section.TITLE)  # the suite's report (conftest)
     # T = (s^2 + 3 s + 0.1)/(2 s^2 + 3 s + 0.1), simulated by python-control
     t = np.linspace(0, time_section.HORIZON, 600001)
     y = control.step_response(control.tf([1, 3, 0.1], [2, 3, 0.1]), t).outputs

@@ -103,6 +103,7 @@ INTEGRATOR = (np.zeros((1, 1)), np.ones((1, 1)), np.ones((1, 1)), np.zeros((1, 1
 IDENTITY = (np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)))
 
 
+@pytest.mark.slow  # the reference is a plain-Python ode3 loop over 6000 steps
 @pytest.mark.parametrize("solver", list(TABLEAUX))
 @pytest.mark.parametrize("controller", ["pid", "fopid"])
 def test_derivative_block_matches_scalar_loop(controller, solver):

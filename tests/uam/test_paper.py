@@ -339,12 +339,11 @@ def test_bad_input_surfaces():
 
 
 # ----------------------------------------------------------- report section
-def test_report_section_builds(tmp_path, simulink):
-    from analysis.report import write_report
-    from analysis.sections.uam_section import build
+def test_report_section_builds(full_report, simulink):
+    from tests.analysis.report_run import section as report_section
 
-    res = write_report(tmp_path, [build])
-    (section,) = res.sections
+    res = full_report  # the report of the whole suite (tests/conftest.py)
+    section = report_section(res, "Reproducing the paper's Table 1")
     assert [p.name for p in section.figures] == ["fig6.png", "fig7.png", "fig8.png"]
     for p in section.figures:
         assert p.read_bytes()[:4] == b"\x89PNG" and f"]({p.name})" in section.markdown
