@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import runpy
 import sys
@@ -104,12 +105,38 @@ sphinx_gallery_conf = {
 }
 
 
+# docs/scripts/*.py write the pages' figures and tables into _static/generated. A
+# script reruns only when its inputs changed: its own text, the packages' sources or
+# benchmarks/results.json (a hash of them is kept next to its outputs), so that a
+# build with nothing changed does not recompute minutes of figures, and Sphinx does
+# not see new files and re-read the pages that include them. FOPID_DOCS_RERUN=1
+# reruns every script; deleting docs/_static/generated does too.
+_GENERATED = HERE / "_static" / "generated"
+
+
+def _sources_digest() -> bytes:
+    """Hash of what every script reads: the packages' modules and the benchmark run."""
+    root = HERE.parent
+    digest = hashlib.sha256()
+    files = [p for pkg in ("fotf", "uam", "analysis") for p in sorted((root / pkg).rglob("*.py"))]
+    for path in [*files, root / "benchmarks" / "results.json"]:
+        digest.update(str(path.relative_to(root)).encode())
+        digest.update(path.read_bytes())
+    return digest.digest()
+
+
 def _run_figure_scripts(app) -> None:  # noqa: ANN001
-    """Run every ``docs/scripts/*.py``: they write figures and tables for the pages."""
-    out = HERE / "_static" / "generated"
-    out.mkdir(parents=True, exist_ok=True)
+    """Run the ``docs/scripts/*.py`` whose inputs changed since their last run."""
+    _GENERATED.mkdir(parents=True, exist_ok=True)
+    common = _sources_digest()
     for script in sorted((HERE / "scripts").glob("*.py")):
+        key = hashlib.sha256(common + script.read_bytes()).hexdigest()
+        stamp = _GENERATED / f".{script.stem}.sha256"
+        if (os.environ.get("FOPID_DOCS_RERUN") != "1" and stamp.is_file()
+                and stamp.read_text() == key):
+            continue
         runpy.run_path(str(script), run_name="__main__")
+        stamp.write_text(key)
 
 
 def setup(app):  # noqa: ANN001, ANN201
