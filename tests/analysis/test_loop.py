@@ -22,6 +22,7 @@ from analysis.loop import (
 from analysis.paper_runs import paper_loop
 from analysis.sections import loop_section, stability_section
 from fotf import FOPID
+from tests.analysis.report_run import section as report_section
 
 KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
 
@@ -169,11 +170,12 @@ def test_plots_draw_on_given_axes():
     assert nyq.figure is fig2
 
 
-def test_section_builder(tmp_path, fopid_brute):
-    sec = loop_section.build(tmp_path)
+def test_section_builder(full_report, fopid_brute):
+    # the sections as the report of the whole suite built them (tests/conftest.py)
+    sec = report_section(full_report, "Per-axis loop of the UAM: " + loop_section.TITLE)
     assert sec.title == "Per-axis loop of the UAM: exact frequency analysis"
     for name in ("bode.png", "nyquist.png"):
-        path = tmp_path / name
+        path = full_report.markdown.parent / name
         assert path.is_file() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert f"]({name})" in sec.markdown
     # numbers computed independently (brute force / closed form) appear in the text
@@ -190,7 +192,7 @@ def test_section_builder(tmp_path, fopid_brute):
     assert f"PID: Ms = {fmt_value(1 / (1 + KD))} (at ∞), distance {fmt_value(1 + KD)} to -1" \
         in note
     # the verdicts are in the stability section
-    stab = stability_section.build(tmp_path).markdown
+    stab = report_section(full_report, stability_section.TITLE).markdown
     assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in stab
     assert "2 s^2 + 3 s + 0.1" in stab
     assert stab.count("**stable**") == 2
