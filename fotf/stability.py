@@ -355,7 +355,10 @@ def _newton(coef: NDArray, orders: NDArray, s: NDArray) -> tuple[NDArray, NDArra
 def _located_roots(coef: NDArray, orders: NDArray, what: str) -> NDArray[np.complex128]:
     """All zeros of ``sum c_k s^o_k`` on the principal sheet, found and certified complete.
 
-    The number of zeros in the cut plane ``|arg s| < pi`` is counted by the argument
+    If these orders alone have an exact commensurate order within
+    ``stability.max_degree`` (only the other polynomial of ``G`` spoiled it) the
+    roots are those of the polynomial in ``w = s^q`` as in :func:`poles`. Otherwise
+    the number of zeros in the cut plane ``|arg s| < pi`` is counted by the argument
     principle (:func:`fotf.winding.sector_zero_count` with ``theta = pi``); starting
     points come from the roots of polynomials in ``w = s^q`` for orders rounded to
     multiples of a coarser commensurate order, polished by Newton's iteration on the
@@ -367,6 +370,13 @@ def _located_roots(coef: NDArray, orders: NDArray, what: str) -> NDArray[np.comp
     low = float(np.min(orders))
     orders = orders - low
     origin = np.zeros(1 if low > 0 else 0, dtype=complex)
+    try:  # this polynomial alone may have a commensurate order (the other one not)
+        own = _commensurate(orders, None, None)
+    except _DegreeError:
+        own = None
+    if own is not None and not own.approximated:
+        c, p = _sparse_poly(coef, orders, 0.0, own.q)
+        return np.sort_complex(np.concatenate([_map_to_s(_roots(c, p, what), own.q), origin]))
     terms = QuasiPolynomial.from_terms(coef, orders)
     total = sector_zero_count(terms, math.pi, boundary_tol=1e-12)
     if total.count is None:

@@ -160,3 +160,9 @@ def test_polynomial_counts_against_numpy_roots(seed):
             assert res.count == (coef.size - 1 if not on_cut else None)
         else:
             assert res.count == expected
+
+
+def test_zeros_without_a_commensurate_order():
+    G = fotf.fotf(f"(s^{A}+2*s^0.5+2)/(s^2+3*s+2)")
+    assert np.allclose(G.zeros(), _mp_roots(2.0, 2.0), rtol=1e-12, atol=0)
+    assert np.allclose(np.sort(G.poles().real), [-2.0, -1.0], rtol=1e-12)
