@@ -630,7 +630,7 @@ def _timepts(
     def exact_step(sys: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.asarray(_response(sys, t, "step", None, "auto", None, None).outputs)
 
-    return default_timepts(_as_system(G), kind, tfinal, timepts_num, exact_step)
+    return default_timepts(as_fotf(G, "G"), kind, tfinal, timepts_num, exact_step)
 
 
 def _without_feedthrough(G: FOTF) -> FOTF:
