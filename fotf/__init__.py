@@ -27,6 +27,7 @@ from .config import defaults, get_default, reset_defaults, set_defaults
 from .core import FOTF
 from .crossings import phase_crossover_frequencies
 from .discretize import DiscretizationInfo, discretize, discretize_ss
+from .diskmargin import disk_margins
 from .fde import FDEResult, solve_fde
 from .fopid import FOPID
 from .freqplot import (
@@ -71,6 +72,7 @@ __all__ = [
     "zeros",
     # frequency
     "bandwidth",
+    "disk_margins",
     "h2_norm",
     "hinf_norm",
     "norm",

@@ -49,3 +49,44 @@ def test_phase_crossover_frequencies_exact_and_fractional():
     with pytest.raises(ValueError, match="delay"):
         fotf.phase_crossover_frequencies(fotf.FOTF([1.0], [0.0], [1.0, 1.0], [1.0, 0.0],
                                                    delay=0.5))
+
+
+def test_siso_disk_margin():
+    # margin_test.py::test_siso_disk_margin (atol 0.1; the S-based one atol 0.01)
+    omega = np.logspace(-1, 2, 1001)
+    L = fotf.fotf("25/(s^3 + 10*s^2 + 10*s + 10)")
+    DM, DGM, DPM = fotf.disk_margins(L, omega, skew=0.0)
+    assert_allclose([DM], [0.46], atol=0.1)
+    assert_allclose([DGM], [4.05], atol=0.1)
+    assert_allclose([DPM], [25.8], atol=0.1)
+    _, _, SM = fotf.stability_margins(L)[:3]
+    DM = fotf.disk_margins(L, omega, skew=1.0)[0]
+    assert_allclose([DM], [SM], atol=0.01)
+
+
+def test_disk_margin_exact_supremum():
+    # beyond python-control: without omega the worst case is the exact supremum of
+    # |S - 1/2|; independent reference: numpy polynomials and a bounded minimiser
+    from scipy.optimize import minimize_scalar
+
+    den = np.array([1.0, 10.0, 10.0, 10.0])
+    cl = den + np.array([0.0, 0.0, 0.0, 25.0])
+
+    def inv_mag(x):  # 1 / |S(jw) - 1/2| at w = 10^x
+        s = 1j * 10.0**x
+        return 1.0 / abs(np.polyval(den, s) / np.polyval(cl, s) - 0.5)
+
+    ref = minimize_scalar(inv_mag, bounds=(-1, 2), method="bounded",
+                          options={"xatol": 1e-12}).fun
+    DM, DGM, DPM = fotf.disk_margins(fotf.fotf("25/(s^3 + 10*s^2 + 10*s + 10)"))
+    assert abs(DM - ref) < 1e-9
+    # the grid value of python-control's rule is above the supremum's
+    assert fotf.disk_margins(fotf.fotf("25/(s^3 + 10*s^2 + 10*s + 10)"),
+                             np.logspace(-1, 2, 1001))[0] >= DM
+    # the disk formulas at alpha: balanced disk, gamma = (1 -+ a/2)/(1 +- a/2)
+    g_max = (1 + DM / 2) / (1 - DM / 2)
+    assert abs(DGM - 20 * np.log10(g_max)) < 1e-12
+    assert abs(DPM - np.degrees(np.arccos((1 + 1.0) / ((1 - DM / 2) / (1 + DM / 2)
+                                                         + g_max)))) < 1e-9
+    with pytest.raises(ValueError, match="returnall=True needs omega"):
+        fotf.disk_margins(fotf.fotf("1/(s+1)"), returnall=True)
