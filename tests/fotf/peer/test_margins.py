@@ -4,7 +4,7 @@ import warnings
 
 import numpy as np
 import pytest
-from numpy import inf
+from numpy import inf, nan
 from numpy.testing import assert_allclose
 
 import fotf
@@ -90,3 +90,72 @@ def test_disk_margin_exact_supremum():
                                                          + g_max)))) < 1e-9
     with pytest.raises(ValueError, match="returnall=True needs omega"):
         fotf.disk_margins(fotf.fotf("1/(s+1)"), returnall=True)
+
+
+S = fotf.fotf("s")
+TSYS = [
+    # margin_test.py::tsys (continuous SISO): sys, stability_margins(sys),
+    # stability_margins(sys, returnall=True)
+    (_fotf([1, 2], [1, 2, 3]), (inf, inf, inf, nan, nan, nan), ([], [], [], [], [], [])),
+    (_fotf([1], [1, 2, 3, 4]), (2., inf, 0.4170, 1.7321, nan, 1.6620),
+     ([2.], [], [1.2500, 0.4170], [1.7321], [], [0.1690, 1.6620])),
+    ((8.75 * (4 * S**2 + 0.4 * S + 1)) / ((100 * S + 1) * (S**2 + 0.22 * S + 1))
+     / (S**2 / 10.**2 + 2 * 0.04 * S / 10. + 1),
+     (2.2716, 97.5941, 0.5591, 10.0053, 0.0850, 9.9918),
+     ([2.2716], [97.5941, -157.7844, 134.7359], [1.0381, 0.5591],
+      [10.0053], [0.0850, 0.9373, 1.0919], [0.4064, 9.9918])),
+    (1 / (1 + S), (inf, inf, inf, nan, nan, nan), ([], [], [], [], [], [])),
+    (3 * (10 + S) / (2 + S), (inf, inf, inf, nan, nan, nan), ([], [], [], [], [], [])),
+    (0.01 * (10 - S) / (2 + S) / (1 + S), (300.0, inf, 0.9917, 5.6569, nan, 2.3171),
+     ([300.0], [], [0.9917], [5.6569], [], [2.3171])),
+]
+
+
+@pytest.mark.parametrize("case", range(len(TSYS)))
+def test_stability_margins(case):
+    # margin_test.py::test_stability_margins (atol 1.5e-2) and ::test_margin_sys
+    # (atol 1.5e-3)
+    sys, refout, refoutall = TSYS[case]
+    assert_allclose(fotf.stability_margins(sys), refout, atol=1.5e-2)
+    out = fotf.stability_margins(sys, returnall=True)
+    assert len(out) == len(refoutall)
+    for a, d in zip(out, refoutall, strict=True):
+        assert_allclose(a, d, atol=1.5e-2)
+    assert_allclose(fotf.margin(sys), np.array(refout)[[0, 1, 3, 4]], atol=1.5e-3)
+
+
+ZMORE = {
+    "typem1": S / (S + 1),
+    "type0": 1 / (S + 1) ** 3,
+    "type1": (S + 0.1) / S / (S + 1),
+    "type2": (S + 0.1) / S**2 / (S + 1),
+    "type3": (S + 0.1) * (S + 0.1) / S**3 / (S + 1),
+    "example21": 0.002 * (S + 0.02) * (S + 0.05) * (S + 5) * (S + 10) / (
+        (S - 0.0005) * (S + 0.0001) * (S + 0.01) * (S + 0.2) * (S + 1) * (S + 100) ** 2),
+}
+
+
+@pytest.mark.parametrize("name, K, atol, result", [
+    ("typem1", 2.0, 1.5e-3, (inf, -120.0007, nan, 0.5774)),
+    ("type0", 0.8, 1.5e-3, (10.0014, inf, 1.7322, nan)),
+    ("type0", 2.0, 1e-2, (4.000, 67.6058, 1.7322, 0.7663)),
+    ("type1", 1.0, 1e-4, (inf, 144.9032, nan, 0.3162)),
+    ("type2", 1.0, 1e-4, (inf, 44.4594, nan, 0.7907)),
+    ("type3", 1.0, 1.5e-3, (0.0626, 37.1748, 0.1119, 0.7951)),
+    ("example21", 1.0, 1e-2, (0.0100, -14.5640, 0, 0.0022)),
+    ("example21", 1000.0, 1e-2, (0.1793, 22.5215, 0.0243, 0.0630)),
+    ("example21", 5000.0, 1.5e-3, (4.5596, 21.2101, 0.4385, 0.1868)),
+])
+def test_zmore_margin(name, K, atol, result):
+    # margin_test.py::test_zmore_margin
+    assert_allclose(fotf.margin(ZMORE[name] * K), result, atol=atol)
+
+
+def test_zmore_stability_margins():
+    # margin_test.py::test_zmore_stability_margins: returnall lists python-control's
+    # crossings, among them the positive-gain one at omega = 0
+    res = fotf.stability_margins(ZMORE["example21"], returnall=True)
+    ref = ([0.01, 179.2931, 2.2798e+4, 1.5946e+07, 7.2477e+08], [-14.5640], [0.2496],
+           [0, 0.0243, 0.4385, 6.8640, 84.9323], [0.0022], [0.0022])
+    for a, d in zip(res, ref, strict=True):
+        assert_allclose(a, d, atol=1e-3, rtol=1e-3)
