@@ -40,6 +40,7 @@ from .freqplot import (
 from .interconnect import feedback, parallel, series
 from .laplace import inverse_laplace_response
 from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
+from .minreal import minreal
 from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
 from .norms import norm
 from .operator import FractionalOperator
@@ -62,6 +63,7 @@ __all__ = [
     "commensurate_order",
     "feedback",
     "fotf",
+    "minreal",
     "from_sympy",
     "parallel",
     "parse",
