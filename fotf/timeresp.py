@@ -636,7 +636,16 @@ def _timepts(
                 f"a final time), got {np.size(timepts)} timepts as well"
             )
         return timepts
-    tfinal = None if timepts is None else float(timepts)
+    tfinal = None
+    if timepts is not None:
+        try:
+            tfinal = float(timepts)
+        except (TypeError, ValueError):
+            raise TypeError(
+                f"timepts must be an array of times or a final time > 0, got {timepts!r}"
+            ) from None
+        if not (math.isfinite(tfinal) and tfinal > 0):
+            raise ValueError(f"timepts as a final time must be finite and > 0, got {timepts!r}")
 
     def exact_step(sys: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.asarray(_response(sys, t, "step", None, "auto", None, None).outputs)

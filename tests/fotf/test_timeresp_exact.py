@@ -243,3 +243,13 @@ def test_default_grid_of_a_fractional_system_reaches_its_settling():
         step_response(HALF, [0.0, 1.0], timepts_num=5)
     with pytest.raises(ValueError, match="DC gain is inf"):
         step_response(fotf.fotf("1/s^0.5"))
+
+
+def test_final_time_argument_is_checked():
+    with pytest.raises(TypeError, match="timepts must be an array of times or a final time"):
+        step_response(HALF, "abc")
+    with pytest.raises(ValueError, match="timepts as a final time must be finite and > 0"):
+        step_response(HALF, float("nan"))
+    r = step_response(fotf.fotf("1/(s+1)"), 2.0, T_num=5)
+    np.testing.assert_allclose(r.time, np.linspace(0, 2.0, 5))
+    np.testing.assert_allclose(r.outputs, 1 - np.exp(-r.time), atol=1e-14)
