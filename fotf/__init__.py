@@ -28,6 +28,7 @@ from .convert import as_fotf, fotf
 from .core import FOTF
 from .crossings import phase_crossover_frequencies
 from .discretize import DiscretizationInfo, discretize, discretize_ss
+from .diskmargin import disk_margins
 from .fde import FDEResult, solve_fde
 from .feedback_system import FeedbackSystem
 from .freqplot import (
@@ -40,6 +41,7 @@ from .freqplot import (
 from .interconnect import feedback, parallel, series
 from .laplace import inverse_laplace_response
 from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
+from .minreal import minreal
 from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
 from .norms import norm
 from .operator import FractionalOperator
@@ -59,6 +61,7 @@ __all__ = [
     "commensurate_order",
     "feedback",
     "fotf",
+    "minreal",
     "from_sympy",
     "parallel",
     "parse",
@@ -69,6 +72,7 @@ __all__ = [
     "zeros",
     # frequency
     "bandwidth",
+    "disk_margins",
     "h2_norm",
     "hinf_norm",
     "norm",
