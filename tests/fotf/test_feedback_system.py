@@ -200,6 +200,8 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="sign must be -1 or 1"):
         fotf.FeedbackSystem(fotf.fotf("exp(-s)/s"), 1, sign=0)
     with pytest.raises(TypeError, match="G must be"):
+        fotf.FeedbackSystem(object())
+    with pytest.raises(fotf.FOTFParseError):  # a string is parsed (fotf.as_fotf)
         fotf.FeedbackSystem("not a system")
     T = fotf.feedback(fotf.fotf("exp(-s)/s"))
     with pytest.raises(ValueError, match="shape of timepts"):
