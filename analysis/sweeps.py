@@ -29,7 +29,12 @@ from concurrent.futures import Executor, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
+from fotf.config import get_default, register_default
+
 __all__ = ["SweepError", "grid_points", "sweep", "write_table"]
+
+#: largest Cartesian grid (each point becomes a dict, a task and a table row)
+register_default("sweep.max_points", 1_000_000)
 
 
 class SweepError(RuntimeError):
@@ -79,7 +84,9 @@ def grid_points(grid: Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any]])
     Raises
     ------
     ValueError
-        For an empty grid, a name with no values, or points with different names.
+        For an empty grid, a name with no values, points with different names, or a
+        product of more than ``sweep.max_points`` points (default 1 000 000, a
+        fotf.config knob), refused before any point is built.
     TypeError
         For anything else.
 
@@ -107,6 +114,14 @@ def grid_points(grid: Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any]])
                 raise ValueError(f"grid[{name!r}] has no values")
             values[name] = vals
         names = list(values)
+        total = math.prod(len(v) for v in values.values())
+        top = int(get_default("sweep.max_points"))
+        if total > top:
+            sizes = " x ".join(f"{len(v)} {n}" for n, v in values.items())
+            raise ValueError(
+                f"grid has {sizes} = {total} points, above the limit {top} (the knob "
+                "fotf.config 'sweep.max_points'; each point is a dict and a table row): "
+                "split the sweep or raise the limit")
         combos = itertools.product(*values.values())
         return [dict(zip(names, combo, strict=True)) for combo in combos]
     if isinstance(grid, str | bytes) or not isinstance(grid, Sequence):

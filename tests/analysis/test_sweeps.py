@@ -120,3 +120,14 @@ def test_unpicklable_result_keeps_the_other_rows():
     part = info.value.partial
     assert 2 not in part.index  # the point whose result could not come back
     assert len(part) >= 1 and all(part.loc[i, "sq"] == (i + 1) ** 2 for i in part.index)
+
+
+def test_huge_grid_is_refused_before_building_points():
+    # issue 21: a 1e8-point grid was built point by point; refused up front instead
+    import time
+
+    t0 = time.monotonic()
+    msg = r"10000 a x 10000 b = 100000000 points.*sweep\.max_points"
+    with pytest.raises(ValueError, match=msg):
+        grid_points({"a": range(10**4), "b": range(10**4)})
+    assert time.monotonic() - t0 < 1.0

@@ -303,3 +303,11 @@ def test_simulate_dt_guard_just_past_the_limit(factor):
     dt = get_default("uam.simulate.min_dt") * factor
     _past(simulate, UAM(), PIDController(1, 0, 0), paper.trajectory(), dt * 10, dt,
           knob="uam.simulate.min_dt")
+
+
+def test_sweep_grid_guard_just_past_the_limit():
+    from analysis.sweeps import grid_points
+
+    top = get_default("sweep.max_points")
+    _past(grid_points, {"a": range(top + 1)}, knob="sweep.max_points")
+    assert len(grid_points({"a": range(10)})) == 10
