@@ -72,3 +72,17 @@ def test_irrational_orders_name_the_floating_route():
 def test_improper_is_not_stable():
     proof = exact_matignon(fotf.FOTF([1.0, 1.0], [2.0, 0.0], [1.0, 1.0], [1.0, 0.0]))
     assert proof.stable is False and "improper" in proof.reason
+
+
+def test_time_budget_gives_undecided_not_a_guess():
+    # issue 21: the root refinement stops at lyapunov.time_budget with the reason
+    from fotf.config import reset_defaults, set_defaults
+
+    set_defaults(lyapunov__time_budget=1e-9)
+    try:
+        boundary = exact_matignon("1/(s^2 + 1)")   # roots +-j: on the boundary
+        clear = exact_matignon("1/(s + 1)")        # decided at the first precision
+    finally:
+        reset_defaults()
+    assert boundary.stable is None and "lyapunov.time_budget" in boundary.reason
+    assert clear.stable is True
