@@ -11,9 +11,10 @@ bound. The limits are :mod:`fotf.config` defaults (change them with
     :func:`analysis.lyapunov.certify` (its state dimension).
 ``lyapunov.max_coefficient_bits`` (512)
     Bits of the numerator or denominator of any exact coefficient.
-``lyapunov.max_lmi_states`` (24)
+``lyapunov.max_lmi_states`` (20)
     State dimension of the semidefinite program of
-    :func:`analysis.lyapunov.lmi_certificate`.
+    :func:`analysis.lyapunov.lmi_certificate` (a dense 20-state matrix takes about
+    10 s: the SDP and the exact check of the 2n x 2n matrices).
 ``lyapunov.sdp_time_limit`` (10.0)
     Seconds each SDP solver may run (passed to the solver as its own limit).
 ``lyapunov.time_budget`` (60.0)
@@ -35,7 +36,7 @@ __all__ = ["check_degree", "check_coefficients", "check_lmi_states", "Deadline"]
 
 register_default("lyapunov.max_degree", 40)
 register_default("lyapunov.max_coefficient_bits", 512)
-register_default("lyapunov.max_lmi_states", 24)
+register_default("lyapunov.max_lmi_states", 20)
 register_default("lyapunov.sdp_time_limit", 10.0)
 register_default("lyapunov.time_budget", 60.0)
 

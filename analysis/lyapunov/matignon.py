@@ -418,7 +418,6 @@ def _prove(coefficients: Sequence[Fraction], q: Fraction) -> MatignonProof:
     if all(c == 0 for c in coef):
         raise ValueError("the characteristic polynomial is identically zero")
     check_degree(len(coef) - 1)
-    check_coefficients(coef, "coefficient of P(w)")
     deadline = Deadline("lyapunov.time_budget")
     zero = 0
     while coef[zero] == 0:
@@ -543,6 +542,7 @@ def exact_matignon(G: Any) -> MatignonProof:
 
     G = fotf.fotf(G)
     q, coef = pseudo_polynomial_exact(G)
+    check_coefficients(coef, "coefficient of P(w)")
     return _bibo(_prove(coef, q), G)
 
 

@@ -133,3 +133,14 @@ def test_tiny_entry_is_not_rounded_away(q):
     assert max(mpmath.re(e) for e in eig) > 0 and exact.det() < 0
     cert = lmi_certificate(A, q)
     assert cert.verified is False and "unstable" in cert.reason
+
+
+def test_dense_doubles_are_certified_exactly_not_refused():
+    # the exact rationals of 12 x 12 random doubles give long characteristic coefficients;
+    # the certificate must still be decided (only user-typed coefficients have a bit limit)
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((12, 12))
+    A -= (np.linalg.eigvals(A).real.max() + 1.0) * np.eye(12)
+    cert = lmi_certificate(A, 0.7)
+    margin = np.min(np.abs(np.angle(np.linalg.eigvals(A)))) - 0.7 * np.pi / 2
+    assert margin > 0.1 and cert.verified
