@@ -86,3 +86,17 @@ def test_commensurate_order_is_read_back_exactly():
             assert _short_rational(num / den, 1e-12) == Fraction(num, den)
     with pytest.raises(ValueError, match="within 1e-30"):
         _short_rational(float(mpmath.pi), 1e-30)
+
+
+def test_time_budget_gives_undecided_not_a_guess():
+    # issue 21: the root refinement stops at lyapunov.time_budget with the reason
+    from fotf.config import reset_defaults, set_defaults
+
+    set_defaults(lyapunov__time_budget=1e-9)
+    try:
+        boundary = exact_matignon("1/(s^2 + 1)")   # roots +-j: on the boundary
+        clear = exact_matignon("1/(s + 1)")        # decided at the first precision
+    finally:
+        reset_defaults()
+    assert boundary.stable is None and "lyapunov.time_budget" in boundary.reason
+    assert clear.stable is True
