@@ -374,6 +374,8 @@ def axis_system(
 register_default("objective.rtol", 1e-9)
 #: most Gauss-Kronrod panels one loop objective may use (decided before the work)
 register_default("objective.max_panels", 20_000)
+#: most refinement rounds of the adaptive quadrature (each evaluates the response once)
+register_default("objective.max_rounds", 60)
 
 #: the horizons of the loop objective
 HORIZONS = ("scenario", "infinite")
@@ -619,7 +621,8 @@ def _adaptive(G: FOTF, sc: Scenario, T: float, rtol: float, which: int | None):
     floor = _scales(sc, T)
     rows = slice(None) if which is None else slice(which, which + 1)
     total_len = sum(lengths)
-    while True:
+    max_rounds = int(get_default("objective.max_rounds"))
+    for _ in range(max_rounds + 1):
         value = kron.sum(axis=1)
         tol = np.maximum(rtol * np.abs(value), floor)
         if np.all(err.sum(axis=1)[rows] <= tol[rows]):
@@ -638,6 +641,8 @@ def _adaptive(G: FOTF, sc: Scenario, T: float, rtol: float, which: int | None):
         t, e, w = np.r_[t[keep], nt], np.r_[e[keep], ne], np.r_[w[keep], nw]
         kron = np.c_[kron[:, keep], nk]
         err = np.c_[err[:, keep], nerr]
+    else:
+        return None
     order = np.argsort(t.ravel(), kind="stable")
     return (t.ravel()[order], e.ravel()[order], w.ravel()[order], kron.sum(axis=1),
             err.sum(axis=1))
@@ -953,8 +958,17 @@ def _response(G: FOTF, sc: Scenario, rtol: float, which: int | None):
         t, e, w, values, errors = out
         return t, e, w, dict(zip(OBJECTIVES, values.tolist(), strict=True)), dict(
             zip(OBJECTIVES, errors.tolist(), strict=True))
-    # the panel budget was spent before the error estimate met rtol: the slow route
+    # the panel or round budget was spent before the error estimate met rtol: the slow
+    # route, point by point, for a rational loop (exact modes, cheap); for a fractional
+    # loop each point is a Laplace inversion, beyond any time budget: refused
     idx = 0 if which is None else which
+    if _rational_ss(G) is None:
+        raise FloatingPointError(
+            f"the {OBJECTIVES[idx].upper()} did not reach rtol={rtol:g} within "
+            f"objective.max_panels={get_default('objective.max_panels')} and "
+            f"objective.max_rounds={get_default('objective.max_rounds')} (fotf.config); "
+            "no less accurate value is returned"
+        )
     v, err = _quadpack(G, sc, T, rtol, idx)
     return (np.zeros(0), np.zeros(0), np.zeros(0), {OBJECTIVES[idx]: v},
             {OBJECTIVES[idx]: err})

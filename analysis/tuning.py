@@ -23,9 +23,12 @@ simulation optimise the same number; :attr:`TuneResult.horizon` states it.
 
 Strategies for a FOPID: ``"sequential"`` is the paper's (§4-5): ``kp, ki, kd`` are
 tuned first (as a PID, ``lam = mu = 1``), then ``lam, mu`` with those gains fixed;
-``"joint"`` tunes all five at once. Any orders are allowed: the stability test
-(:func:`fotf.stability`) needs no commensurate order. Other families are tuned
-jointly.
+``"joint"`` tunes all five at once. The stability test (:func:`fotf.stability`)
+needs no commensurate order; the candidates' orders are rounded to multiples of
+``tuning.order_step`` (0.01, :mod:`fotf.config`) as a time budget (the poles of a
+commensurate pseudo-polynomial of degree up to ``stability.max_degree`` cost seconds
+each), and the rounded values are what the history records and :func:`tune` returns.
+Other families are tuned jointly.
 
 For ``evaluate="simulation"`` the scalar objective is the sum over the three
 axes (they are the same loop when the run starts on the trajectory).
@@ -43,6 +46,7 @@ import numpy as np
 from scipy import optimize
 
 import fotf
+from fotf.config import get_default, register_default
 from uam import paper
 
 from .constraints import check_constraints, constraint_values, violations
@@ -74,6 +78,10 @@ DEFAULT_BOUNDS = {"kp": (0.1, 10.0), "ki": (0.0, 2.0), "kd": (0.0, 5.0),
 STRATEGIES = ("sequential", "joint")
 _ORDER = ("kp", "ki", "kd", "lam", "mu")
 _FAMILIES = ("pid", "fopid")
+#: the tuner's resolution of the orders lam, mu (candidates are rounded to multiples of it;
+#: 0 for none): the stability test needs no commensurate order, but the roots of a
+#: commensurate pseudo-polynomial of degree up to stability.max_degree cost seconds each
+register_default("tuning.order_step", 0.01)
 #: errors that make a candidate infeasible (with the reason) instead of stopping a run
 _INFEASIBLE = (UnstableLoopError, FloatingPointError, ValueError, ArithmeticError)
 
@@ -93,9 +101,15 @@ class _Evaluator:
     loop: Any = None
     order: tuple[str, ...] = _ORDER
 
+    order_step: float = 0.0
+
     def params(self, x: Any) -> dict[str, float]:
         p = dict(self.fixed)
         p.update({n: float(v) for n, v in zip(self.names, x, strict=True)})
+        if self.order_step:
+            for n in ("lam", "mu"):
+                if n in self.names:
+                    p[n] = round(round(p[n] / self.order_step) * self.order_step, 12)
         return {n: p[n] for n in self.order if n in p}
 
     def _value(self, p: dict[str, float]) -> tuple[float, dict[str, float]]:
@@ -301,6 +315,7 @@ def _stage(
     popsize: int,
     mapper: Callable,
     progress: bool,
+    polish: bool = True,
 ) -> tuple[dict[str, float], float]:
     free = tuple(n for n in names if box[n][0] < box[n][1])
     fixed = dict(fixed) | {n: box[n][0] for n in names if n not in free}
@@ -333,7 +348,7 @@ def _stage(
                 maxiter=maxiter, popsize=popsize, polish=False, updating="deferred",
                 workers=workers, callback=lambda *a, **k: bar.update(1), tol=1e-8,
             )
-        if math.isfinite(de.fun):
+        if polish and math.isfinite(de.fun):
             x0, span = de.x, hi - lo
             simplex = [x0] + [np.clip(x0 + 0.05 * span * np.eye(len(free))[i], lo, hi)
                               if x0[i] + 0.05 * span[i] <= hi[i]
@@ -368,9 +383,11 @@ def _start(loop: Any, plant: Any) -> tuple[Any, str]:
         ctrl = (fotf.FOPID.pid(g["kp"], g["ki"], g["kd"]) if loop == "pid" else
                 fotf.FOPID(g["kp"], g["ki"], g["kd"], g["lam"], g["mu"]))
         try:
-            return Loop(plant, ctrl), loop
+            built = Loop(plant, ctrl)
         except (TypeError, ValueError) as exc:
             raise type(exc)(f"plant: {exc}") from None
+        loop_system(built)  # a delayed or improper plant is refused here, by name
+        return built, loop
     if not _is_loop(loop):
         raise TypeError(
             f"loop must be an analysis.Loop or one of {list(_FAMILIES)} (the paper's "
@@ -379,6 +396,7 @@ def _start(loop: Any, plant: Any) -> tuple[Any, str]:
     if plant is not None:
         raise ValueError("plant must not be given with a Loop (the Loop has its plant)")
     family = controller_family(loop.controller)
+    loop_system(loop)
     if family == "fixed":
         raise ValueError(
             f"loop {loop.name!r} has a fixed controller without parameters: nothing to tune"
@@ -403,6 +421,7 @@ def tune(
     scenario: Scenario | None = None,
     maxiter: int = 30,
     popsize: int = 10,
+    polish: bool = True,
 ) -> TuneResult:
     """Tune a loop's controller (or the paper's PID or FOPID) for an integral index.
 
@@ -450,6 +469,9 @@ def tune(
         Default the paper's.
     maxiter, popsize : int, optional
         Differential-evolution generations and population multiplier.
+    polish : bool, default True
+        Refine the best point by Nelder–Mead (at most ``40`` evaluations per free
+        parameter).
 
     Returns
     -------
@@ -511,14 +533,18 @@ def tune(
     if evaluate == "simulation" and kind == "fopid" and "mu" not in (bounds or {}):
         bounds = dict(bounds or {}) | {"mu": (DEFAULT_BOUNDS["mu"][0], 0.99)}  # mu < 1 there
     box = _bounds(names, bounds, accepted, start, what)
+    step = float(get_default("tuning.order_step"))
+    if not (math.isfinite(step) and 0 <= step <= 0.5):
+        raise ValueError(f"tuning.order_step must be in [0, 0.5], got {step}")
     common = dict(objective=objective, evaluate=evaluate, variant=variant, scenario=sc,
-                  limits=tuple(limits.items()), loop=base, order=order)
+                  limits=tuple(limits.items()), loop=base, order=order, order_step=step)
 
     def evaluator(kind_: str) -> Callable[[tuple[str, ...], dict[str, float]], _Evaluator]:
         return lambda free, fixed: _Evaluator(kind_, free, tuple(fixed.items()), **common)
 
     history: list[dict[str, Any]] = []
-    opts = dict(seed=seed, maxiter=maxiter, popsize=popsize, mapper=mapper, progress=progress)
+    opts = dict(seed=seed, maxiter=maxiter, popsize=popsize, mapper=mapper, progress=progress,
+                polish=bool(polish))
     stages = []
     gains = tuple(n for n in names if n not in ("lam", "mu"))
     sequential = kind == "fopid" and strategy == "sequential"

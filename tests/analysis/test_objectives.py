@@ -71,11 +71,11 @@ def _rational_reference(G: FOTF, sc=PAPER_SCENARIO, T=None, index="ise"):
     segs = [(t1, min(t2, mp.mpf(T)) - t1, [A * r for r in res])]
     if T > t2:
         segs.append((t2, mp.mpf(T) - t2 if T != math.inf else mp.inf,
-                     [A * r * (mp.exp(p * (t2 - t1)) - 1) for r, p in zip(res, poles)]))
+                     [A * r * (mp.exp(p * (t2 - t1)) - 1) for r, p in zip(res, poles, strict=True)]))
     total = mp.mpf(0)
     for start, L, amp in segs:
-        for a, p in zip(amp, poles):
-            for b, q in zip(amp, poles):
+        for a, p in zip(amp, poles, strict=True):
+            for b, q in zip(amp, poles, strict=True):
                 z = p + q
                 if L == mp.inf:
                     i0, i1 = -1 / z, 1 / z**2
@@ -105,8 +105,8 @@ def _pid_ode(kp, ki, kd, sc=PAPER_SCENARIO, T=None):
 
 def _cosine_impulse(G: FOTF, t: float) -> float:
     """g(t) = 2/pi int_0^inf Re G(jw) cos(w t) dw (QUADPACK QAWF)."""
-    num = [(c * np.exp(0.5j * np.pi * o), o) for c, o in zip(G.num, G.num_orders)]
-    den = [(c * np.exp(0.5j * np.pi * o), o) for c, o in zip(G.den, G.den_orders)]
+    num = [(c * np.exp(0.5j * np.pi * o), o) for c, o in zip(G.num, G.num_orders, strict=True)]
+    den = [(c * np.exp(0.5j * np.pi * o), o) for c, o in zip(G.den, G.den_orders, strict=True)]
 
     def re_g(w):
         return (sum(c * w**o for c, o in num) / sum(c * w**o for c, o in den)).real

@@ -7,7 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import objective, tune
+import fotf
+from analysis import Loop, objective, tune
 from analysis.constraints import _phase_slope, check_constraints, constraint_values, violations
 from analysis.loop import axis_loop, loop_report
 from analysis.objectives import PAPER_SCENARIO, axis_system
@@ -27,7 +28,9 @@ def test_unconstrained_ise_drives_kp_to_its_bound():
         assert row["value"] == pytest.approx(objective("pid", p), rel=1e-12)
     assert res.value == pytest.approx(res.history["value"].min())
     assert res.paper_value == pytest.approx(objective("pid", None))
-    assert res.run.values["ise"] == pytest.approx(res.value, rel=2e-3)  # horizon vs inf
+    # the same horizon (the scenario's 60 s) for the search and for the response
+    assert res.horizon == 60.0 and res.run.horizon == 60.0
+    assert res.run.values["ise"] == pytest.approx(res.value, rel=1e-9)
 
 
 def test_umax_constraint_rejects_infeasible_candidates():
@@ -83,8 +86,24 @@ def test_bad_input():
         tune("pid", objective="mse")
     with pytest.raises(ValueError, match="strategy must be one of"):
         tune("fopid", strategy="greedy")
-    with pytest.raises(TypeError, match="concurrent.futures.Executor"):
-        tune("pid", executor=map)
+    with pytest.raises(TypeError, match="executor must be map-like"):
+        tune("pid", executor=4)
+    with pytest.raises(TypeError, match="scenario must be an analysis.Scenario"):
+        tune("pid", scenario=FOTF([1.0], [0.0], [1.0], [1.0]))
+    with pytest.raises(ValueError, match="loop must be one of"):
+        tune("pi")
+    with pytest.raises(TypeError, match="loop must be an analysis.Loop"):
+        tune(3.0)
+    with pytest.raises(ValueError, match=r"bounds\['mu'\] = \(0, 2.5\) is outside what"):
+        tune("fopid", bounds={"mu": (0.0, 2.5)})
+    with pytest.raises(ValueError, match=r"bounds\['kp'\] = \(-1, 2\) is outside"):
+        tune("pid", plant="1/(s + 1)", bounds={"kp": (-1, 2)})
+    with pytest.raises(ValueError, match="plant must be proper"):
+        tune("pid", plant="s^2/(s + 1)", maxiter=1, popsize=1, progress=False)
+    with pytest.raises(ValueError, match="plant: "):
+        tune("pid", plant="1/(s +")
+    with pytest.raises(ValueError, match="fixed controller"):
+        tune(Loop("1/(s + 1)", "2"))
 
 
 def test_constraint_values_against_loop_report():
@@ -110,3 +129,102 @@ def test_violations_and_checks():
     assert violations({"pm": 50.0, "umax": 4.0}, {"pm": 45.0, "umax": 3.0}) == ["umax 4 > 3"]
     with pytest.raises(ValueError, match="must be finite"):
         check_constraints({"pm": float("inf")})
+
+
+# ------------------------------------------------------------------ any loop
+#: plants from outside the paper: label, plant, family, bounds of the search
+OUTSIDE_PLANTS = [
+    # Podlubny's heating-furnace model, FOMCON's classic identification example
+    ("furnace", "1/(14994*s^1.31 + 6009.5*s^0.97 + 1.69)", "pid",
+     {"kp": (0.0, 2000.0), "ki": (0.0, 50.0), "kd": (0.0, 5000.0)}),
+    # fractional heat conduction (semi-infinite rod): 1/(s^0.5 + a)
+    ("heat", "1/(s^0.5 + 1)", "pid", None),
+    # unstable: any kp > 1 stabilises it
+    ("unstable", "1/(s - 1)", "pid", None),
+    # the issue's own plant
+    ("issue", "1/(s^1.5 + 0.5*s^0.5 + 1)", "pid", None),
+]
+
+
+@pytest.mark.parametrize(("label", "plant", "family", "bounds"), OUTSIDE_PLANTS,
+                         ids=[c[0] for c in OUTSIDE_PLANTS])
+def test_outside_plants_tuned_under_a_phase_margin(label, plant, family, bounds):
+    res = tune(family, plant=plant, constraints={"pm": 45.0}, bounds=bounds, maxiter=3,
+               popsize=4, polish=False, progress=False)
+    loop = res.loop
+    w = 1j * np.array([0.1, 1.0, 10.0])
+    assert np.allclose(loop.plant(w), fotf.fotf(plant)(w), rtol=1e-14)
+    # the constraint, checked again on the result by the exact margins
+    pm = float(fotf.stability_margins(loop.L)[1])
+    assert pm >= 45.0 and pm == pytest.approx(res.constraints["pm"])
+    # the tuned closed loop is stable: a proof (Lyapunov certificate) or fotf's exact test
+    cert = loop.certificate()
+    assert cert.certified or fotf.stability(loop.T).stable is True, cert
+    assert loop.is_stable()
+    # the value is the objective of the tuned loop, and no feasible point is better
+    assert res.value == pytest.approx(objective(loop), rel=1e-9)
+    h = res.history
+    assert res.value == pytest.approx(h.loc[h["feasible"], "value"].min())
+    assert np.all(h.loc[~h["feasible"], "reason"].str.len() > 0)
+
+
+def test_joint_fopid_tuning_never_crashes_on_orders():
+    """issue 18: `tune --kind fopid --strategy joint` failed after the optimisation
+    ("commensurate order q=4.13e-07 ... degree 2447805")."""
+    res = tune("fopid", strategy="joint", constraints={"pm": 60.0}, maxiter=2, popsize=2,
+               polish=False, progress=False)
+    assert res.notes == [] and res.run is not None
+    h = res.history
+    assert h["feasible"].any()
+    assert np.all(h.loc[~h["feasible"], "reason"].str.len() > 0)
+    assert res.constraints["pm"] >= 60.0
+    assert res.value == pytest.approx(objective("fopid", res.params), rel=1e-9)
+
+
+def test_the_issues_negative_ise_command_gives_the_true_optimum():
+    """`tune --kind pid --bounds kp=0.1 --bounds ki=0.3:0.7 --bounds kd=4:5 --maxiter 5
+    --popsize 4 --seed 1` reported ise = -29.42."""
+    from .test_objectives import _rational_reference
+
+    res = tune("pid", bounds={"kp": (0.1, 0.1), "ki": (0.3, 0.7), "kd": (4.0, 5.0)},
+               maxiter=5, popsize=4, seed=1, progress=False)
+    assert res.value > 0
+    ref = _rational_reference(axis_system("pid", res.params).G)
+    assert res.value == pytest.approx(ref, rel=1e-9)
+
+
+def test_a_failure_after_the_optimisation_keeps_the_result(monkeypatch):
+    import analysis.tuning as tuning
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the response failed")
+
+    monkeypatch.setattr(tuning, "loop_response", broken)
+    res = tune("pid", bounds={"kp": (1.0, 2.0)} | FIXED, maxiter=2, popsize=3,
+               progress=False)
+    assert res.run is None and "the response failed" in res.notes[0]
+    assert res.params["kp"] == pytest.approx(2.0, abs=1e-6)
+    assert "note: the response at the optimum" in str(res)
+
+
+def test_no_feasible_point_raises_for_a_loop_too():
+    with pytest.raises(ValueError, match="no feasible point"):
+        tune("pid", plant="1/(s - 1)", bounds={"kp": (0.0, 0.5), "ki": (0.0, 0.0),
+                                              "kd": (0.0, 0.0)},
+             maxiter=2, popsize=3, progress=False)
+
+
+def test_a_map_callable_is_an_executor():
+    kw = dict(bounds={"kp": (1.0, 5.0), "ki": (0.0, 1.0), "kd": (1.0, 1.0)}, maxiter=3,
+              popsize=3, seed=2, progress=False)
+    assert tune("pid", executor=map, **kw).params == tune("pid", **kw).params
+
+
+def test_sequential_fopid_on_a_loop():
+    loop = Loop("1/(s^0.5 + 1)", fotf.FOPID(1.0, 0.5, 0.1, 0.5, 0.5))
+    res = tune(loop, bounds={"kd": (0.1, 0.1)}, maxiter=2, popsize=2, polish=False,
+               progress=False)
+    assert [s["name"] for s in res.stages] == ["pid", "orders"]
+    pid_rows = res.history[res.history["stage"] == "pid"]
+    assert np.all(pid_rows["lam"] == 1.0) and np.all(pid_rows["mu"] == 1.0)
+    assert res.loop.controller.kp == res.params["kp"]
