@@ -1,4 +1,4 @@
-r"""Tuning objectives of the paper's controllers: ISE, IAE, ITAE, ITSE.
+r"""Tuning objectives of any loop: ISE, IAE, ITAE, ITSE.
 
 Two ways to evaluate a parameter set (``kp, ki, kd`` and, for the FOPID,
 ``lam, mu``) on the paper's scenario (:class:`Scenario`: a reference pulse of
@@ -23,42 +23,50 @@ Two ways to evaluate a parameter set (``kp, ki, kd`` and, for the FOPID,
     derivative of eq. (9), which is computed from the smooth ``hd'`` and does not
     see the jump. The value is one float (the three axes are the same loop).
 
-The loop objective has two methods:
+Any :class:`analysis.Loop` (plant ``P``, controller ``C``, unity feedback) is
+evaluated the same way: the error after a unit reference jump is the step response
+of ``S = 1/(1 + C P)`` (:func:`loop_system`: ``G = S/s``), and the loop must be
+asymptotically stable on its characteristic pseudo-polynomial ``N_C N_P + D_C D_P``
+(unreduced, so a cancelled unstable pole is seen).
 
-``"parseval"`` (ISE only; the default for ``"ise"``)
-    :math:`\int_0^\infty e^2\,dt = \frac{2A^2}{\pi}\int_0^\infty |G(j\omega)|^2
-    (1 - \cos(\omega (t_2 - t_1)))\,d\omega` (Parseval's theorem for
-    :math:`E(s) = A G(s)(e^{-t_1 s} - e^{-t_2 s})`), vectorised: the energy by the
-    trapezoid in :math:`\ln\omega` on ``[1e-9, 1e9]`` (exponentially convergent
-    for this analytic integrand; the half-step sum estimates the error, refused
-    above ``1e-9`` relative), the cosine term by Gauss–Legendre on half-period
-    panels up to 400 periods with the integration-by-parts tail. A few
-    milliseconds per point; QUADPACK's QAGI/QAWF (R. Piessens et al., *QUADPACK*,
-    Springer 1983) agree to ``1e-7`` relative at the paper's loops and to
-    ``4e-5`` at slow, resonant corners of the PID box (``tests/analysis/
-    test_objectives.py``). It is the error energy over :math:`[0, \infty)`: the
-    overlap of the two steps is exact, the energy after the horizon is included.
-    For the paper's gains it differs from the 60 s value by less than ``1e-3``
-    relative over the whole ``(lam, mu)`` unit square (``tests/analysis/
-    test_objectives.py`` checks corners and interior points against ``"time"``).
-``"time"`` (every objective)
-    the exact horizon: ``g`` at composite Gauss–Legendre nodes (8 per panel,
-    panels graded geometrically towards each step, where ``g`` has its
-    ``t^(1-mu)`` singularity) by :func:`fotf.inverse_laplace_response`, the
-    integrals by the same rule. 5 to 250 ms per point (the inversion finds the
-    poles of a commensurate pseudo-polynomial whose degree grows with the
-    denominator of the orders).
+**Horizon.** The integrals run over the scenario's horizon ``[0, t_final]``
+(``horizon="scenario"``, the default): the paper's ISE is over its 60 s and the
+``"simulation"`` objective over the run, so tuning on the loop and on the simulation
+optimise the same number. ``horizon="infinite"`` (ISE of the loop only) is the
+energy over ``[0, inf)``: the scenario's value plus ``x(T)' P x(T)`` (the Lyapunov
+equation's observability Gramian) for a rational loop, Parseval's
+:math:`\frac{2A^2}{\pi}\int_0^\infty |G(j\omega)|^2 (1 - \cos\omega(t_2 - t_1))
+\,d\omega` by QUADPACK's QAGI/QAWF (R. Piessens et al., *QUADPACK*, Springer 1983)
+with its error estimate checked for a fractional one. (Until issue 18 the default
+was that infinite-horizon Parseval value, with fixed Gauss–Legendre panels that
+missed narrow resonance peaks: ``{"kp": 0.1, "ki": 0.5, "kd": 5}`` gave -20.65 where
+the 60 s value is 39.822 and the infinite-horizon one 60.030.)
 
-Both refuse a closed loop that is not asymptotically stable
-(:class:`UnstableLoopError`): the stability test is the argument principle on
-the characteristic pseudo-polynomial :math:`P(s)` of ``G``, which has no zero
-in :math:`\mathrm{Re}\,s \ge 0` of the principal sheet iff
-:math:`\arg P(j\omega)` increases by exactly :math:`\alpha\pi/2` from
-:math:`\omega = 0` to :math:`\infty` (``alpha`` the highest order) and
-:math:`P(j\omega) \ne 0` (the frequency-domain test of C. Hwang and Y.-C. Cheng,
-"A numerical algorithm for stability testing of fractional delay systems",
-Automatica 42, 2006); unlike Matignon's test it does not need commensurate
-orders.
+**Accuracy.** ``e(t)`` is the exact response (modes or matrix exponentials of the
+state space for a rational ``G``; :func:`fotf.inverse_laplace_response`, to about
+``1e-14``, for a fractional one) at the nodes of a global adaptive Gauss–Kronrod
+(G7-K15) quadrature on panels graded towards each step; for ``|e|`` (IAE, ITAE)
+the panels end at the zeros of ``e``, located by regula falsi, where the Kronrod
+error estimate would otherwise be unreliable. Panels are bisected until the
+estimate is below ``rtol`` (``objective.rtol``, ``1e-9``) relative (or ``1e-14``
+of the index's natural size). If ``objective.max_panels`` or
+``objective.max_rounds`` is spent first, a rational loop is recomputed point by
+point by QUADPACK's QAGS with its estimate checked; a fractional loop (each point a
+Laplace inversion) is refused with ``FloatingPointError``. No value whose estimate
+exceeds the tolerance is returned. A horizon needing more than
+``objective.max_panels`` initial panels is refused before the work (``ValueError``).
+``tests/analysis/test_objectives.py`` checks the values against closed forms of
+sums of exponentials (mpmath), an ODE solution and, for fractional loops, a fixed
+fine rule on the response checked against the Fourier cosine integral.
+
+The stability test is :func:`fotf.stability`: Matignon's theorem for commensurate
+orders, otherwise the certified argument principle on the exact orders (the
+frequency-domain test of C. Hwang and Y.-C. Cheng, "A numerical algorithm for
+stability testing of fractional delay systems", Automatica 42, 2006): no
+commensurate order is needed, and a pole at ``1e-13`` or ``1e9`` rad/s is seen.
+A verdict that cannot be decided is a ``FloatingPointError``; a loop that is not
+asymptotically stable (a pole at the origin included) is an
+:class:`UnstableLoopError`, never a number.
 
 Loop variants (the continuous-time counterparts of :data:`uam.paper.VARIANTS`):
 ``"exact"`` (exact operators, ideal PID derivative of eq. 9), ``"oustaloup"``

@@ -129,7 +129,8 @@ def lambda_mu_study(
     gains : dict, optional
         ``kp, ki, kd`` (default the paper's 3, 0.1, 1).
     variant : {"exact", "oustaloup", "simulink-filtered", "simulink"}, default "exact"
-        Loop variant (:func:`analysis.objectives.objective`, Parseval).
+        Loop variant (:func:`analysis.objectives.objective`, over the scenario's
+        60 s horizon).
     executor : concurrent.futures.Executor, optional
         Passed to :func:`analysis.sweeps.sweep`.
     progress : bool, default True
@@ -517,22 +518,22 @@ def monte_carlo_plot(study: MonteCarloStudy, ax: Any = None) -> Any:
 #: the cases of :func:`paper_tuning_study`: label, tune() keyword arguments
 PAPER_TUNING_CASES: tuple[tuple[str, dict[str, Any]], ...] = (
     ("PID gains, exact loop, no constraint",
-     dict(kind="pid", variant="exact")),
+     dict(loop="pid", variant="exact")),
     ("PID gains, exact loop, umax <= 3 m/s (the paper's PID peak)",
-     dict(kind="pid", variant="exact", constraints={"umax": 3.0}, maxiter=40, popsize=10)),
+     dict(loop="pid", variant="exact", constraints={"umax": 3.0}, maxiter=40, popsize=10)),
     ("PID gains, simulink-filtered loop (PID block, N = 100), no constraint",
-     dict(kind="pid", variant="simulink-filtered")),
+     dict(loop="pid", variant="simulink-filtered")),
     ("PID gains, simulink simulation (Derivative block), no constraint",
-     dict(kind="pid", variant="simulink", evaluate="simulation", maxiter=5, popsize=4)),
+     dict(loop="pid", variant="simulink", evaluate="simulation", maxiter=5, popsize=4)),
     ("FOPID orders at the paper's gains, exact loop",
-     dict(kind="fopid", variant="exact", fixed_gains=True)),
+     dict(loop="fopid", variant="exact", fixed_gains=True)),
     ("FOPID orders at the paper's gains, simulink-filtered loop",
-     dict(kind="fopid", variant="simulink-filtered", fixed_gains=True)),
+     dict(loop="fopid", variant="simulink-filtered", fixed_gains=True)),
     ("FOPID orders at the paper's gains, simulink simulation",
-     dict(kind="fopid", variant="simulink", evaluate="simulation", fixed_gains=True,
+     dict(loop="fopid", variant="simulink", evaluate="simulation", fixed_gains=True,
           maxiter=6, popsize=5)),
     ("FOPID sequential (PID, then orders), exact loop, no constraint",
-     dict(kind="fopid", variant="exact")),
+     dict(loop="fopid", variant="exact")),
 )
 
 
@@ -684,7 +685,7 @@ def paper_tuning_study(
     Examples
     --------
     >>> from analysis.studies import paper_tuning_study
-    >>> st = paper_tuning_study([("kp only", dict(kind="pid", maxiter=3, popsize=4,
+    >>> st = paper_tuning_study([("kp only", dict(loop="pid", maxiter=3, popsize=4,
     ...     bounds={"kp": (1, 3), "ki": (0.1, 0.1), "kd": (1, 1)}))], progress=False)
     >>> st.rows[0]["result"].params["kp"], st.rows[0]["at_bounds"]
     (3.0, ['kp'])

@@ -70,8 +70,8 @@ def _rational_reference(G: FOTF, sc=PAPER_SCENARIO, T=None, index="ise"):
     # [0, T - t2]: e = A sum r_k (e^{p_k gap} - 1) e^{p_k tau}
     segs = [(t1, min(t2, mp.mpf(T)) - t1, [A * r for r in res])]
     if T > t2:
-        segs.append((t2, mp.mpf(T) - t2 if T != math.inf else mp.inf,
-                     [A * r * (mp.exp(p * (t2 - t1)) - 1) for r, p in zip(res, poles, strict=True)]))
+        jump = [A * r * (mp.exp(p * (t2 - t1)) - 1) for r, p in zip(res, poles, strict=True)]
+        segs.append((t2, mp.mpf(T) - t2 if T != math.inf else mp.inf, jump))
     total = mp.mpf(0)
     for start, L, amp in segs:
         for a, p in zip(amp, poles, strict=True):
