@@ -795,10 +795,9 @@ class LoopSystem:
     --------
     >>> from analysis import Loop
     >>> from analysis.objectives import loop_system
-    >>> print(loop_system(Loop("1/(s + 1)", "2")).G)
-       s + 1
-    -----------
-    s^2 + 3 s
+    >>> sysm = loop_system(Loop("1/(s + 1)", "2"))
+    >>> complex(sysm.G(1.0))          # S/s = (s + 1)/(s (s + 3)) at s = 1
+    (0.5+0j)
     """
 
     kind: str

@@ -78,6 +78,8 @@ DEFAULT_BOUNDS = {"kp": (0.1, 10.0), "ki": (0.0, 2.0), "kd": (0.0, 5.0),
 STRATEGIES = ("sequential", "joint")
 _ORDER = ("kp", "ki", "kd", "lam", "mu")
 _FAMILIES = ("pid", "fopid")
+#: the controller families of the controller protocol
+KNOWN_FAMILIES = ("pid", "fopid", "tid", "fo-lead-lag", "parametric")
 #: the tuner's resolution of the orders lam, mu (candidates are rounded to multiples of it;
 #: 0 for none): the stability test needs no commensurate order, but the roots of a
 #: commensurate pseudo-polynomial of degree up to stability.max_degree cost seconds each
@@ -400,6 +402,10 @@ def _start(loop: Any, plant: Any) -> tuple[Any, str]:
     if family == "fixed":
         raise ValueError(
             f"loop {loop.name!r} has a fixed controller without parameters: nothing to tune"
+        )
+    if family not in KNOWN_FAMILIES:
+        raise ValueError(
+            f"loop.controller.family must be one of {list(KNOWN_FAMILIES)}, got {family!r}"
         )
     return loop, family
 

@@ -105,6 +105,12 @@ def test_bad_input():
     with pytest.raises(ValueError, match="fixed controller"):
         tune(Loop("1/(s + 1)", "2"))
 
+    class Odd(fotf.FOPID):
+        family = "sliding-mode"
+
+    with pytest.raises(ValueError, match="family must be one of"):
+        tune(Loop("1/(s + 1)", Odd(1.0, 1.0, 0.0, 0.5, 0.5)))
+
 
 def test_constraint_values_against_loop_report():
     vals = constraint_values(axis_system("fopid", None), ["pm", "gm", "ms"], PAPER_SCENARIO)
@@ -157,10 +163,14 @@ def test_outside_plants_tuned_under_a_phase_margin(label, plant, family, bounds)
     # the constraint, checked again on the result by the exact margins
     pm = float(fotf.stability_margins(loop.L)[1])
     assert pm >= 45.0 and pm == pytest.approx(res.constraints["pm"])
-    # the tuned closed loop is stable: a proof (Lyapunov certificate) or fotf's exact test
-    cert = loop.certificate()
-    assert cert.certified or fotf.stability(loop.T).stable is True, cert
+    # the tuned closed loop is stable: fotf's exact test on the characteristic function,
+    # and for the rational loop the Lyapunov certificate (a proof; for the fractional
+    # plants its pseudo-state has hundreds of states at q = 0.01, beyond a test's time)
+    res_st = fotf.stability(loop.T)
+    assert res_st.stable is True, res_st.reason
     assert loop.is_stable()
+    if label == "unstable":
+        assert loop.certificate().certified
     # the value is the objective of the tuned loop, and no feasible point is better
     assert res.value == pytest.approx(objective(loop), rel=1e-9)
     h = res.history
