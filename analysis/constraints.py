@@ -1,7 +1,8 @@
 r"""Design constraints of a tuning: margins, sensitivity, command peak, iso-damping.
 
-Each constraint is a value of the per-axis loop :math:`L = C/s`
-(:func:`analysis.objectives.axis_system`) compared with a limit:
+Each constraint is a value of the open loop :math:`L` of any loop
+(:func:`analysis.objectives.loop_system`; for the paper's per-axis loop
+:math:`L = C/s`, :func:`analysis.objectives.axis_system`) compared with a limit:
 
 =============== ===== ==========================================================
 name            kind  value
@@ -41,7 +42,7 @@ import numpy as np
 import fotf
 from fotf import FOTF
 
-from .objectives import AxisSystem, Scenario, _graded_nodes, _impulse
+from .objectives import AxisSystem, LoopSystem, Scenario, _graded_nodes, _impulse
 
 __all__ = ["CONSTRAINTS", "check_constraints", "constraint_values", "violations"]
 
@@ -101,7 +102,7 @@ def _phase_slope(L: FOTF, wgc: float) -> float:
     return float(np.angle(up / down) / (2 * h))
 
 
-def _umax(sysm: AxisSystem, scenario: Scenario) -> float:
+def _umax(sysm: AxisSystem | LoopSystem, scenario: Scenario) -> float:
     if sysm.V.relative_order() <= 0:  # an impulse in the command (d/dt of a jump)
         return math.inf
     t1, t2 = scenario.step_times
@@ -117,14 +118,15 @@ def _umax(sysm: AxisSystem, scenario: Scenario) -> float:
 
 
 def constraint_values(
-    sysm: AxisSystem, names: Any, scenario: Scenario, umax: float | None = None
+    sysm: AxisSystem | LoopSystem, names: Any, scenario: Scenario, umax: float | None = None
 ) -> dict[str, float]:
     """Values of the named constraints for one loop.
 
     Parameters
     ----------
-    sysm : AxisSystem
-        The loop (:func:`analysis.objectives.axis_system`).
+    sysm : AxisSystem or LoopSystem
+        The loop (:func:`analysis.objectives.axis_system` or
+        :func:`analysis.objectives.loop_system`).
     names : iterable of str
         Names of :data:`CONSTRAINTS`.
     scenario : Scenario

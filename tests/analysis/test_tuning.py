@@ -238,3 +238,17 @@ def test_sequential_fopid_on_a_loop():
     pid_rows = res.history[res.history["stage"] == "pid"]
     assert np.all(pid_rows["lam"] == 1.0) and np.all(pid_rows["mu"] == 1.0)
     assert res.loop.controller.kp == res.params["kp"]
+
+
+def test_constraint_values_of_a_loop_against_brute_force():
+    loop = Loop("1/(s^1.5 + 0.5*s^0.5 + 1)", fotf.FOPID.pid(2.0, 1.0, 0.0))
+    from analysis.objectives import loop_system
+
+    vals = constraint_values(loop_system(loop), ["pm", "ms", "umax"], PAPER_SCENARIO)
+    w = np.geomspace(1e-4, 1e4, 400001)
+    S = 1 / (1 + loop.L(1j * w))
+    # the sup over all w >= 0: the grid's maximum, or the limit |S(inf)| = 1 (L -> 0)
+    assert vals["ms"] == pytest.approx(max(np.abs(S).max(), 1.0), rel=1e-6)
+    assert vals["pm"] == pytest.approx(loop.margins().pm)
+    # PI on a proper plant: the command jumps by A kp at each step (S(inf) = 1)
+    assert vals["umax"] >= 2.0 * 2.0 - 1e-9
