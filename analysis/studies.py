@@ -669,7 +669,8 @@ def paper_tuning_study(
     Parameters
     ----------
     cases : sequence of (label, dict), default :data:`PAPER_TUNING_CASES`
-        Keyword arguments of :func:`analysis.tuning.tune`; ``fixed_gains=True``
+        Keyword arguments of :func:`analysis.tuning.tune` (``kind`` is read as
+        ``loop``, its former name); ``fixed_gains=True``
         fixes ``kp, ki, kd`` at the paper's values (the second stage of the
         paper's sequential tuning alone).
     seed : int, default 0
@@ -695,6 +696,8 @@ def paper_tuning_study(
     rows = []
     for label, kw in cases:
         kw = dict(kw)
+        if "kind" in kw:  # the name of tune()'s first argument before it took any loop
+            kw["loop"] = kw.pop("kind")
         bounds = dict(kw.pop("bounds", {}))
         if kw.pop("fixed_gains", False):
             bounds |= {k: (paper.GAINS[k], paper.GAINS[k]) for k in ("kp", "ki", "kd")}

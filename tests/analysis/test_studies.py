@@ -54,7 +54,7 @@ def test_lag_study_and_monte_carlo():
 
 def test_paper_tuning_study_table():
     st = paper_tuning_study(
-        [("orders", dict(kind="fopid", maxiter=3, popsize=4,
+        [("orders", dict(loop="fopid", maxiter=3, popsize=4,
                          bounds={"kp": (3, 3), "ki": (0.1, 0.1), "kd": (1, 1)}))],
         progress=False)
     res = st.rows[0]["result"]
