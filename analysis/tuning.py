@@ -223,10 +223,10 @@ class TuneResult:
         p = ", ".join(f"{k} = {v:.4g}" for k, v in self.params.items())
         what = self.loop.name if self.loop is not None else self.kind.upper()
         lines = [
-            f"{what} tuned for {self.objective.upper()} over [0, {self.horizon:g}] s "
-            f"({self.evaluate}, variant {self.variant!r}, {self.strategy}): {p}",
-            f"  {self.objective} = {self.value:.6g} (starting parameters: "
-            f"{self.paper_value:.6g}); {len(self.history)} points evaluated",
+            f"{what} tuned for {self.objective.upper()} ({self.evaluate}, variant "
+            f"{self.variant!r}, {self.strategy}): {p}",
+            f"  {self.objective} over [0, {self.horizon:g}] s = {self.value:.6g} (starting "
+            f"parameters: {self.paper_value:.6g}); {len(self.history)} points evaluated",
         ]
         if self.constraints:
             lines.append("  constraints: " + ", ".join(
