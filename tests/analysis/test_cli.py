@@ -159,7 +159,7 @@ def test_sweep_and_tune_subcommands(tmp_path, capsys):
     ["tune", "--bounds", "kp=3:1"],
     ["tune", "--constraint", "phase=45"],
     ["sweep", "--grid", "foo=1"],
-    ["sweep", "--grid", "lam=0.1,2"],
+    ["sweep", "--grid", "lam=0.1,2.5"],
     ["sweep"],
 ])
 def test_tune_and_sweep_errors_are_usage_errors(argv, capsys):
