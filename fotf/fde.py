@@ -22,7 +22,6 @@ from scipy.special import gamma as gamma_fn
 
 from ._validate import _check_timepts
 from .config import get_default, register_default
-from .laplace import _check_timepts
 
 #: largest number of time steps (each calls f once or more, about 0.3 ms per step)
 register_default("fde.max_steps", 100_000)
