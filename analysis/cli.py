@@ -62,13 +62,18 @@ class UsageError(ValueError):
 
 
 # ------------------------------------------------------------------ option types
+def _joined(err: BaseException) -> str:
+    """The message of `err` on one line (a parse error's caret lines joined by ``|``)."""
+    return " | ".join(line.strip() for line in str(err).splitlines() if line.strip())
+
+
 def _controller_arg(text: str) -> str:
     from .loopspec import parse_controller
 
     try:
         parse_controller(text)
     except (TypeError, ValueError) as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
+        raise argparse.ArgumentTypeError(_joined(exc)) from None
     return text
 
 
@@ -85,7 +90,7 @@ def _plant_arg(text: str) -> str:
     try:
         P = fotf.fotf(text)
     except (TypeError, ValueError) as exc:
-        raise argparse.ArgumentTypeError(f"plant {text!r}: {exc}") from None
+        raise argparse.ArgumentTypeError(f"plant {text!r}: {_joined(exc)}") from None
     if P.is_zero():
         raise argparse.ArgumentTypeError(f"plant {text!r} is zero: there is no loop")
     return text
@@ -638,8 +643,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _one_line(err: BaseException) -> str:
     """The exception as one line: its type (unless a plain ValueError) and message."""
-    lines = [line.strip() for line in str(err).splitlines() if line.strip()]
-    message = " | ".join(lines)
+    message = _joined(err)
     if type(err) in (ValueError, UsageError) and message:
         return message
     name = "out of memory" if isinstance(err, MemoryError) else type(err).__name__

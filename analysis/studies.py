@@ -698,7 +698,8 @@ def paper_tuning_study(
         if kw.pop("fixed_gains", False):
             bounds |= {k: (paper.GAINS[k], paper.GAINS[k]) for k in ("kp", "ki", "kd")}
         kw = {"maxiter": 15, "popsize": 8} | kw
-        res = tune(seed=seed, progress=progress, bounds=bounds, **kw)
+        loop = kw.pop("kind", kw.pop("loop", "fopid"))  # the cases name the paper's kind
+        res = tune(loop, seed=seed, progress=progress, bounds=bounds, **kw)
         box = DEFAULT_BOUNDS | bounds
         at = [n for n, v in res.params.items() if box[n][0] < box[n][1]
               and (math.isclose(v, box[n][0], abs_tol=1e-3) or math.isclose(v, box[n][1],

@@ -6,8 +6,8 @@ from types import SimpleNamespace
 import numpy as np
 import scipy.linalg
 
-from analysis.cli import REPORT_SECTIONS
 from analysis.lyapunov import paper_fopid_audit
+from analysis.sections import SECTIONS
 from analysis.sections.lyapunov_section import TITLE, build
 from uam.paper import GAINS
 
@@ -61,4 +61,5 @@ def test_summary_rows_of_a_report_on_other_loops_say_paper():
 
 
 def test_section_registered():
-    assert "analysis.sections.lyapunov_section:build" in REPORT_SECTIONS
+    entry = [s for s in SECTIONS if s.target == "analysis.sections.lyapunov_section:build"]
+    assert [s.scope for s in entry] == ["paper"]

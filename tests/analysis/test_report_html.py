@@ -134,7 +134,10 @@ def full_report(tmp_path_factory):
 def test_every_section_is_a_heading_with_its_anchor(full_report):
     page = _parse(full_report.html)
     titles = [s.title for s in full_report.sections]
-    assert len(titles) == len(cli.REPORT_SECTIONS)
+    from analysis.sections import SECTIONS
+
+    # the paper's loops: every section but the studies
+    assert len(titles) == len([s for s in SECTIONS if s.scope != "studies"])
     assert [t for t, _ in page.h2] == ["Summary", "Contents", *titles]
     for sec, (_, anchor) in zip(full_report.sections, page.h2[2:], strict=True):
         assert anchor == sec.anchor
@@ -204,8 +207,8 @@ def test_second_run_gives_identical_markdown_and_figures(full_report, tmp_path):
         assert b"Software" not in (tmp_path / name).read_bytes()[:200]
 
 
-def test_user_given_controllers_and_plant(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", cli.REPORT_SECTIONS[:3])
+def test_user_given_controllers_and_plant(tmp_path):
+    # a user's loops: the loop sections only (no UAM, Table 1 or audit)
     res = _run(
         tmp_path,
         "--controller", "fopid:kp=2,ki=0.5,kd=0.3,lam=0.9,mu=0.6",
@@ -214,7 +217,12 @@ def test_user_given_controllers_and_plant(tmp_path, monkeypatch):
     )
     page = _parse(res.html)
     rows = [r[0] for r in page.tables[0][1:]]
-    assert rows == ["FOPID kp=2, ki=0.5, kd=0.3, λ=0.9, μ=0.6", "PID kp=2, ki=0.5, kd=0"]
+    plant = " on P = (1)/(s^1.5 + 1)"
+    assert rows == ["FOPID kp=2, ki=0.5, kd=0.3, λ=0.9, μ=0.6" + plant,
+                    "PID kp=2, ki=0.5, kd=0" + plant]
+    assert [s.title.split(": ")[1] for s in res.sections] == [
+        "exact frequency analysis", "closed-loop time responses", "stability in the w-plane"]
+    assert all(s.title.startswith("Loops around P = (1)/(s^1.5 + 1)") for s in res.sections)
     assert len(page.images) == sum(len(s.figures) for s in res.sections) == 8
     md = res.markdown.read_text(encoding="utf-8")
     assert "P(s) = (1)/(s^1.5 + 1)" in md

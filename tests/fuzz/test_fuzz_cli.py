@@ -26,7 +26,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analysis import cli
+from analysis import cli, sections
 from analysis.report import Section
 from tests.fuzz.harness import time_limit
 from uam import paper
@@ -45,7 +45,10 @@ _PATHS_BAD = ["", "/proc/fopid-uam-x", "/proc/fopid-uam-x.npz", str(_FILE),
               str(_FILE / "sub.npz"), str(_DIR), "run.mat", ".npz"]
 
 OPTIONS = {
-    "report": {"--out": _PATHS_BAD + [str(_TMP / "rep")], "--debug": None},
+    "report": {"--out": _PATHS_BAD + [str(_TMP / "rep")], "--debug": None,
+               "--plant": ["1/(s+1)", "1/(s+", "exp(-s)/s", "0"] + _BAD,
+               "--controller": ["pid:kp=1", "pi:kp=1", "fotf:K/(s+1);K=1", "tid:n=0.5"]
+               + _BAD},
     "simulate": {
         "--controller": ["pid", "fopid"] + _BAD,
         "--variant": list(paper.VARIANTS) + _BAD,
@@ -66,7 +69,7 @@ def _compiled():
     paper.run("simulink", t_final=0.02)
 
 
-def _tiny_section(out):
+def _tiny_section(out, loops):
     return Section("Tiny", "body")
 
 
@@ -128,7 +131,8 @@ def assert_user_facing(code, out, err, argv):
 @settings(max_examples=60)
 @given(_argv())
 def test_any_command_line(argv):
-    with mock.patch.object(cli, "REPORT_SECTIONS", ("tests.fuzz.test_fuzz_cli:_tiny_section",)):
+    tiny = (sections.ReportSection("tiny", "tests.fuzz.test_fuzz_cli:_tiny_section", "loops"),)
+    with mock.patch.object(sections, "SECTIONS", tiny):
         code, out, err = run_main(argv)
     assert_user_facing(code, out, err, argv)
     if code == 0 and argv[0] == "simulate":
@@ -146,7 +150,7 @@ _INJECTED = [
 _WORKERS = [
     (["table1", "--variant", "simulink"], paper, "table1"),
     (["simulate", "--t-final", "0.02"], paper, "run"),
-    (["report", "--out", str(_TMP / "rep")], cli, "_load"),
+    (["report", "--out", str(_TMP / "rep")], sections.ReportSection, "load"),
 ]
 
 
