@@ -4,7 +4,6 @@ Later layers (Lyapunov checks, tuning and parameter sweeps) build on the result
 objects defined here and in :mod:`fotf` / :mod:`uam`; nothing here keeps state.
 """
 
-from .freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from .loop import Loop, LoopReport, Margins, NoCertificate, loop_report
 from .loopplots import (
     critical_nyquist_plot,
@@ -26,9 +25,6 @@ __all__ = [
     "Margins",
     "ReportResult",
     "Section",
-    "exact_bode_plot",
-    "exact_frequency_responses",
-    "exact_nyquist_plot",
     "loop_report",
     "write_report",
     "parse_loops",

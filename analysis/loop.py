@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import fotf
-from fotf import FOPID, FOTF, StabilityResult
+from fotf import FOPID, FOTF, StabilityResult, as_fotf
 from fotf.config import get_default, register_default
 
 __all__ = [
@@ -302,7 +302,7 @@ def loop_report(L: FOTF, name: str) -> LoopReport:
     >>> rep.closed_loop.stable, rep.ms, rep.w_ms       # Ms = 1/(1 + kd) as omega -> inf
     (True, 0.5, inf)
     """
-    L = _to_fotf(L, "L")
+    L = as_fotf(L, "L")
     if not isinstance(name, str):
         raise TypeError(f"name must be a string, got {name!r}")
     if L.delay:

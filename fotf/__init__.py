@@ -7,11 +7,13 @@ norms on the exact frequency response, and turns itself into ordinary
 python-control systems through rational approximations.
 """
 
-from . import approx as _approx
 from .approx import (
     ApproximationErrorData,
     ApproximationInfo,
+    PolynomialFormWarning,
+    ZpkApproximation,
     approximate,
+    approximate_zpk,
     approximation_error,
     carlson,
     crone,
@@ -21,11 +23,14 @@ from .approx import (
     to_ss,
 )
 from .config import defaults, get_default, reset_defaults, set_defaults
+from .controllers import FOPID, PID, TID, Controller, FOLeadLag, ParametricFOTF
+from .convert import as_fotf, fotf
 from .core import FOTF
+from .crossings import phase_crossover_frequencies
 from .discretize import DiscretizationInfo, discretize, discretize_ss
+from .diskmargin import disk_margins
 from .fde import FDEResult, solve_fde
 from .feedback_system import FeedbackSystem
-from .fopid import FOPID
 from .freqplot import (
     bode_plot,
     default_frequency_range,
@@ -36,27 +41,27 @@ from .freqplot import (
 from .interconnect import feedback, parallel, series
 from .laplace import inverse_laplace_response
 from .margins import bandwidth, h2_norm, hinf_norm, margin, stability_margins
+from .minreal import minreal
 from .mittag_leffler import mittag_leffler, mittag_leffler_derivative
+from .norms import norm
 from .operator import FractionalOperator
-from .parse import FOTFParseError, fotf, parse
+from .parse import FOTFParseError, parse
 from .stability import StabilityResult, commensurate_order, poles, stability, zeros
+from .stepinfo import step_info
 from .symbolic import from_sympy, to_sympy
 from .timeresp import forced_response, impulse_response, step_response
-
-# The approximation methods of FOTF live with the approximations (fotf/approx.py),
-# which import fotf.core; attaching them here avoids a circular import.
-FOTF.approx = _approx._approx_method
-FOTF.to_ss = _approx._to_ss_method
 
 __all__ = [
     # core
     "FOTF",
     "FOTFParseError",
+    "as_fotf",
     "FeedbackSystem",
     "StabilityResult",
     "commensurate_order",
     "feedback",
     "fotf",
+    "minreal",
     "from_sympy",
     "parallel",
     "parse",
@@ -67,9 +72,12 @@ __all__ = [
     "zeros",
     # frequency
     "bandwidth",
+    "disk_margins",
     "h2_norm",
     "hinf_norm",
+    "norm",
     "margin",
+    "phase_crossover_frequencies",
     "stability_margins",
     # frequency responses and plots (python-control's, on exact responses)
     "bode_plot",
@@ -81,8 +89,16 @@ __all__ = [
     "ApproximationErrorData",
     "ApproximationInfo",
     "DiscretizationInfo",
+    "Controller",
+    "FOLeadLag",
     "FOPID",
+    "PID",
+    "ParametricFOTF",
+    "PolynomialFormWarning",
+    "ZpkApproximation",
+    "TID",
     "approximate",
+    "approximate_zpk",
     "approximation_error",
     "carlson",
     "crone",
@@ -101,6 +117,7 @@ __all__ = [
     "mittag_leffler",
     "mittag_leffler_derivative",
     "solve_fde",
+    "step_info",
     "step_response",
     # defaults
     "defaults",

@@ -18,14 +18,17 @@ import math
 import numbers
 from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import display as _display
+from ._orders import _snap_orders
+from ._validate import _as_real_vector
 from .lti import FractionalLTI
 
 if TYPE_CHECKING:  # pragma: no cover
+    import control
+
     from .feedback_system import FeedbackSystem
     from .stability import StabilityResult
 
@@ -40,54 +43,12 @@ EQUALITY_RTOL = 1e-12
 #: sums of like terms below this many ulps of the summed magnitudes are round-off
 _CANCEL_ULPS = 8.0
 
-#: orders within ``ORDER_SNAP_TOL * max(1, |o|)`` of a 10-decimal number are snapped to it
-ORDER_SNAP_TOL = 1e-12
-
-
-def _snap_orders(orders: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Snap orders carrying round-off from arithmetic to the nearest short decimal.
-
-    ``0.8 + 0.1`` is ``0.9000000000000001`` in floating point; an order within
-    ``1e-12 * max(1, |o|)`` of a number with at most 10 decimals is replaced by it,
-    so results of arithmetic display, compare and rationalise as the orders the
-    user wrote. Orders such as ``1/3`` are more than ``1e-12`` from any 10-decimal
-    number and are left alone.
-    """
-    if orders.size == 0:
-        return orders
-    with np.errstate(over="ignore", invalid="ignore"):
-        short = np.round(orders, 10)
-    snap = (np.abs(orders) < 1e5) & (
-        np.abs(orders - short) <= ORDER_SNAP_TOL * np.maximum(1.0, np.abs(orders))
-    )
-    return np.where(snap, short, orders) + 0.0  # + 0.0 turns -0.0 into 0.0
-
-
 class _CoefficientRangeError(ValueError):
     """A coefficient of an arithmetic result is beyond the range of doubles."""
 
 
 #: smallest positive normal double: a product below it has lost digits or vanished
 _TINY = float(np.finfo(float).tiny)
-
-
-def _as_real_vector(x: Any, name: str) -> NDArray[np.float64]:
-    """Convert ``x`` to a 1-D float array, rejecting non-real or non-finite input."""
-    if isinstance(x, str):
-        raise TypeError(f"{name} must be a sequence of real numbers, got the string {x!r}")
-    arr = np.atleast_1d(np.asarray(x))
-    if arr.ndim != 1:
-        raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
-    if arr.dtype.kind == "c":
-        if np.any(arr.imag != 0):
-            raise ValueError(f"{name} must be real, got complex values {arr!r}")
-        arr = arr.real
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must hold real numbers, got dtype {arr.dtype}")
-    arr = arr.astype(float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
-    return arr
 
 
 def _merge_into(
@@ -590,7 +551,7 @@ class FOTF(FractionalLTI):
 
     def __add__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         if self.is_zero():
@@ -623,7 +584,7 @@ class FOTF(FractionalLTI):
 
     def __sub__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         return self + (-other)
@@ -633,7 +594,7 @@ class FOTF(FractionalLTI):
 
     def __mul__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         if self.is_zero() or other.is_zero():
@@ -646,14 +607,14 @@ class FOTF(FractionalLTI):
 
     def __truediv__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         return _divide(self, other)
 
     def __rtruediv__(self, other: Any) -> FOTF:
         try:
-            other = _convert(other, "other")
+            other = _operand(other, "other")
         except TypeError:
             return NotImplemented
         return _divide(other, self)
@@ -747,7 +708,7 @@ class FOTF(FractionalLTI):
         """
         if isinstance(sign, bool) or sign not in (-1, 1):
             raise ValueError(f"sign must be -1 or 1, got {sign!r}")
-        H = _convert(H, "H")
+        H = _operand(H, "H")
         if self.is_zero():
             return self
         if H.is_zero():
@@ -799,7 +760,7 @@ class FOTF(FractionalLTI):
         """
         if not isinstance(rtol, numbers.Real) or not rtol >= 0:
             raise ValueError(f"rtol must be a real number >= 0, got {rtol!r}")
-        other = _convert(other, "other")
+        other = _operand(other, "other")
         if self.num.size != other.num.size or self.den.size != other.den.size:
             return False
         if abs(self.delay - other.delay) > rtol * max(1.0, self.delay, other.delay):
@@ -816,7 +777,7 @@ class FOTF(FractionalLTI):
 
     def __eq__(self, other: object) -> bool:
         try:
-            other_f = _convert(other, "other")
+            other_f = _operand(other, "other")
         except (TypeError, ValueError):
             return NotImplemented
         return self.isclose(other_f, rtol=EQUALITY_RTOL)
@@ -981,6 +942,84 @@ class FOTF(FractionalLTI):
         return to_sympy(self, s)
 
     # ---------------------------------------------------------------- display
+    # ---------------------------------------------------------- approximation
+    def approx(
+        self,
+        method: str | None = None,
+        band: tuple[float, float] | None = None,
+        order: int | None = None,
+        pade_order: int | None = None,
+        **options: Any,
+    ) -> control.TransferFunction:
+        """Rational approximation of this FOTF (see :func:`fotf.approximate`).
+
+        Parameters
+        ----------
+        method : str, optional
+            See :func:`fotf.approximate`.
+        band : (float, float), optional
+            See :func:`fotf.approximate`.
+        order : int, optional
+            See :func:`fotf.approximate`.
+        pade_order : int, optional
+            See :func:`fotf.approximate`.
+        **options
+            See :func:`fotf.approximate`.
+
+        Returns
+        -------
+        control.TransferFunction
+            The approximation.
+
+        Examples
+        --------
+        >>> from fotf import FOTF
+        >>> FOTF([1.0], [0.5], [1.0], [0.0]).approx(order=2).poles().size
+        5
+        """
+        from .approx import approximate  # approx imports this module: import at call time
+
+        return approximate(self, method, band, order, pade_order, **options)
+
+
+    def to_ss(
+        self,
+        method: str | None = None,
+        band: tuple[float, float] | None = None,
+        order: int | None = None,
+        pade_order: int | None = None,
+        **options: Any,
+    ) -> control.StateSpace:
+        """Well-conditioned StateSpace approximation (see :func:`fotf.to_ss`).
+
+        Parameters
+        ----------
+        method : str, optional
+            See :func:`fotf.to_ss`.
+        band : (float, float), optional
+            See :func:`fotf.to_ss`.
+        order : int, optional
+            See :func:`fotf.to_ss`.
+        pade_order : int, optional
+            See :func:`fotf.to_ss`.
+        **options
+            See :func:`fotf.to_ss`.
+
+        Returns
+        -------
+        control.StateSpace
+            The realisation.
+
+        Examples
+        --------
+        >>> from fotf import FOTF
+        >>> FOTF([1.0], [0.0], [1.0, 1.0], [0.5, 0.0]).to_ss(order=2).nstates
+        5
+        """
+        from .approx import to_ss  # approx imports this module: import at call time
+
+        return to_ss(self, method, band, order, pade_order, **options)
+
     def __str__(self) -> str:
         return _display.fraction_str(
             self.num, self.num_orders, self.den, self.den_orders, self.delay
@@ -1030,37 +1069,11 @@ def _undelayed(G: FOTF) -> FOTF:
     return FOTF(G.num, G.num_orders, G.den, G.den_orders) if G.delay else G
 
 
-def _from_transfer_function(sys: control.TransferFunction, name: str) -> FOTF:
-    """SISO continuous-time python-control TransferFunction -> FOTF."""
-    if not sys.issiso():
-        raise ValueError(
-            f"{name} must be a SISO TransferFunction, got {sys.noutputs} outputs and "
-            f"{sys.ninputs} inputs"
-        )
-    if control.isdtime(sys, strict=True):
-        raise ValueError(
-            f"{name} must be a continuous-time TransferFunction (dt=0), got dt={sys.dt}"
-        )
-    num = np.asarray(sys.num_array[0, 0], dtype=float)
-    den = np.asarray(sys.den_array[0, 0], dtype=float)
-    return FOTF(num, np.arange(num.size - 1, -1, -1.0), den, np.arange(den.size - 1, -1, -1.0))
+def _operand(x: Any, name: str) -> FOTF:
+    """An operand of ``+ - * /``, ``feedback`` or ``isclose``: :func:`fotf.as_fotf`."""
+    from .convert import as_fotf  # fotf.convert imports this module: import at call time
 
-
-def _convert(x: Any, name: str) -> FOTF:
-    """Convert a known operand (FOTF, real number, SISO TF) to FOTF, else TypeError."""
-    if isinstance(x, FOTF):
-        return x
-    if isinstance(x, control.TransferFunction):
-        return _from_transfer_function(x, name)
-    if isinstance(x, (numbers.Real, np.floating, np.integer)) and not isinstance(x, bool):
-        value = float(x)
-        if not np.isfinite(value):
-            raise ValueError(f"{name} must be finite, got {value}")
-        return FOTF([value], [0.0], [1.0], [0.0])
-    raise TypeError(
-        f"{name} must be an FOTF, a real number or a SISO control.TransferFunction, "
-        f"got {type(x).__name__}"
-    )
+    return as_fotf(x, name)
 
 
 def _as_points(s: Any, name: str) -> NDArray[np.complex128]:

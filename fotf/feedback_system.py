@@ -19,10 +19,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .config import get_default
-from .core import FOTF, _as_points, _convert, _mul_terms, _undelayed
+from .convert import as_fotf
+from .core import FOTF, _as_points, _mul_terms, _undelayed
 from .lti import FractionalLTI
 
 __all__ = ["FeedbackSystem"]
+
+#: most points of a non-uniform grid for forced_response (it forms all differences)
+_MAX_NONUNIFORM = 2000
 
 
 class FeedbackSystem(FractionalLTI):
@@ -95,8 +99,8 @@ class FeedbackSystem(FractionalLTI):
         if isinstance(sign, bool) or sign not in (-1, 1):
             raise ValueError(f"sign must be -1 or 1, got {sign!r}")
         FractionalLTI.__init__(self, name=name, inputs=inputs, outputs=outputs)
-        self.G = _convert(G, "G")
-        self.H = _convert(H, "H")
+        self.G = as_fotf(G, "G")
+        self.H = as_fotf(H, "H")
         self.sign = int(sign)
         if self.G.is_zero():
             raise ValueError("G must not be the zero system (the loop would be zero)")
@@ -225,20 +229,19 @@ class FeedbackSystem(FractionalLTI):
         >>> res.stable, res.rhp_zeros
         (False, 2)
         """
-        from .stability import StabilityResult, winding_verdict
+        from .stability import StabilityResult, _winding_verdict
 
         boundary_tol = float(get_default("stability.boundary_tol", boundary_tol))
         if not boundary_tol >= 0:
             raise ValueError(f"boundary_tol must be >= 0, got {boundary_tol}")
         coef, orders, delays = self._characteristic()
-        stable, count, reason = winding_verdict(coef, orders, delays, boundary_tol)
+        stable, count, reason = _winding_verdict(coef, orders, delays, boundary_tol)
         if stable and self.relative_order() < 0:
             stable, count = False, None
             reason = f"not BIBO stable: improper (relative order {self.relative_order():g} < 0)"
-        nan = float("nan")
         return StabilityResult(
-            stable=stable, q=nan, roots_w=np.zeros(0, dtype=complex), critical_arg=nan,
-            min_margin=nan, reason=reason, method="argument principle", rhp_zeros=count,
+            stable=stable, q=None, roots_w=np.zeros(0, dtype=complex), critical_arg=None,
+            min_margin=None, reason=reason, method="argument principle", rhp_zeros=count,
         )
 
     def is_stable(self, boundary_tol: float | None = None) -> bool:
@@ -383,7 +386,10 @@ class FeedbackSystem(FractionalLTI):
     def impulse_response(self, timepts: ArrayLike) -> control.TimeResponseData:
         """Impulse response by numerical Laplace inversion of the exact closed loop.
 
-        As :meth:`step_response`, for ``T(s)``; needs a strictly proper loop.
+        As :meth:`step_response`, for ``T(s)``; needs a strictly proper loop. Where
+        the impulse response jumps (a loop of relative order 1 feeds the jump at the
+        forward delay back after each loop delay) the Fourier-type inversion cannot
+        be accurate, and the error check refuses times at or next to the jump.
 
         Parameters
         ----------
@@ -420,8 +426,9 @@ class FeedbackSystem(FractionalLTI):
         changes ``dm_j``) gives ``y(t_i) = u_0 S(t_i - t_0) + sum_{j<i} dm_j R(t_i -
         t_j)`` with the exact step and ramp responses ``S``, ``R`` (each by
         :meth:`step_response`'s inversion): exact for piecewise-linear inputs, as
-        python-control interpolates them. At most ``timeresp.max_points`` distinct
-        time differences.
+        python-control interpolates them. On a uniform grid the sum is one
+        convolution; a non-uniform grid (all pairwise differences) is limited to 2000
+        points.
 
         Parameters
         ----------
@@ -457,20 +464,28 @@ class FeedbackSystem(FractionalLTI):
             raise ValueError("U must be finite")
         slopes = np.diff(u) / np.diff(t)
         dm = np.diff(np.concatenate([[0.0], slopes]))  # slope changes at t_0 .. t_{n-2}
-        diffs = t[:, None] - t[None, :-1]
-        mask = diffs > 0
-        uniq, inv = np.unique(np.round(diffs[mask], 12), return_inverse=True)
-        limit = int(get_default("timeresp.max_points"))
-        if uniq.size > limit:
-            raise ValueError(
-                f"forced_response needs the ramp response at {uniq.size} distinct time "
-                f"differences, above timeresp.max_points={limit} (fotf.config); use a "
-                "uniform grid"
-            )
-        ramp = self._invert(uniq, 2, "forced response") if uniq.size else uniq
-        contrib = np.zeros(diffs.shape)
-        contrib[mask] = ramp[inv]
-        y = contrib @ dm
+        step = np.diff(t)
+        if np.max(np.abs(step - step[0])) <= 1e-9 * step[0]:
+            # uniform grid: y_i = sum_j dm_j R((i - j) h), one convolution
+            from scipy.signal import fftconvolve
+
+            ramp = np.concatenate([[0.0], self._invert(step[0] * np.arange(1, t.size), 2,
+                                                       "forced response")])
+            y = fftconvolve(dm, ramp)[: t.size] if t.size > 1 else np.zeros(1)
+        else:
+            if t.size > _MAX_NONUNIFORM:
+                raise ValueError(
+                    f"forced_response on a non-uniform grid forms all {t.size}^2 time "
+                    f"differences; at most {_MAX_NONUNIFORM} points are accepted: use a "
+                    "uniform grid (any length up to timeresp.max_points)"
+                )
+            diffs = t[:, None] - t[None, :-1]
+            mask = diffs > 0
+            uniq, inv = np.unique(diffs[mask], return_inverse=True)
+            ramp = self._invert(uniq, 2, "forced response")
+            contrib = np.zeros(diffs.shape)
+            contrib[mask] = ramp[inv]
+            y = contrib @ dm
         if u[0] != 0.0:
             y = y + u[0] * self._invert(t - t[0], 1, "forced response")
         return control.TimeResponseData(

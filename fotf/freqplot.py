@@ -56,6 +56,7 @@ the encirclement count of an FOTF's curve is therefore not a stability test (use
 from __future__ import annotations
 
 import contextlib
+import copy
 import math
 from collections.abc import Iterator, Sequence
 from typing import Any
@@ -65,13 +66,13 @@ import control.freqplot as _ct_freqplot
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .approx import _check_int
+from ._validate import _check_int
 from .config import get_default
+from .convert import as_fotf
 from .core import FOTF
 from .lti import FractionalLTI
 from .margins import _hi_dominance, _lo_dominance
 from .margins import stability_margins as _exact_margins
-from .parse import _to_fotf
 
 __all__ = [
     "bode_plot",
@@ -100,16 +101,8 @@ def _as_list(data: Any) -> tuple[list[Any], bool]:
     if not items:
         raise ValueError("data must hold at least one system, got an empty list")
     for i, item in enumerate(items):
-        if not isinstance(item, control.LTI) and hasattr(item, "to_fotf"):
-            items[i] = item = item.to_fotf()  # a fotf.FOPID
-        if not isinstance(item, control.LTI):
-            where = f"data[{i}]" if was_list else "data"
-            hint = f"; build it with fotf.fotf({item!r})" if isinstance(item, str) else ""
-            raise TypeError(
-                f"{where} must be an FOTF (or FOPID), a python-control system "
-                "(TransferFunction, StateSpace) or a FrequencyResponseData, got "
-                f"{type(item).__name__}{hint}"
-            )
+        if not isinstance(item, control.LTI):  # a string, a number, a controller
+            items[i] = as_fotf(item, f"data[{i}]" if was_list else "data")
     return items, was_list
 
 
@@ -119,7 +112,7 @@ def _as_model(item: Any) -> FOTF | None:
         return item
     if isinstance(item, (control.TransferFunction, control.StateSpace)):
         if item.issiso() and not control.isdtime(item, strict=True):
-            return _to_fotf(item, "data")
+            return as_fotf(item, "data")
     return None
 
 
@@ -149,6 +142,22 @@ def _check_limits(omega_limits: Any) -> tuple[float, float]:
             f"omega_limits must be (low, high) with 0 < low < high, got {omega_limits!r}"
         )
     return float(lim[0]), float(lim[1])
+
+
+#: matplotlib's log axes overflow (ticks at 10^decade) past about 10^+-250
+_PLOT_RANGE = (1e-200, 1e200)
+
+
+def _check_plot_range(grid: np.ndarray | None) -> None:
+    """Refuse plot frequencies that matplotlib's log axis cannot draw."""
+    if grid is None or grid.size == 0:
+        return
+    lo, hi = float(np.min(grid)), float(np.max(grid))
+    if lo < _PLOT_RANGE[0] or hi > _PLOT_RANGE[1]:
+        raise ValueError(
+            f"omega / omega_limits of a plot must lie within [{_PLOT_RANGE[0]:g}, "
+            f"{_PLOT_RANGE[1]:g}] rad/s (matplotlib's logarithmic axis overflows beyond), "
+            f"got the range [{lo:g}, {hi:g}]; frequency_response takes any positive range")
 
 
 def _check_num(omega_num: Any) -> int:
@@ -285,6 +294,10 @@ def _response(item: Any, grid: np.ndarray | None, given: bool, squeeze: Any = No
     if isinstance(item, FractionalLTI):  # an FOTF or a FeedbackSystem: exact values
         return item.frequency_response(grid, squeeze=squeeze, name=item.name)
     if isinstance(item, control.FrequencyResponseData):
+        if getattr(item, "sysname", None) is None:
+            # python-control titles and labels plots by sysname, which an FRD may lack
+            item = copy.copy(item)
+            item.sysname = item.name
         return item
     if control.isdtime(item, strict=True) and not given:
         grid = grid[grid < math.pi / item.dt]  # python-control stops at pi/dt
@@ -417,6 +430,7 @@ def bode_plot(
     """
     items, _ = _as_list(data)
     grid, given = _grid(items, omega, omega_limits, omega_num, Hz)
+    _check_plot_range(grid)
     responses = [_response(item, grid, given) for item in items]
     models = {}
     if display_margins:
@@ -485,6 +499,7 @@ def nichols_plot(
     """
     items, _ = _as_list(data)
     grid, given = _grid(items, omega, omega_limits, omega_num, None)
+    _check_plot_range(grid)
     responses = [_response(item, grid, given) for item in items]
     return control.nichols_plot(responses, None, *fmt, ax=ax, label=label, **kwargs)
 
@@ -542,6 +557,7 @@ def nyquist_plot(
     """
     items, _ = _as_list(data)
     grid, given = _grid(items, omega, omega_limits, omega_num, None, fpd=2)
+    _check_plot_range(grid)
     response_kw = {key: kwargs.pop(key) for key in _NYQUIST_RESPONSE_KEYS if key in kwargs}
     response_kw.setdefault("warn_encirclements", False)
     if grid is None:

@@ -11,7 +11,8 @@ from __future__ import annotations
 from functools import reduce
 from typing import Any
 
-from .core import FOTF, _convert
+from .convert import as_fotf
+from .core import FOTF
 from .feedback_system import FeedbackSystem
 
 __all__ = ["feedback", "parallel", "series"]
@@ -59,7 +60,7 @@ def feedback(G: Any, H: Any = 1, sign: int = -1) -> FOTF | FeedbackSystem:
     >>> type(T).__name__, T.is_stable()
     ('FeedbackSystem', True)
     """
-    return _convert(G, "G").feedback(_convert(H, "H"), sign=sign)
+    return as_fotf(G, "G").feedback(as_fotf(H, "H"), sign=sign)
 
 
 def series(*sys: Any) -> FOTF:
@@ -85,7 +86,7 @@ def series(*sys: Any) -> FOTF:
     """
     if not sys:
         raise ValueError("series needs at least one system, got none")
-    systems = [_convert(x, f"sys[{i}]") for i, x in enumerate(sys)]
+    systems = [as_fotf(x, f"sys[{i}]") for i, x in enumerate(sys)]
     return reduce(lambda a, b: a * b, systems)
 
 
@@ -117,5 +118,5 @@ def parallel(*sys: Any) -> FOTF:
     """
     if not sys:
         raise ValueError("parallel needs at least one system, got none")
-    systems = [_convert(x, f"sys[{i}]") for i, x in enumerate(sys)]
+    systems = [as_fotf(x, f"sys[{i}]") for i, x in enumerate(sys)]
     return reduce(lambda a, b: a + b, systems)

@@ -31,8 +31,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._orders import _snap_orders
 from .config import get_default, register_default
-from .core import FOTF, _convert, _snap_orders
+from .convert import as_fotf
+from .core import FOTF
 
 __all__ = ["StabilityResult", "commensurate_order", "poles", "stability", "zeros"]
 
@@ -139,7 +141,7 @@ def commensurate_order(G: Any, tol: float | None = None) -> float:
     >>> commensurate_order(fotf("1/(s^2 + 1)"))
     1.0
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     return _commensurate(G.orders(), tol, None).q
 
 
@@ -355,7 +357,10 @@ def _newton(coef: NDArray, orders: NDArray, s: NDArray) -> tuple[NDArray, NDArra
 def _located_roots(coef: NDArray, orders: NDArray, what: str) -> NDArray[np.complex128]:
     """All zeros of ``sum c_k s^o_k`` on the principal sheet, found and certified complete.
 
-    The number of zeros in the cut plane ``|arg s| < pi`` is counted by the argument
+    If these orders alone have an exact commensurate order within
+    ``stability.max_degree`` (only the other polynomial of ``G`` spoiled it) the
+    roots are those of the polynomial in ``w = s^q`` as in :func:`poles`. Otherwise
+    the number of zeros in the cut plane ``|arg s| < pi`` is counted by the argument
     principle (:func:`fotf.winding.sector_zero_count` with ``theta = pi``); starting
     points come from the roots of polynomials in ``w = s^q`` for orders rounded to
     multiples of a coarser commensurate order, polished by Newton's iteration on the
@@ -367,6 +372,13 @@ def _located_roots(coef: NDArray, orders: NDArray, what: str) -> NDArray[np.comp
     low = float(np.min(orders))
     orders = orders - low
     origin = np.zeros(1 if low > 0 else 0, dtype=complex)
+    try:  # this polynomial alone may have a commensurate order (the other one not)
+        own = _commensurate(orders, None, None)
+    except _DegreeError:
+        own = None
+    if own is not None and not own.approximated:
+        c, p = _sparse_poly(coef, orders, 0.0, own.q)
+        return np.sort_complex(np.concatenate([_map_to_s(_roots(c, p, what), own.q), origin]))
     terms = QuasiPolynomial.from_terms(coef, orders)
     total = sector_zero_count(terms, math.pi, boundary_tol=1e-12)
     if total.count is None:
@@ -425,6 +437,17 @@ def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     with ``|arg w| >= q pi`` belong to other sheets and are not poles of ``G`` as
     evaluated on the principal branch (for ``q = 1`` every root is a pole).
 
+    Without a commensurate order within ``stability.max_degree`` (orders such as
+    ``sqrt(2)`` with ``tol`` small) the poles are located on the principal sheet
+    directly: the argument principle counts the zeros of the exact denominator in
+    the cut plane ``|arg s| < pi`` (:func:`fotf.winding.sector_zero_count`),
+    Newton's iteration on the exact pseudo-polynomial, started from the roots for
+    orders rounded to a coarser commensurate order, finds them, and the list is
+    returned only if it holds as many distinct roots as counted (each with a last
+    Newton correction below ``1e-10 max(1, |s|)``, so about 10 correct digits for a
+    simple root); otherwise, or with a zero on the negative real axis, ``ValueError``.
+    A pole at ``s = 0`` then appears once.
+
     Parameters
     ----------
     G : FOTF, control.TransferFunction or float
@@ -444,8 +467,10 @@ def poles(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     array([], dtype=complex128)
     >>> poles(fotf("1/(s^0.5 - 1)"))       # w = 1 -> s = 1
     array([1.+0.j])
+    >>> poles(fotf("1/(s^1.4142135 + 2*s^0.5 + 1)")).round(6)    # no commensurate order
+    array([-2.275532-0.118818j, -2.275532+0.118818j])
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     try:
         roots_w, info = _w_roots(G, "den", tol)
     except _DegreeError:
@@ -476,7 +501,7 @@ def zeros(G: Any, tol: float | None = None) -> NDArray[np.complex128]:
     >>> zeros(fotf("(s^0.5 - 2)/(s + 1)")).real.round(9).tolist()
     [4.0]
     """
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     try:
         roots_w, info = _w_roots(G, "num", tol)
     except _DegreeError:
@@ -497,16 +522,16 @@ class StabilityResult:
     stable : bool or None
         ``True`` if ``G`` is BIBO (asymptotically) stable, ``False`` if not,
         ``None`` if the test could not decide within its budget (`reason` says why).
-    q : float
-        Commensurate order used (``nan`` when the argument principle decided
+    q : float or None
+        Commensurate order used (``None`` when the argument principle decided
         without one).
     roots_w : ndarray of complex
         Roots of the denominator polynomial in ``w = s^q`` (empty without ``q``).
-    critical_arg : float
-        ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg`` (``nan``
+    critical_arg : float or None
+        ``q pi / 2``; a root is stable iff ``|arg w| > critical_arg`` (``None``
         without ``q``).
-    min_margin : float
-        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots, ``nan``
+    min_margin : float or None
+        ``min |arg w| - q pi / 2`` over the roots (``inf`` without roots, ``None``
         without ``q``); negative means unstable.
     reason : str
         Plain-language explanation.
@@ -533,10 +558,10 @@ class StabilityResult:
     """
 
     stable: bool | None
-    q: float
+    q: float | None
     roots_w: NDArray[np.complex128] = field(repr=False)
-    critical_arg: float
-    min_margin: float
+    critical_arg: float | None
+    min_margin: float | None
     reason: str
     approximated: bool = False
     method: str = "matignon"
@@ -553,7 +578,7 @@ class StabilityResult:
         return self.stable
 
 
-def winding_verdict(
+def _winding_verdict(
     coef: NDArray, orders: NDArray, delays: NDArray | None, boundary_tol: float
 ) -> tuple[bool | None, int | None, str]:
     """Stability of ``sum c_k s^o_k e^{-tau_k s}`` (orders >= 0) by the argument principle.
@@ -645,7 +670,7 @@ def stability(
 
     if isinstance(G, FeedbackSystem):
         return G.stability(boundary_tol)
-    G = _convert(G, "G")
+    G = as_fotf(G, "G")
     boundary_tol = float(get_default("stability.boundary_tol", boundary_tol))
     if not boundary_tol >= 0:
         raise ValueError(f"boundary_tol must be >= 0, got {boundary_tol}")
@@ -706,7 +731,6 @@ def stability(
 
 def _stability_by_winding(G: FOTF, boundary_tol: float, note: str) -> StabilityResult:
     """The argument-principle verdict on the exact denominator of `G`."""
-    nan = float("nan")
     empty = np.zeros(0, dtype=complex)
     shift = -min(0.0, float(G.num_orders.min())) if G.num.size else 0.0
     if shift > 0:
@@ -717,8 +741,8 @@ def _stability_by_winding(G: FOTF, boundary_tol: float, note: str) -> StabilityR
         stable, count = False, None
         reason = f"not BIBO stable: improper (relative order {G.relative_order():.6g} < 0)"
     else:
-        stable, count, reason = winding_verdict(G.den, G.den_orders, None, boundary_tol)
+        stable, count, reason = _winding_verdict(G.den, G.den_orders, None, boundary_tol)
     return StabilityResult(
-        stable=stable, q=nan, roots_w=empty, critical_arg=nan, min_margin=nan,
+        stable=stable, q=None, roots_w=empty, critical_arg=None, min_margin=None,
         reason=reason + note, method="argument principle", rhp_zeros=count,
     )

@@ -31,8 +31,10 @@ exactly symmetric and ``X_i`` exactly skew, and the exact LDL^T of
 depends on ``(cos theta, sin theta)`` linearly, so it is checked at the four
 corners of their rigorous rational enclosure
 (:func:`analysis.lyapunov.exact.cos_sin_interval`): negative definiteness is
-convex, so it then holds at the true angle. ``A`` itself is rationalised the same
-way; the certificate is for that rational matrix, which the result reports.
+convex, so it then holds at the true angle. ``A`` itself is **not** rounded: the
+exact check uses the exact rational value of every given double
+(``fractions.Fraction(float)``), so the certificate is a proof for the matrix as
+given (or for the exact matrix passed as ``A_exact``).
 """
 
 from __future__ import annotations
@@ -46,7 +48,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .exact import cos_sin_interval, dyadic_round, is_positive_definite
+from fotf.config import get_default
+
+from .budget import check_lmi_states
+from .exact import cos_sin_interval, dyadic_round, is_positive_definite, to_rational
 
 __all__ = ["LMICertificate", "lmi_certificate"]
 
@@ -132,8 +137,8 @@ def _check_order(q: Any) -> float:
 
 
 def _rational_matrix(M: NDArray) -> list[list[Fraction]]:
-    scale = float(np.abs(M).max()) or 1.0
-    return [[dyadic_round(v, scale) for v in row] for row in M]
+    """The exact rational value of every double of `M` (no rounding)."""
+    return [[to_rational(v) for v in row] for row in M]
 
 
 def _mat_mul(a, b):
@@ -209,9 +214,11 @@ def _solve(A: NDArray, q: float) -> tuple[NDArray, NDArray] | None:
         L = cp.bmat([[s * S, c * D], [-c * D, s * S]])
         cons = [Xr >> np.eye(n), (L + L.T) / 2 << -np.eye(2 * n)]
     prob = cp.Problem(cp.Minimize(cp.trace(Xr)), cons)
+    limit = float(get_default("lyapunov.sdp_time_limit"))
+    options = {"CLARABEL": {"time_limit": limit}, "SCS": {"time_limit_secs": limit}}
     for solver in ("CLARABEL", "SCS"):
         try:
-            prob.solve(solver=solver)
+            prob.solve(solver=solver, **options[solver])
         except cp.error.SolverError:
             continue
         if prob.status in ("optimal", "optimal_inaccurate") and Xr.value is not None:
@@ -240,8 +247,7 @@ def lmi_certificate(
     A_exact : sequence of sequences of Fraction, optional
         The exact rational matrix the certificate is verified for (e.g. the
         companion matrix :func:`certify` builds from exact coefficients); default
-        the entries of `A` rounded to dyadic rationals ``2^-48`` relative to the
-        largest.
+        the exact rational values of the doubles of `A` (never a rounded copy).
 
     Returns
     -------
@@ -254,7 +260,11 @@ def lmi_certificate(
     TypeError
         If `A` is not a real numeric matrix or `q` not a real number.
     ValueError
-        If `A` is not square and finite or `q` is outside ``(0, 2)``.
+        If `A` is not square and finite, `q` is outside ``(0, 2)``, or `A` has more
+        than ``lyapunov.max_lmi_states`` rows (``analysis.lyapunov.budget``;
+        checked before any work). Each solver runs at most
+        ``lyapunov.sdp_time_limit`` seconds (its own time limit); past it the
+        answer is "no certificate" with that reason.
 
     Examples
     --------
@@ -270,6 +280,7 @@ def lmi_certificate(
     A = _check_matrix(A)
     q = _check_order(q)
     n = A.shape[0]
+    check_lmi_states(n)
     if q < 1:
         cond = (f"X = X^* > 0 (complex {n}x{n}), A(rX + conj(rX)) + (rX + conj(rX))^T A^T < 0, "
                 f"r = exp(j(1-q)pi/2), q = {q:g} (Farges, Moze & Sabatier 2010)")
@@ -294,8 +305,11 @@ def lmi_certificate(
                               f"no certificate: {proof.reason}", proof)
     sol = _solve(A, q)
     if sol is None:
-        return LMICertificate(A, q, None, False, nan, nan, cond,
-                              "no certificate: the solver found no feasible X", proof)
+        return LMICertificate(
+            A, q, None, False, nan, nan, cond,
+            "no certificate: the solver found no feasible X within the time limit of "
+            f"{get_default('lyapunov.sdp_time_limit'):g} s per solver (the knob fotf.config "
+            "'lyapunov.sdp_time_limit')", proof)
     Xr_f, Xi_f = sol
     Xr_f = (Xr_f + Xr_f.T) / 2
     Xi_f = (Xi_f - Xi_f.T) / 2
@@ -317,7 +331,8 @@ def lmi_certificate(
     max_l = float(np.linalg.eigvalsh(np.array([[float(v) for v in r] for r in L_mid])).max())
     verified = x_ok and l_ok
     if verified:
-        which_a = "the exact A" if A_exact is not None else "the rationalised A"
+        which_a = ("the exact A given as A_exact" if A_exact is not None
+                   else "A as given (the exact rational values of its doubles)")
         reason = (f"verified exactly for {which_a}: the rationalised X passes exact LDL^T "
                   "checks of X > 0 and -L > 0 at the 4 corners of rigorous enclosures of "
                   f"cos/sin of the angle; Matignon margin {proof.min_margin:.4g} rad")

@@ -13,7 +13,6 @@ import pytest
 
 import fotf
 from analysis import Loop
-from analysis.freqplot import exact_bode_plot, exact_frequency_responses, exact_nyquist_plot
 from analysis.loop import (
     fmt_angle,
     fmt_value,
@@ -23,6 +22,7 @@ from analysis.loop import (
 from analysis.paper_runs import paper_loop
 from analysis.sections import loop_section, stability_section
 from fotf import FOPID
+from tests.analysis.report_run import section as report_section
 
 KP, KI, KD, LAM, MU = 3.0, 0.1, 1.0, 0.1, 0.8
 
@@ -152,42 +152,14 @@ def test_frequency_responses_are_exact():
     assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
 
 
-def test_deprecated_freqplot_names_delegate_to_fotf():
-    w = np.logspace(-2, 2, 11)
-    with pytest.warns(DeprecationWarning, match="fotf.frequency_response"):
-        (frd,) = exact_frequency_responses(paper_loop("fopid").L, omega=w, labels=["FO"])
-    assert frd.name == "FO"
-    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(w), rtol=1e-13)
-    with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="labels"):
-        exact_frequency_responses([paper_loop("pid").L], labels=["a", "b"])
-    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match=r"systems\[1\]"):
-        exact_frequency_responses(["1/s", None])
-    with pytest.warns(DeprecationWarning), pytest.raises(TypeError, match="omega"):
-        exact_frequency_responses("1/s", "x")
-    # frequencies as given, in their order (a list of two is two frequencies)
-    with pytest.warns(DeprecationWarning):
-        (frd,) = exact_frequency_responses(paper_loop("fopid").L, omega=[2.0, 1.0])
-    assert np.allclose(frd.frdata[0, 0], _fopid_loop_direct(np.array([2.0, 1.0])), rtol=1e-13)
-    # without omega the old grid: freq.omega_num points in freq.omega_limits
-    with pytest.warns(DeprecationWarning):
-        (frd,) = exact_frequency_responses(paper_loop("pid").L)
-    lo, hi = fotf.get_default("freq.omega_limits")
-    assert frd.omega.size == fotf.get_default("freq.omega_num")
-    assert frd.omega[0] == pytest.approx(lo, rel=1e-12)
-    assert frd.omega[-1] == pytest.approx(hi, rel=1e-12)
-    with pytest.warns(DeprecationWarning, match="fotf.nyquist_plot"):
-        nyq = exact_nyquist_plot(paper_loop("fopid").L, omega=w, max_curve_magnitude=1e6)
-    xy = nyq.lines[0][0][0].get_xydata()
-    assert np.allclose(xy[:, 0] + 1j * xy[:, 1], _fopid_loop_direct(w), rtol=1e-12)
-
-
 def test_plots_draw_on_given_axes():
     import matplotlib.pyplot as plt
 
     w = np.logspace(-2, 2, 50)
     fig, axs = plt.subplots(2, 1)
-    with pytest.warns(DeprecationWarning, match="fotf.bode_plot"):
-        cplt = exact_bode_plot([paper_loop("pid").L, paper_loop("fopid").L], omega=w, ax=axs)
+    loops = [fotf.fotf(paper_loop(kind).L, name=f"G{i}")
+             for i, kind in ((1, "pid"), (2, "fopid"))]
+    cplt = fotf.bode_plot(loops, omega=w, ax=axs)
     assert cplt.figure is fig
     # magnitude lines carry the exact values
     ydata = cplt.lines[0, 0][1].get_ydata()
@@ -198,11 +170,12 @@ def test_plots_draw_on_given_axes():
     assert nyq.figure is fig2
 
 
-def test_section_builder(tmp_path, fopid_brute):
-    sec = loop_section.build(tmp_path)
+def test_section_builder(full_report, fopid_brute):
+    # the sections as the report of the whole suite built them (tests/conftest.py)
+    sec = report_section(full_report, "Per-axis loop of the UAM: " + loop_section.TITLE)
     assert sec.title == "Per-axis loop of the UAM: exact frequency analysis"
     for name in ("bode.png", "nyquist.png"):
-        path = tmp_path / name
+        path = full_report.markdown.parent / name
         assert path.is_file() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert f"]({name})" in sec.markdown
     # numbers computed independently (brute force / closed form) appear in the text
@@ -213,8 +186,13 @@ def test_section_builder(tmp_path, fopid_brute):
     pm = float(np.degrees(np.angle(_fopid_loop_direct(np.array([wgc]))))[0] + 180)
     assert f"| {fmt_angle(pm)} | {fmt_value(wgc)} |" in sec.markdown
     assert f"| {fmt_value(1 / (1 + KD))} (at ∞) |" in sec.markdown  # PID Ms
+    # the table's note: the PID's "stability margin inf" is no infinite distance to -1,
+    # |1 + L(jω)| tends to 1 + kd as ω → ∞
+    note = sec.markdown.split("*Reading the table:*")[1].split("\n\n")[0]
+    assert f"PID: Ms = {fmt_value(1 / (1 + KD))} (at ∞), distance {fmt_value(1 + KD)} to -1" \
+        in note
     # the verdicts are in the stability section
-    stab = stability_section.build(tmp_path).markdown
+    stab = report_section(full_report, stability_section.TITLE).markdown
     assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in stab
     assert "2 s^2 + 3 s + 0.1" in stab
     assert stab.count("**stable**") == 2
