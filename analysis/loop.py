@@ -6,7 +6,7 @@ bandwidth, exact frequency and time responses, the stability verdict, the
 :mod:`analysis.lyapunov` certificate and the :class:`LoopReport` all come from it.
 The plant is anything :func:`fotf.fotf` accepts (with an input delay if needed); the
 controller is a controller object (``to_fotf()``, ``params``, ``with_params``,
-``name``: :class:`fotf.FOPID`, :class:`analysis.loopspec.ParametricController`) or
+``name``: :class:`fotf.FOPID`, :class:`fotf.ParametricFOTF`) or
 a fixed system.
 
 The paper's loops are one instance (:func:`analysis.paper_runs.paper_loops`): under
@@ -419,17 +419,11 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
 
 # ------------------------------------------------------------------ the loop object
 def _to_fotf(x: Any, name: str) -> FOTF:
-    """:func:`fotf.fotf` with the error naming the argument `name`."""
-    if isinstance(x, FOTF):
-        return x
+    """:func:`fotf.as_fotf`: the system as an FOTF, errors naming the argument `name`."""
     try:
-        return fotf.fotf(x)
-    except fotf.FOTFParseError as err:  # keep the type, its text and position
+        return fotf.as_fotf(x, name)
+    except fotf.FOTFParseError as err:  # a parse error names the text, not the argument
         raise fotf.FOTFParseError(f"{name}: {err.message}", err.text, err.position) from None
-    except TypeError as err:
-        raise TypeError(f"{name}: {err}") from None
-    except ValueError as err:
-        raise ValueError(f"{name}: {err}") from None
 
 
 def _is_fixed_system(x: Any) -> bool:
@@ -516,7 +510,7 @@ def controller_name(controller: Any) -> str:
     >>> from fotf import FOPID
     >>> from analysis.loop import controller_name
     >>> controller_name(FOPID(3, 0.1, 1, 0.1, 0.8))
-    'FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8'
+    'FOPID(kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8)'
     >>> controller_name("2")
     'C = (2)/(1)'
     """

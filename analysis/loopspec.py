@@ -26,8 +26,7 @@ be given. The plant is anything :func:`fotf.fotf` parses, with a delay if any.
 from __future__ import annotations
 
 import math
-import re
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,120 +38,10 @@ from .loop import Loop, one_line
 __all__ = [
     "FAMILIES",
     "Family",
-    "ParametricController",
     "parse_controller",
     "parse_loops",
 ]
 
-_NAMES = re.compile(r"[A-Za-z_][A-Za-z_0-9]*")
-_RESERVED = {"s", "exp"}
-
-
-class ParametricController:
-    """A controller given by a transfer-function expression with named parameters.
-
-    The ``"parametric"`` family of the controller protocol (``family``, ``params``,
-    ``bounds``, ``with_params``, ``to_fotf``, ``name``); the TID and the
-    fractional lead-lag are instances with a fixed expression.
-
-    Parameters
-    ----------
-    expression : str
-        A :func:`fotf.fotf` expression in ``s`` and the parameter names.
-    params : mapping of str to float
-        A value for every name of `expression` other than ``s`` and ``exp``.
-    family : str, optional
-        Family label (default ``"parametric"``).
-    bounds : mapping of str to (float, float), optional
-        Ranges of the parameters (default unbounded); values outside are refused.
-
-    Raises
-    ------
-    ValueError
-        If a name is missing or not in the expression, a value is not finite or is
-        outside its bounds, or the expression with the values does not parse.
-
-    Examples
-    --------
-    >>> from analysis.loopspec import ParametricController
-    >>> C = ParametricController("K*s^a/(s^a+p)", {"K": 1, "a": 0.5, "p": 2})
-    >>> print(C.to_fotf())
-      s^0.5
-    ---------
-    s^0.5 + 2
-    >>> C.with_params(p=3).params
-    {'K': 1.0, 'a': 0.5, 'p': 3.0}
-    """
-
-    def __init__(
-        self,
-        expression: str,
-        params: Mapping[str, float],
-        family: str = "parametric",
-        bounds: Mapping[str, tuple[float, float]] | None = None,
-    ) -> None:
-        if not isinstance(expression, str) or not expression.strip():
-            raise TypeError(f"expression must be a non-empty string, got {expression!r}")
-        names = sorted(set(_NAMES.findall(expression)) - _RESERVED)
-        missing = [n for n in names if n not in params]
-        extra = [n for n in params if n not in names]
-        if missing:
-            raise ValueError(f"expression {expression!r} needs a value for {', '.join(missing)}")
-        if extra:
-            raise ValueError(
-                f"expression {expression!r} has no parameter {', '.join(extra)} "
-                f"(its names: {', '.join(names) or 'none'})"
-            )
-        self.family = family
-        self.expression = expression
-        self._bounds = {n: (-math.inf, math.inf) for n in params} | dict(bounds or {})
-        values = {}
-        for n, v in params.items():
-            v = float(v)
-            lo, hi = self._bounds[n]
-            if not math.isfinite(v) or not lo <= v <= hi:
-                raise ValueError(f"{family} parameter {n} must be finite in [{lo}, {hi}], got {v}")
-            values[n] = v
-        self._params = values
-        text = _NAMES.sub(lambda m: m.group(0) if m.group(0) in _RESERVED
-                          else f"({values[m.group(0)]!r})", expression)
-        try:
-            self._C = fotf.fotf(text)
-        except (TypeError, ValueError) as err:
-            raise ValueError(f"expression {expression!r} is not a valid FOTF: {err}") from None
-
-    @property
-    def params(self) -> dict[str, float]:
-        """The parameter values."""
-        return dict(self._params)
-
-    @property
-    def bounds(self) -> dict[str, tuple[float, float]]:
-        """The parameter ranges."""
-        return dict(self._bounds)
-
-    @property
-    def name(self) -> str:
-        """``"TID kt=2, ki=0.5, ..."`` or ``"C = expression (K=1, ...)"``."""
-        values = ", ".join(f"{k}={v:g}" for k, v in self._params.items())
-        if self.family == "parametric":
-            return f"C = {self.expression} ({values})"
-        return f"{self.family.upper()} {values}"
-
-    def with_params(self, **changes: float) -> ParametricController:
-        """A copy with some parameters changed (see the class for the checks)."""
-        unknown = sorted(set(changes) - set(self._params))
-        if unknown:
-            raise ValueError(f"{self.family} has no parameter {', '.join(unknown)}")
-        return ParametricController(self.expression, self._params | changes, self.family,
-                                    self._bounds)
-
-    def to_fotf(self) -> fotf.FOTF:
-        """The controller's transfer function."""
-        return self._C
-
-    def __repr__(self) -> str:
-        return f"ParametricController({self.expression!r}, {self._params!r}, {self.family!r})"
 
 
 @dataclass(frozen=True)
@@ -178,23 +67,17 @@ def _gains(v: dict[str, float]) -> dict[str, float]:
     return {k: v.get(k, 0.0) for k in ("kp", "ki", "kd")}
 
 
-_GAIN = (0.0, math.inf)
-
-#: the controller families of the SPEC grammar; adding a family is one entry
+#: the controller families of the SPEC grammar (fotf's controller classes); adding a
+#: family is one entry
 FAMILIES: dict[str, Family] = {
     "pid": Family(("kp", "ki", "kd", "N"), (),
-                  lambda v: FOPID.pid(**_gains(v), N=v.get("N"))),
+                  lambda v: fotf.PID(**_gains(v), N=v.get("N"))),
     "fopid": Family(("kp", "ki", "kd", "lam", "mu", "N"), ("lam", "mu"),
                     lambda v: FOPID(**_gains(v), lam=v["lam"], mu=v["mu"], N=v.get("N"))),
-    "tid": Family(("kt", "ki", "kd", "n"), ("n",), lambda v: ParametricController(
-        "kt*s^(-1/n) + ki/s + kd*s",
-        {"kt": v.get("kt", 0.0), "ki": v.get("ki", 0.0), "kd": v.get("kd", 0.0), "n": v["n"]},
-        "tid", {"kt": _GAIN, "ki": _GAIN, "kd": _GAIN, "n": (1.0, math.inf)})),
+    "tid": Family(("kt", "ki", "kd", "n"), ("n",), lambda v: fotf.TID(
+        v.get("kt", 0.0), v.get("ki", 0.0), v.get("kd", 0.0), v["n"])),
     "leadlag": Family(("K", "a", "wb", "wh"), ("K", "a", "wb", "wh"),
-                      lambda v: ParametricController(
-                          "K*((s/wb)^a + 1)/((s/wh)^a + 1)", v, "leadlag",
-                          {"K": (0.0, math.inf), "a": (0.0, 2.0),
-                           "wb": (1e-300, math.inf), "wh": (1e-300, math.inf)})),
+                      lambda v: fotf.FOLeadLag(v["K"], v["a"], v["wb"], v["wh"])),
 }
 
 
@@ -236,8 +119,8 @@ def parse_controller(spec: str) -> Any:
     Returns
     -------
     controller
-        :class:`fotf.FOPID` for ``pid`` and ``fopid``, a
-        :class:`ParametricController` otherwise.
+        :class:`fotf.PID`, :class:`fotf.FOPID`, :class:`fotf.TID`,
+        :class:`fotf.FOLeadLag` or :class:`fotf.ParametricFOTF`.
 
     Raises
     ------
@@ -256,7 +139,7 @@ def parse_controller(spec: str) -> Any:
     >>> parse_controller("pid:kp=2").ki
     0.0
     >>> parse_controller("tid:kt=2,ki=0.5,kd=0.3,n=3").name
-    'TID kt=2, ki=0.5, kd=0.3, n=3'
+    'TID(kt=2, ki=0.5, kd=0.3, n=3)'
     >>> parse_controller("pi:kp=2")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
@@ -269,7 +152,7 @@ def parse_controller(spec: str) -> Any:
     if family == "fotf":
         expr, _, assignments = rest.partition(";")
         try:
-            return ParametricController(expr.strip(), _values(spec, assignments, None))
+            return fotf.ParametricFOTF(expr.strip(), _values(spec, assignments, None))
         except (TypeError, ValueError) as err:
             raise ValueError(f"controller {spec!r}: {err}") from None
     if family not in FAMILIES:
@@ -309,9 +192,9 @@ def parse_loops(controllers: Sequence[str] | None = None, plant: Any = None) -> 
     --------
     >>> from analysis.loopspec import parse_loops
     >>> [loop.name for loop in parse_loops(["pid:kp=1", "pid:kp=1"])]
-    ['PID kp=1, ki=0, kd=0', 'PID kp=1, ki=0, kd=0 #2']
+    ['PID(kp=1, ki=0, kd=0)', 'PID(kp=1, ki=0, kd=0) #2']
     >>> parse_loops(["pid:kp=1"], "1/(s+1)")[0].name
-    'PID kp=1, ki=0, kd=0 on P = (1)/(s + 1)'
+    'PID(kp=1, ki=0, kd=0) on P = (1)/(s + 1)'
     >>> [loop.name for loop in parse_loops()]
     ['PID', 'FOPID']
     """

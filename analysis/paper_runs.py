@@ -196,7 +196,7 @@ def paper_row_labels(loops: Any = None) -> dict[str, str]:
     >>> paper_row_labels()
     {'pid': 'PID', 'fopid': 'FOPID'}
     >>> paper_row_labels(parse_loops(["pid:kp=3,ki=0.1,kd=1", "pid:kp=2"]))
-    {'pid': 'PID kp=3, ki=0.1, kd=1', 'fopid': 'FOPID (paper)'}
+    {'pid': 'PID(kp=3, ki=0.1, kd=1)', 'fopid': 'FOPID (paper)'}
     """
     loops = paper_loops() if loops is None else list(loops)
     out = {}
@@ -230,7 +230,7 @@ def loops_heading(loops: Any) -> str:
     >>> from analysis.loopspec import parse_loops
     >>> from analysis.paper_runs import loops_heading
     >>> loops_heading(parse_loops()), loops_heading(parse_loops(["pid:kp=1"], "1/(s+1)"))
-    ('Per-axis loop of the UAM', 'Loop PID kp=1, ki=0, kd=0 on P = (1)/(s + 1)')
+    ('Per-axis loop of the UAM', 'Loop PID(kp=1, ki=0, kd=0) on P = (1)/(s + 1)')
     """
     from .loop import one_line
 

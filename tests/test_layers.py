@@ -45,9 +45,6 @@ _ENTRY_RULE = "being removed under issue 19 (entry rule)"
 #: the checker reports for the violation (see ``Violation.key``); an exception that no
 #: longer occurs fails ``test_exceptions_are_still_needed``, so the list only shrinks.
 EXCEPTIONS: dict[tuple[str, str], str] = {
-    ("private", "analysis.loop imports fotf.parse._to_fotf"): (
-        "its public replacement fotf.as_fotf(x, name) comes with issue 19 (entry rule)"
-    ),
     # each closed by an import inside a function (fotf.core's methods import stability
     # and symbolic, display and lti import fotf.core, lti imports margins)
     ("deferred cycle", "fotf.core -> fotf.display -> fotf.core"): _ENTRY_RULE,

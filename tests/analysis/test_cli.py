@@ -209,7 +209,7 @@ def test_a_computation_error_is_one_line_without_usage(capsys, monkeypatch):
     (["tune", "--controller", "lqr"], "family must be one of"),
     (["report", "--plant", "1/(s+"], "argument --plant"),
     (["report", "--plant", "0"], "is zero"),
-    (["report", "--controller", "fotf:K/(s+1);K=1,q=1"], "has no parameter q"),
+    (["report", "--controller", "fotf:K/(s+1);K=1,q=1"], "params q do not appear"),
 ])
 def test_bad_loop_input_is_a_usage_error(argv, match, capsys):
     with pytest.raises(SystemExit) as exc:
@@ -223,7 +223,7 @@ def test_report_of_a_users_loop_has_only_the_loop_sections(tmp_path, capsys):
     assert cli.main(["report", "--out", str(tmp_path), "--plant", "1/(s^1.5 + 1)",
                      "--controller", "pid:kp=2,ki=1"]) == 0
     text = (tmp_path / "report.md").read_text()
-    name = "PID kp=2, ki=1, kd=0 on P = (1)/(s^1.5 + 1)"
+    name = "PID(kp=2, ki=1, kd=0) on P = (1)/(s^1.5 + 1)"
     headings = [ln for ln in text.splitlines() if ln.startswith("## ")]
     assert [h.split(" {#")[0] for h in headings[2:]] == [
         f"## Loop {name}: exact frequency analysis",

@@ -9,7 +9,7 @@ import pytest
 import fotf
 from analysis import Loop
 from analysis.loop import one_line
-from analysis.loopspec import FAMILIES, ParametricController, parse_controller, parse_loops
+from analysis.loopspec import FAMILIES, parse_controller, parse_loops
 from analysis.paper_runs import paper_loops, paper_row_labels
 
 
@@ -40,7 +40,7 @@ def test_families_table_and_defaults():
 
 def test_parametric_controller_protocol():
     C = parse_controller("fotf:K/(s^a+p);K=1,a=0.5,p=2")
-    assert isinstance(C, ParametricController) and C.family == "parametric"
+    assert isinstance(C, fotf.ParametricFOTF) and C.family == "parametric"
     new = C.with_params(p=3.0)
     assert new.params == {"K": 1.0, "a": 0.5, "p": 3.0} and C.params["p"] == 2.0
     assert abs(complex(new.to_fotf()(2j)) - 1 / ((2j) ** 0.5 + 3)) < 1e-14
@@ -61,12 +61,12 @@ def test_parametric_controller_protocol():
         ("fopid:kp=1,mu=0.5", "fopid needs lam"),
         ("fopid:kp=1,lam=0.5,mu=3", "mu must be in"),
         ("tid:kt=1", "tid needs n"),
-        ("tid:kt=1,n=0.5", "n must be finite in [1.0, inf]"),
+        ("tid:kt=1,n=0.5", "n must be a finite number >= 1, got 0.5"),
         ("leadlag:K=1,a=0.5,wb=1", "leadlag needs wh"),
-        ("leadlag:K=1,a=3,wb=1,wh=10", "a must be finite in [0.0, 2.0]"),
-        ("fotf:K*s^a/(s^a+p);K=1,a=0.5", "needs a value for p"),
-        ("fotf:K/(s+1);K=1,q=2", "has no parameter q"),
-        ("fotf:K/(s+;K=1", "is not a valid FOTF"),
+        ("leadlag:K=1,a=3,wb=1,wh=10", "a must be in [0, 2], got 3"),
+        ("fotf:K*s^a/(s^a+p);K=1,a=0.5", "uses the name(s) p without a value"),
+        ("fotf:K/(s+1);K=1,q=2", "params q do not appear in expr"),
+        ("fotf:K/(s+;K=1", "expected a number"),
     ],
 )
 def test_bad_specs_are_refused_with_the_reason(spec, match):
@@ -82,8 +82,8 @@ def test_non_string_spec_is_a_type_error():
 
 def test_parse_loops_names_repeats_and_shares_the_plant():
     loops = parse_loops(["pid:kp=1", "pid:kp=1", "fopid:kp=1,lam=0.5,mu=0.5"], "2/(s+1)")
-    assert [lp.name for lp in loops][:2] == ["PID kp=1, ki=0, kd=0 on P = (2)/(s + 1)",
-                                             "PID kp=1, ki=0, kd=0 on P = (2)/(s + 1) #2"]
+    assert [lp.name for lp in loops][:2] == ["PID(kp=1, ki=0, kd=0) on P = (2)/(s + 1)",
+                                             "PID(kp=1, ki=0, kd=0) on P = (2)/(s + 1) #2"]
     for lp in loops:
         assert lp.plant.isclose(fotf.fotf("2/(s+1)"))
     assert one_line(loops[0].plant) == "(2)/(s + 1)"
@@ -128,5 +128,5 @@ def test_table1_cells_say_what_is_reproduced_and_what_is_not():
     table = summary_table([Section("Loop", "", summary={loops[0].name: {"PM": "60"}}),
                            Section("Table", "", summary=cells)])
     rows = [line.split(" | ")[0] for line in table.splitlines()[2:]]
-    assert rows == ["| [PID kp=2, ki=0, kd=0](#loop)", "| [PID (paper)](#table)",
+    assert rows == ["| [PID(kp=2, ki=0, kd=0)](#loop)", "| [PID (paper)](#table)",
                     "| [FOPID (paper)](#table)"]

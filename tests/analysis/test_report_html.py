@@ -18,7 +18,6 @@ from pathlib import Path
 
 import pytest
 
-from analysis import cli
 from tests.analysis.report_run import run_report as _run
 
 
@@ -198,8 +197,8 @@ def test_user_given_controllers_and_plant(tmp_path):
     page = _parse(res.html)
     rows = [r[0] for r in page.tables[0][1:]]
     plant = " on P = (1)/(s^1.5 + 1)"
-    assert rows == ["FOPID kp=2, ki=0.5, kd=0.3, λ=0.9, μ=0.6" + plant,
-                    "PID kp=2, ki=0.5, kd=0" + plant]
+    assert rows == ["FOPID(kp=2, ki=0.5, kd=0.3, λ=0.9, μ=0.6)" + plant,
+                    "PID(kp=2, ki=0.5, kd=0)" + plant]
     assert [s.title.split(": ")[1] for s in res.sections] == [
         "exact frequency analysis", "closed-loop time responses", "stability in the w-plane"]
     assert all(s.title.startswith("Loops around P = (1)/(s^1.5 + 1)") for s in res.sections)
