@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import fotf
-from fotf import FOPID, FOTF, StabilityResult, as_fotf
+from fotf import FOTF, StabilityResult, as_fotf
 from fotf.config import get_default, register_default
 
 __all__ = [
@@ -447,16 +447,6 @@ def _controller_fotf(controller: Any) -> FOTF:
     return _to_fotf(to_fotf(), "controller.to_fotf()")
 
 
-def _fopid_params(c: FOPID) -> dict[str, float]:
-    if c.lam == 1.0 and c.mu == 1.0:
-        p = {"kp": c.kp, "ki": c.ki, "kd": c.kd}
-    else:
-        p = {"kp": c.kp, "ki": c.ki, "kd": c.kd, "lam": c.lam, "mu": c.mu}
-    if c.N is not None:
-        p["N"] = c.N
-    return p
-
-
 def controller_params(controller: Any) -> dict[str, float]:
     """The free parameters of a controller (``{}`` for a fixed system).
 
@@ -468,8 +458,7 @@ def controller_params(controller: Any) -> dict[str, float]:
     Returns
     -------
     dict of str to float
-        ``controller.params``; for a :class:`fotf.FOPID` without that property its
-        gains, and its orders unless it is an integer PID.
+        ``controller.params`` (the controller protocol of :class:`fotf.Controller`).
 
     Examples
     --------
@@ -483,8 +472,6 @@ def controller_params(controller: Any) -> dict[str, float]:
     try:
         return dict(controller.params)
     except AttributeError:
-        if isinstance(controller, FOPID):  # until fotf.FOPID follows the protocol
-            return _fopid_params(controller)
         raise TypeError(
             f"controller {type(controller).__name__} has no params: it is not a "
             "controller object"
@@ -492,7 +479,7 @@ def controller_params(controller: Any) -> dict[str, float]:
 
 
 def controller_name(controller: Any) -> str:
-    """Readable name of a controller, e.g. ``"FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8"``.
+    """Readable name of a controller, e.g. ``"FOPID(kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8)"``.
 
     Parameters
     ----------
@@ -502,8 +489,7 @@ def controller_name(controller: Any) -> str:
     Returns
     -------
     str
-        ``controller.name``; for a :class:`fotf.FOPID` without it, the family and
-        its parameters; for a fixed system ``C = (num)/(den)``.
+        ``controller.name``; for a fixed system ``C = (num)/(den)``.
 
     Examples
     --------
@@ -519,15 +505,10 @@ def controller_name(controller: Any) -> str:
     try:
         return str(controller.name)
     except AttributeError:
-        if not isinstance(controller, FOPID):
-            raise TypeError(
-                f"controller {type(controller).__name__} has no name: it is not a "
-                "controller object"
-            ) from None
-    p = _fopid_params(controller)
-    family = "FOPID" if "lam" in p else "PID"
-    names = {"lam": "λ", "mu": "μ"}
-    return family + " " + ", ".join(f"{names.get(k, k)}={v:g}" for k, v in p.items())
+        raise TypeError(
+            f"controller {type(controller).__name__} has no name: it is not a "
+            "controller object"
+        ) from None
 
 
 def one_line(G: FOTF) -> str:
@@ -739,15 +720,7 @@ class Loop:
                 f"with_params: {', '.join(unknown)} not a parameter of {controller_name(c)} "
                 f"(parameters: {', '.join(known)})"
             )
-        try:
-            new = c.with_params(**params)
-        except AttributeError:
-            if not isinstance(c, FOPID):
-                raise
-            merged = {"N": c.N, **_fopid_params(c), **params}
-            merged.setdefault("lam", c.lam)
-            merged.setdefault("mu", c.mu)
-            new = FOPID(**merged)
+        new = c.with_params(**params)
         default = f"{controller_name(c)} on P = {one_line(self._plant)}"
         return Loop(self._plant, new, None if self._name == default else self._name)
 
