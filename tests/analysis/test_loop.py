@@ -192,7 +192,8 @@ def test_section_builder(full_report, fopid_brute):
     assert f"PID: Ms = {fmt_value(1 / (1 + KD))} (at ∞), distance {fmt_value(1 + KD)} to -1" \
         in note
     # the verdicts are in the stability section
-    stab = report_section(full_report, stability_section.TITLE).markdown
+    stab = report_section(full_report,
+                          "Per-axis loop of the UAM: " + stability_section.TITLE).markdown
     assert "s^1.1 + s^0.9 + 3 s^0.1 + 0.1" in stab
     assert "2 s^2 + 3 s + 0.1" in stab
     assert stab.count("**stable**") == 2

@@ -98,7 +98,7 @@ def _markdown_tables(text: str) -> list[list[list[str]]]:
         if line.startswith("|"):
             row = line.strip()[1:-1]  # split on the unescaped pipes only
             cells = [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", row)]
-            if all(re.fullmatch(r"-+", c) for c in cells):
+            if all(re.fullmatch(r":?-+:?", c) for c in cells):  # separator, aligned or not
                 continue
             if current is None:
                 current = []

@@ -33,7 +33,7 @@ def test_unsettled_response_and_bad_final_value():
 
 
 def test_pid_step_matches_python_control_on_the_rational_loop(full_report):
-    sec = report_section(full_report, time_section.TITLE)  # the suite's report (conftest)
+    sec = report_section(full_report, "Per-axis loop of the UAM: " + time_section.TITLE)
     # T = (s^2 + 3 s + 0.1)/(2 s^2 + 3 s + 0.1), simulated by python-control
     t = np.linspace(0, time_section.HORIZON, 600001)
     y = control.step_response(control.tf([1, 3, 0.1], [2, 3, 0.1]), t).outputs
