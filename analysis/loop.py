@@ -6,7 +6,7 @@ bandwidth, exact frequency and time responses, the stability verdict, the
 :mod:`analysis.lyapunov` certificate and the :class:`LoopReport` all come from it.
 The plant is anything :func:`fotf.fotf` accepts (with an input delay if needed); the
 controller is a controller object (``to_fotf()``, ``params``, ``with_params``,
-``name``: :class:`fotf.FOPID`, :class:`analysis.loopspec.ParametricController`) or
+``name``: :class:`fotf.FOPID`, :class:`fotf.ParametricFOTF`) or
 a fixed system.
 
 The paper's loops are one instance (:func:`analysis.paper_runs.paper_loops`): under
@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import fotf
-from fotf import FOPID, FOTF, StabilityResult, as_fotf
+from fotf import FOTF, StabilityResult, as_fotf
 from fotf.config import get_default, register_default
 
 __all__ = [
@@ -419,17 +419,11 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
 
 # ------------------------------------------------------------------ the loop object
 def _to_fotf(x: Any, name: str) -> FOTF:
-    """:func:`fotf.fotf` with the error naming the argument `name`."""
-    if isinstance(x, FOTF):
-        return x
+    """:func:`fotf.as_fotf`: the system as an FOTF, errors naming the argument `name`."""
     try:
-        return fotf.fotf(x)
-    except fotf.FOTFParseError as err:  # keep the type, its text and position
+        return fotf.as_fotf(x, name)
+    except fotf.FOTFParseError as err:  # a parse error names the text, not the argument
         raise fotf.FOTFParseError(f"{name}: {err.message}", err.text, err.position) from None
-    except TypeError as err:
-        raise TypeError(f"{name}: {err}") from None
-    except ValueError as err:
-        raise ValueError(f"{name}: {err}") from None
 
 
 def _is_fixed_system(x: Any) -> bool:
@@ -453,16 +447,6 @@ def _controller_fotf(controller: Any) -> FOTF:
     return _to_fotf(to_fotf(), "controller.to_fotf()")
 
 
-def _fopid_params(c: FOPID) -> dict[str, float]:
-    if c.lam == 1.0 and c.mu == 1.0:
-        p = {"kp": c.kp, "ki": c.ki, "kd": c.kd}
-    else:
-        p = {"kp": c.kp, "ki": c.ki, "kd": c.kd, "lam": c.lam, "mu": c.mu}
-    if c.N is not None:
-        p["N"] = c.N
-    return p
-
-
 def controller_params(controller: Any) -> dict[str, float]:
     """The free parameters of a controller (``{}`` for a fixed system).
 
@@ -474,8 +458,7 @@ def controller_params(controller: Any) -> dict[str, float]:
     Returns
     -------
     dict of str to float
-        ``controller.params``; for a :class:`fotf.FOPID` without that property its
-        gains, and its orders unless it is an integer PID.
+        ``controller.params`` (the controller protocol of :class:`fotf.Controller`).
 
     Examples
     --------
@@ -489,8 +472,6 @@ def controller_params(controller: Any) -> dict[str, float]:
     try:
         return dict(controller.params)
     except AttributeError:
-        if isinstance(controller, FOPID):  # until fotf.FOPID follows the protocol
-            return _fopid_params(controller)
         raise TypeError(
             f"controller {type(controller).__name__} has no params: it is not a "
             "controller object"
@@ -498,7 +479,7 @@ def controller_params(controller: Any) -> dict[str, float]:
 
 
 def controller_name(controller: Any) -> str:
-    """Readable name of a controller, e.g. ``"FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8"``.
+    """Readable name of a controller, e.g. ``"FOPID(kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8)"``.
 
     Parameters
     ----------
@@ -508,15 +489,14 @@ def controller_name(controller: Any) -> str:
     Returns
     -------
     str
-        ``controller.name``; for a :class:`fotf.FOPID` without it, the family and
-        its parameters; for a fixed system ``C = (num)/(den)``.
+        ``controller.name``; for a fixed system ``C = (num)/(den)``.
 
     Examples
     --------
     >>> from fotf import FOPID
     >>> from analysis.loop import controller_name
     >>> controller_name(FOPID(3, 0.1, 1, 0.1, 0.8))
-    'FOPID kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8'
+    'FOPID(kp=3, ki=0.1, kd=1, λ=0.1, μ=0.8)'
     >>> controller_name("2")
     'C = (2)/(1)'
     """
@@ -525,15 +505,10 @@ def controller_name(controller: Any) -> str:
     try:
         return str(controller.name)
     except AttributeError:
-        if not isinstance(controller, FOPID):
-            raise TypeError(
-                f"controller {type(controller).__name__} has no name: it is not a "
-                "controller object"
-            ) from None
-    p = _fopid_params(controller)
-    family = "FOPID" if "lam" in p else "PID"
-    names = {"lam": "λ", "mu": "μ"}
-    return family + " " + ", ".join(f"{names.get(k, k)}={v:g}" for k, v in p.items())
+        raise TypeError(
+            f"controller {type(controller).__name__} has no name: it is not a "
+            "controller object"
+        ) from None
 
 
 def one_line(G: FOTF) -> str:
@@ -745,15 +720,7 @@ class Loop:
                 f"with_params: {', '.join(unknown)} not a parameter of {controller_name(c)} "
                 f"(parameters: {', '.join(known)})"
             )
-        try:
-            new = c.with_params(**params)
-        except AttributeError:
-            if not isinstance(c, FOPID):
-                raise
-            merged = {"N": c.N, **_fopid_params(c), **params}
-            merged.setdefault("lam", c.lam)
-            merged.setdefault("mu", c.mu)
-            new = FOPID(**merged)
+        new = c.with_params(**params)
         default = f"{controller_name(c)} on P = {one_line(self._plant)}"
         return Loop(self._plant, new, None if self._name == default else self._name)
 

@@ -2,7 +2,7 @@
 
 By default it analyses the paper's PID and FOPID axis loops (``kp = 3, ki = 0.1,
 kd = 1``, ``lambda = 0.1, mu = 0.8``, plant ``1/s``); ``build(outdir, loops=...)``
-takes any :class:`analysis.loopspec.AxisLoop` list instead (``fopid-uam report
+takes any :class:`analysis.Loop` list instead (``fopid-uam report
 --controller ... --plant ...``). It saves the Bode plot with the crossovers and
 margins marked, the Nyquist plot near -1 (unit circle, Ms circle, phase-margin
 point) and in full, the Nichols chart and ``|S|``, ``|T|`` with Ms and Mt, and

@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "docs" / "_static" / "generated"
 PACKAGES = ("fotf", "uam", "analysis")
 #: the command-line modules: the layer on top of the three packages
-CLI = ("analysis.cli", "analysis.tuning_cli", "analysis.lyapunov.cli", "uam.cli")
+CLI = ("analysis.cli",)
 #: top to bottom; a module may import only from the layers below its own
 LAYERS = ("command line", "analysis", "uam", "fotf")
 _COLOURS = {"command line": "#f2e6d9", "analysis": "#dbe9f6", "uam": "#e2f0d9",

@@ -181,7 +181,7 @@ def test_report_figures_have_no_overlapping_text(controllers, tmp_path, monkeypa
     # the figures exactly as the loop and stability sections draw them, caught on saving
     import matplotlib.pyplot as plt
 
-    from analysis.loopspec import make_loops
+    from analysis.loopspec import parse_loops
     from analysis.sections import loop_section, stability_section
 
     drawn = {}
@@ -193,7 +193,7 @@ def test_report_figures_have_no_overlapping_text(controllers, tmp_path, monkeypa
 
     monkeypatch.setattr(loop_section, "save_figure", keep)
     monkeypatch.setattr(stability_section, "save_figure", keep)
-    loops = make_loops(controllers) if controllers else None
+    loops = parse_loops(controllers) if controllers else None
     loop_section.build(tmp_path, loops)
     stability_section.build(tmp_path, loops)
     assert {"bode.png", "nichols.png", "sensitivity.png", "wplane.png"} <= set(drawn)

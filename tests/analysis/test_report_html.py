@@ -18,7 +18,6 @@ from pathlib import Path
 
 import pytest
 
-from analysis import cli
 from tests.analysis.report_run import run_report as _run
 
 
@@ -99,7 +98,7 @@ def _markdown_tables(text: str) -> list[list[list[str]]]:
         if line.startswith("|"):
             row = line.strip()[1:-1]  # split on the unescaped pipes only
             cells = [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", row)]
-            if all(re.fullmatch(r"-+", c) for c in cells):
+            if all(re.fullmatch(r":?-+:?", c) for c in cells):  # separator, aligned or not
                 continue
             if current is None:
                 current = []
@@ -113,7 +112,10 @@ def _markdown_tables(text: str) -> list[list[list[str]]]:
 def test_every_section_is_a_heading_with_its_anchor(full_report):
     page = _parse(full_report.html)
     titles = [s.title for s in full_report.sections]
-    assert len(titles) == len(cli.REPORT_SECTIONS)
+    from analysis.sections import SECTIONS
+
+    # the paper's loops: every section but the studies
+    assert len(titles) == len([s for s in SECTIONS if s.scope != "studies"])
     assert [t for t, _ in page.h2] == ["Summary", "Contents", *titles]
     for sec, (_, anchor) in zip(full_report.sections, page.h2[2:], strict=True):
         assert anchor == sec.anchor
@@ -184,8 +186,8 @@ def test_second_run_gives_identical_markdown_and_figures(full_report, tmp_path):
 
 
 @pytest.mark.slow  # a report of its own (three sections)
-def test_user_given_controllers_and_plant(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "REPORT_SECTIONS", cli.REPORT_SECTIONS[:3])
+def test_user_given_controllers_and_plant(tmp_path):
+    # a user's loops: the loop sections only (no UAM, Table 1 or audit)
     res = _run(
         tmp_path,
         "--controller", "fopid:kp=2,ki=0.5,kd=0.3,lam=0.9,mu=0.6",
@@ -194,7 +196,12 @@ def test_user_given_controllers_and_plant(tmp_path, monkeypatch):
     )
     page = _parse(res.html)
     rows = [r[0] for r in page.tables[0][1:]]
-    assert rows == ["FOPID kp=2, ki=0.5, kd=0.3, λ=0.9, μ=0.6", "PID kp=2, ki=0.5, kd=0"]
+    plant = " on P = (1)/(s^1.5 + 1)"
+    assert rows == ["FOPID(kp=2, ki=0.5, kd=0.3, λ=0.9, μ=0.6)" + plant,
+                    "PID(kp=2, ki=0.5, kd=0)" + plant]
+    assert [s.title.split(": ")[1] for s in res.sections] == [
+        "exact frequency analysis", "closed-loop time responses", "stability in the w-plane"]
+    assert all(s.title.startswith("Loops around P = (1)/(s^1.5 + 1)") for s in res.sections)
     assert len(page.images) == sum(len(s.figures) for s in res.sections) == 8
     md = res.markdown.read_text(encoding="utf-8")
     assert "P(s) = (1)/(s^1.5 + 1)" in md
