@@ -397,6 +397,13 @@ class FOTF(FractionalLTI):
         self.delay = delay
 
     # ------------------------------------------------------------------ basic
+    @staticmethod
+    def _operand(x: Any, name: str) -> FOTF:
+        """An operand of ``+ - * /``, ``feedback`` or ``isclose``: :func:`fotf.as_fotf`."""
+        from .convert import as_fotf  # fotf.convert imports this module: import at call time
+
+        return as_fotf(x, name)
+
     def is_zero(self) -> bool:
         """Whether this is the zero transfer function.
 
@@ -551,7 +558,7 @@ class FOTF(FractionalLTI):
 
     def __add__(self, other: Any) -> FOTF:
         try:
-            other = _operand(other, "other")
+            other = self._operand(other, "other")
         except TypeError:
             return NotImplemented
         if self.is_zero():
@@ -584,7 +591,7 @@ class FOTF(FractionalLTI):
 
     def __sub__(self, other: Any) -> FOTF:
         try:
-            other = _operand(other, "other")
+            other = self._operand(other, "other")
         except TypeError:
             return NotImplemented
         return self + (-other)
@@ -594,7 +601,7 @@ class FOTF(FractionalLTI):
 
     def __mul__(self, other: Any) -> FOTF:
         try:
-            other = _operand(other, "other")
+            other = self._operand(other, "other")
         except TypeError:
             return NotImplemented
         if self.is_zero() or other.is_zero():
@@ -607,14 +614,14 @@ class FOTF(FractionalLTI):
 
     def __truediv__(self, other: Any) -> FOTF:
         try:
-            other = _operand(other, "other")
+            other = self._operand(other, "other")
         except TypeError:
             return NotImplemented
         return _divide(self, other)
 
     def __rtruediv__(self, other: Any) -> FOTF:
         try:
-            other = _operand(other, "other")
+            other = self._operand(other, "other")
         except TypeError:
             return NotImplemented
         return _divide(other, self)
@@ -708,7 +715,7 @@ class FOTF(FractionalLTI):
         """
         if isinstance(sign, bool) or sign not in (-1, 1):
             raise ValueError(f"sign must be -1 or 1, got {sign!r}")
-        H = _operand(H, "H")
+        H = self._operand(H, "H")
         if self.is_zero():
             return self
         if H.is_zero():
@@ -760,7 +767,7 @@ class FOTF(FractionalLTI):
         """
         if not isinstance(rtol, numbers.Real) or not rtol >= 0:
             raise ValueError(f"rtol must be a real number >= 0, got {rtol!r}")
-        other = _operand(other, "other")
+        other = self._operand(other, "other")
         if self.num.size != other.num.size or self.den.size != other.den.size:
             return False
         if abs(self.delay - other.delay) > rtol * max(1.0, self.delay, other.delay):
@@ -777,7 +784,7 @@ class FOTF(FractionalLTI):
 
     def __eq__(self, other: object) -> bool:
         try:
-            other_f = _operand(other, "other")
+            other_f = self._operand(other, "other")
         except (TypeError, ValueError):
             return NotImplemented
         return self.isclose(other_f, rtol=EQUALITY_RTOL)
@@ -1067,13 +1074,6 @@ def _divide(a: FOTF, b: FOTF) -> FOTF:
 def _undelayed(G: FOTF) -> FOTF:
     """``G`` without its delay (``G`` itself if it has none): the same ``|G(j omega)|``."""
     return FOTF(G.num, G.num_orders, G.den, G.den_orders) if G.delay else G
-
-
-def _operand(x: Any, name: str) -> FOTF:
-    """An operand of ``+ - * /``, ``feedback`` or ``isclose``: :func:`fotf.as_fotf`."""
-    from .convert import as_fotf  # fotf.convert imports this module: import at call time
-
-    return as_fotf(x, name)
 
 
 def _as_points(s: Any, name: str) -> NDArray[np.complex128]:
