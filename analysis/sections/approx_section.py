@@ -109,7 +109,9 @@ def build(outdir: Path, loops=None) -> Section:
     dpm: dict[str, float] = {}
     for method, band, order in CASES:
         label = _label(method, band, order)
-        H = fotf.approximate(L, method, band, order)
+        # the realisation as a cascade of sections: the degree-27 polynomial form is
+        # ill-conditioned (fotf.PolynomialFormWarning), its poles and zeros are not
+        H = fotf.to_ss(L, method, band, order)
         approx[label] = H
         agm, apm, _, _, awgc, _ = control.stability_margins(H)
         err = fotf.approximation_error(L, H, band=band)
@@ -136,7 +138,7 @@ def build(outdir: Path, loops=None) -> Section:
     text = f"""
 The open loop of one error axis with the paper's FOPID,
 L(s) = (s^0.8 + 3 + 0.1 s^-0.1)/s, replaced by rational approximations of each
-fractional power (`fotf.approximate`, order N = 5, i.e. 11 pole/zero pairs per
+fractional power (`fotf.to_ss`: the poles and zeros of `fotf.approximate` realised as a cascade of sections; order N = 5, i.e. 11 pole/zero pairs per
 power for Oustaloup and 13 for the refined filter). Exact margins are computed on
 the exact frequency response (`fotf.stability_margins`); the approximations' margins
 by `control.stability_margins` on the rational loop. The in-band errors are the
