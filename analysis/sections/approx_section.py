@@ -138,8 +138,9 @@ def build(outdir: Path, loops=None) -> Section:
     text = f"""
 The open loop of one error axis with the paper's FOPID,
 L(s) = (s^0.8 + 3 + 0.1 s^-0.1)/s, replaced by rational approximations of each
-fractional power (`fotf.to_ss`: the poles and zeros of `fotf.approximate` realised as a cascade of sections; order N = 5, i.e. 11 pole/zero pairs per
-power for Oustaloup and 13 for the refined filter). Exact margins are computed on
+fractional power (`fotf.to_ss`: the poles and zeros of `fotf.approximate` realised
+as a cascade of sections; order N = 5, i.e. 11 pole/zero pairs per power for
+Oustaloup and 13 for the refined filter). Exact margins are computed on
 the exact frequency response (`fotf.stability_margins`); the approximations' margins
 by `control.stability_margins` on the rational loop. The in-band errors are the
 largest over each approximation's own band (`fotf.approximation_error`).
