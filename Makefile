@@ -6,7 +6,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: all report test quick lint pytest docs bench bench-publish simulate table1 clean
+.PHONY: all report test quick slow-list lint pytest docs bench bench-publish simulate table1 clean
 
 all: test
 
@@ -22,9 +22,14 @@ report: $(STAMP)
 # everything: ruff, every test and doctest, the docs (-W); the ten slowest tests last
 test: lint docs pytest
 
-# the developer's loop: ruff and the tests not marked slow, no Sphinx
+# the developer's loop: ruff and the tests in tests/ not marked slow (no doctests, no Sphinx)
 quick: lint
-	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m "not slow" --durations=5
+	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m "not slow" --durations=5 tests
+
+# rewrite tests/slow_tests.txt: the tests that take >= 0.3 s of CPU time (tests/timing.py)
+slow-list: $(STAMP)
+	MPLBACKEND=Agg FOPID_SLOW_LIST=tests/slow_tests.txt $(BIN)/python -m pytest -q \
+		-p tests.timing -m "not slow" tests
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -3,8 +3,9 @@ the full report built once per run (``full_report``).
 
 A test that takes ``full_report`` is marked ``slow`` (``make quick`` leaves it out):
 building the report is the suite's longest single step; so is every test of the
-fuzz suite (tests/fuzz). The simulator's kernels are
-loaded once per run by the repository's conftest.py (``compiled_kernels``).
+fuzz suite (tests/fuzz), and every test listed in tests/slow_tests.txt (those that
+took at least 0.3 s of CPU time when last measured, ``make slow-list``). The
+simulator's kernels are loaded once per run by the repository's conftest.py (``compiled_kernels``).
 """
 
 import copy
@@ -60,8 +61,18 @@ def full_report(tmp_path_factory):
     return run_report(tmp_path_factory.mktemp("full_report"))
 
 
+def _slow_list() -> set[str]:
+    """The node ids of tests/slow_tests.txt (measured; ``make slow-list`` rewrites it)."""
+    if os.environ.get("FOPID_SLOW_LIST"):  # make slow-list is measuring them again
+        return set()
+    text = (Path(__file__).resolve().parent / "slow_tests.txt").read_text(encoding="utf-8")
+    return {ln.strip() for ln in text.splitlines() if ln.strip() and not ln.startswith("#")}
+
+
 @pytest.hookimpl(tryfirst=True)  # before -m "not slow" deselects
 def pytest_collection_modifyitems(items):
+    listed = _slow_list()
     for item in items:
-        if "full_report" in getattr(item, "fixturenames", ()) or _FUZZ in item.path.parents:
+        if ("full_report" in getattr(item, "fixturenames", ()) or _FUZZ in item.path.parents
+                or item.nodeid in listed):
             item.add_marker(pytest.mark.slow)
