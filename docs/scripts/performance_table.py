@@ -1,4 +1,4 @@
-"""Table for docs/performance.rst from ``benchmarks/results.json`` (written by ``make bench``).
+"""Table for docs/performance.rst from ``benchmarks/results.json`` (``make bench-publish``).
 
 The documentation build does not run the benchmarks (they take minutes and their
 timings need a quiet machine); it formats the last saved run. Writes
@@ -7,12 +7,21 @@ timings need a quiet machine); it formats the last saved run. Writes
 
 from __future__ import annotations
 
+import importlib.util
 import json
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "docs" / "_static" / "generated"
 RESULTS = ROOT / "benchmarks" / "results.json"
+
+
+def _status():
+    """benchmarks/run.py's ``status``: the verdict by today's rule, not the saved one."""
+    spec = importlib.util.spec_from_file_location("bench_run", ROOT / "benchmarks" / "run.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.status
 
 
 def _cell(value, spec: str) -> str:
@@ -36,14 +45,17 @@ def main() -> None:
         "     - error",
         "     - target: status",
     ]
+    status = _status()
     for r in data["rows"]:
+        verdict = status((r["name"], r["seconds"], r["baseline"], r["ratio"], r["error"],
+                          r["target"]))
         cells = [
             f"{r['module'].removeprefix('bench_')}: {r['name']}",
             _cell(r["seconds"], ".4f"),
             _cell(r["baseline"], ".3f"),
             _cell(r["ratio"], ".1f"),
             _cell(r["error"], ".1e"),
-            f"{r['target'] or 'none'}: {r['status']}",
+            f"{r['target'] or 'none'}: {verdict}",
         ]
         lines.append("   * - " + cells[0])
         lines += [f"     - {c}" for c in cells[1:]]
