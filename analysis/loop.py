@@ -551,12 +551,16 @@ register_default("loop.delay_points_per_decade", 400)
 
 @dataclass(frozen=True)
 class NoCertificate:
-    """Why :meth:`Loop.certificate` gives no Lyapunov certificate (the answer is undecided).
+    """Why :meth:`Loop.certificate` gives no Lyapunov certificate (undecided).
 
     Parameters
     ----------
     reason : str
         Plain-language explanation.
+    certified : bool, optional
+        Always False (the field a :class:`analysis.lyapunov.Certificate` has too).
+    route : str, optional
+        ``"none"`` (as :attr:`analysis.lyapunov.Certificate.route` names a route).
 
     Examples
     --------

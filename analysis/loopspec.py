@@ -170,7 +170,7 @@ def parse_controller(spec: str) -> Any:
 
 
 def parse_loops(controllers: Sequence[str] | None = None, plant: Any = None) -> list[Loop]:
-    """The loops of ``--controller`` and ``--plant``; without controllers, the paper's.
+    """The loops of ``--controller`` and ``--plant`` (default: the paper's).
 
     Parameters
     ----------

@@ -384,10 +384,7 @@ def _start(loop: Any, plant: Any) -> tuple[Any, str]:
         g = paper.GAINS
         ctrl = (fotf.FOPID.pid(g["kp"], g["ki"], g["kd"]) if loop == "pid" else
                 fotf.FOPID(g["kp"], g["ki"], g["kd"], g["lam"], g["mu"]))
-        try:
-            built = Loop(plant, ctrl)
-        except (TypeError, ValueError) as exc:
-            raise type(exc)(f"plant: {exc}") from None
+        built = Loop(plant, ctrl)  # its errors name the plant
         loop_system(built)  # a delayed or improper plant is refused here, by name
         return built, loop
     if not _is_loop(loop):

@@ -68,6 +68,13 @@ class PolynomialFormWarning(RuntimeWarning):
     in the message: :func:`fotf.to_ss` (a cascade of sections),
     :func:`fotf.approximate_zpk`, or ``fotf.step_response(G, t, method="approx")``.
 
+    Parameters
+    ----------
+    *args
+        The message, as for any :class:`Warning`.
+    **kwargs
+        None are used (the signature of :class:`Warning`).
+
     Examples
     --------
     >>> import warnings

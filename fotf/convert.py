@@ -24,7 +24,7 @@ import numpy as np
 
 from .controllers import Controller
 from .core import FOTF
-from .parse import parse
+from .parse import FOTFParseError, parse
 
 __all__ = ["as_fotf", "fotf"]
 
@@ -104,7 +104,8 @@ def as_fotf(x: Any, name: str = "sys") -> FOTF:
     Raises
     ------
     FOTFParseError
-        For a string that does not parse (a ``ValueError`` with the position).
+        For a string that does not parse (a ``ValueError`` with the position; the
+        message starts with `name`).
     ValueError
         For a MIMO or discrete-time python-control system, or a non-finite number.
     TypeError
@@ -130,7 +131,10 @@ def as_fotf(x: Any, name: str = "sys") -> FOTF:
     if isinstance(x, FOTF):
         return x
     if isinstance(x, str):
-        return parse(x)
+        try:
+            return parse(x)
+        except FOTFParseError as err:  # the same error, naming the argument
+            raise FOTFParseError(f"{name}: {err.message}", err.text, err.position) from None
     if isinstance(x, (numbers.Real, np.floating, np.integer)) and not isinstance(x, bool):
         value = float(x)
         if not np.isfinite(value):
@@ -199,7 +203,7 @@ def fotf(x: Any, *, name: str | None = None) -> FOTF:
     -----
     s + 2
     """
-    G = as_fotf(x, "x")
+    G = parse(x) if isinstance(x, str) else as_fotf(x, "x")
     if name is None:
         return G
     return FOTF(G.num, G.num_orders, G.den, G.den_orders, G.delay, name=name)

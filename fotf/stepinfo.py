@@ -76,7 +76,7 @@ def step_info(
     RiseTimeLimits: tuple[float, float] = (0.1, 0.9),  # noqa: N803
     **kwargs: Any,
 ) -> dict[str, float]:
-    """Step response characteristics, as :func:`control.step_info`, on the exact response.
+    """Step response characteristics (control.step_info) on the exact response.
 
     The fields and their definitions are python-control's, with the sampled
     response replaced by the exact one (``"lti"`` for rational systems,
@@ -103,6 +103,9 @@ def step_info(
         Relative band of the settling time (default 2 %).
     RiseTimeLimits : (float, float), optional
         Rise time levels as fractions of the steady state (default 10 % and 90 %).
+    **kwargs
+        The legacy names ``T``, ``T_num`` and ``yfinal`` (python-control's); any
+        other keyword is a TypeError.
 
     Returns
     -------

@@ -181,6 +181,7 @@ def assert_clean(
     allow_inf: bool = False,
     allow_nan: bool = False,
     check: Callable[[Any], Any] | None = None,
+    allow_warnings: tuple[type[Warning], ...] = (),
     **kwargs: Any,
 ) -> Outcome:
     """Call ``call(*args, **kwargs)`` and assert that it behaves cleanly.
@@ -205,6 +206,10 @@ def assert_clean(
         crossover frequency"); default ``False``. Validate its use with `check`.
     check : callable, optional
         Called with the returned value; may assert more (shape, type, ...).
+    allow_warnings : tuple of warning types
+        Warnings that are the call's documented answer (e.g.
+        :class:`fotf.PolynomialFormWarning`: the result is accurate, one use of it is
+        not), not numerical trouble left unreported; default none.
 
     Returns
     -------
@@ -248,7 +253,8 @@ def assert_clean(
             outcome = Outcome(value=value, seconds=elapsed)
     if elapsed > seconds:
         raise AssertionError(f"{where} took {elapsed:.2f} s, over the {seconds} s limit")
-    bad = [w for w in caught if issubclass(w.category, _BAD_WARNINGS)]
+    bad = [w for w in caught if issubclass(w.category, _BAD_WARNINGS)
+           and not issubclass(w.category, allow_warnings)]
     if bad and not outcome.raised:
         w = bad[0]
         raise AssertionError(

@@ -212,7 +212,11 @@ def test_single_power_approximations(alpha, order, method):
 def test_approximate_and_discretize(G, dt):
     names = ("G", "order", "band", "delay", "dt", "approx", "discreti", "proper", "causal")
     accept = (ValueError, TypeError, ArithmeticError)  # documented numerical failures
-    assert_clean(fotf.approximate, G, names=names, seconds=LIMIT, accept=accept)
+    # approximate() returns polynomials: when their state-space form is too ill-conditioned
+    # to simulate it says so (PolynomialFormWarning, issue 19: "warns or refuses"); the
+    # frequency response it returns is checked against the factors before that
+    assert_clean(fotf.approximate, G, names=names, seconds=LIMIT, accept=accept,
+                 allow_warnings=(fotf.PolynomialFormWarning,))
     out = assert_clean(fotf.discretize, G, dt, names=names, seconds=LIMIT, accept=accept)
     if not out.raised:
         assert out.value.fotf_info.error <= fotf.get_default("discretize.band_rtol")
