@@ -21,6 +21,13 @@ BAND = (1e-3, 1e3)
 ALPHAS = np.round(np.linspace(-2.5, 2.5, 21), 10)
 
 
+#: these tests check the frequency response (and the cascade realisation) of
+#: high-degree approximations, whose polynomial TransferFunction form approximate()
+#: rightly flags as unfit for simulation (fotf.PolynomialFormWarning, asserted in
+#: tests/fotf/test_timeresp_exact.py)
+POLY_FORM_EXPECTED = pytest.mark.filterwarnings("ignore::fotf.PolynomialFormWarning")
+
+
 def _gain(H):
     """Leading-coefficient ratio of a TransferFunction."""
     num = np.trim_zeros(H.num[0][0], "f")
@@ -187,6 +194,7 @@ def test_carlson_stable_minimum_phase_sweep():
 
 
 # ------------------------------------------------------------- whole systems
+@POLY_FORM_EXPECTED
 @pytest.mark.parametrize("method", ["oustaloup", "refined_oustaloup", "crone", "matsuda"])
 def test_approximate_equals_composition_of_power_approximations(method):
     G = FOTF([2.0, 1.0], [0.7, 0.0], [1.0, 0.5, 1.0], [1.6, 0.9, 0.0])
@@ -201,6 +209,7 @@ def test_approximate_equals_composition_of_power_approximations(method):
     assert H.fotf_info.band == band and H.fotf_info.method == method
 
 
+@POLY_FORM_EXPECTED
 def test_approximate_many_distinct_powers_stays_accurate():
     orders = np.linspace(0.15, 2.85, 7)
     coefs = np.linspace(1.0, 2.0, 7)
@@ -246,6 +255,7 @@ def test_integer_system_is_exact():
 
 
 # ---------------------------------------------------------------- state space
+@POLY_FORM_EXPECTED
 @pytest.mark.parametrize("method", ["oustaloup", "refined_oustaloup", "matsuda"])
 def test_to_ss_response_and_conditioning(method):
     G = FOTF([1.0, 0.5], [0.3, 0.0], [1.0, 0.5, 1.0], [1.5, 0.7, 0.0])
@@ -274,6 +284,7 @@ def _exact_margins(L):
     return wc, 180.0 + np.angle(L(1j * wc), deg=True)
 
 
+@POLY_FORM_EXPECTED
 def test_margins_converge_as_band_widens():
     # L(s) = C(s)/s with the paper's FOPID
     C = fotf.FOPID(3.0, 0.1, 1.0, 0.1, 0.8).to_fotf()
