@@ -40,6 +40,7 @@ given (or for the exact matrix passed as ``A_exact``).
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -218,7 +219,12 @@ def _solve(A: NDArray, q: float) -> tuple[NDArray, NDArray] | None:
     options = {"CLARABEL": {"time_limit": limit}, "SCS": {"time_limit_secs": limit}}
     for solver in ("CLARABEL", "SCS"):
         try:
-            prob.solve(solver=solver, **options[solver])
+            with warnings.catch_warnings():
+                # status "optimal_inaccurate" is read below; the candidate is only a
+                # candidate, verified exactly afterwards (an inaccurate one fails there
+                # and the certificate says why), so cvxpy's UserWarning adds nothing
+                warnings.filterwarnings("ignore", "Solution may be inaccurate", UserWarning)
+                prob.solve(solver=solver, **options[solver])
         except cp.error.SolverError:
             continue
         if prob.status in ("optimal", "optimal_inaccurate") and Xr.value is not None:
