@@ -38,7 +38,8 @@ import functools
 import math
 import sys
 import time
-from collections.abc import Iterator, Sequence
+import warnings
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -650,6 +651,17 @@ def _one_line(err: BaseException) -> str:
     return f"{name}: {message}" if message else name
 
 
+def _warning_printer(prog: str) -> Callable[..., None]:
+    """A :func:`warnings.showwarning` that prints one line, without the source line."""
+
+    def show(message: Any, category: type, filename: str, lineno: int, file: Any = None,
+             line: Any = None) -> None:
+        text = " ".join(str(message).split())
+        print(f"{prog}: warning: {text}", file=sys.stderr if file is None else file)
+
+    return show
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``fopid-uam`` command.
 
@@ -694,7 +706,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     prog = f"{parser.prog} {args.command}"
     try:
-        return int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            if not args.debug:  # a warning is one line too (--debug: Python's own form)
+                warnings.showwarning = _warning_printer(prog)
+            return int(args.func(args) or 0)
     except UsageError as err:
         if args.debug:
             raise

@@ -260,3 +260,20 @@ def test_tune_and_sweep_bad_loop_input_is_a_usage_error(argv, match, capsys):
     assert exc.value.code == 2
     err = capsys.readouterr().err
     assert "usage:" in err and match in err
+
+
+def test_margins_of_a_high_degree_system_is_bounded_and_warns_in_one_line(capsys):
+    # issue 21: `fopid-uam margins` on this system grew past 17 GB; the exact route is now
+    # refused up front (lyapunov.max_degree) and the floating-point verdict given
+    import time
+
+    t0 = time.monotonic()
+    assert cli.main(["margins", "--plant", "1/(s^0.99+s^0.01+1)"]) == 0
+    assert time.monotonic() - t0 < 60
+    out, err = capsys.readouterr()
+    assert "exact route not applicable" in out and "lyapunov.max_degree" in out
+    assert "stable" in out
+    # the margin search's UserWarning reaches the user as one line, no source line
+    lines = err.strip().splitlines()
+    assert lines and all(line.startswith("fopid-uam margins: warning: ") for line in lines)
+    assert "UserWarning" not in err and ".py" not in err
