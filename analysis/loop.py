@@ -418,14 +418,6 @@ def pseudo_polynomial(coef: NDArray[np.float64], orders: NDArray[np.float64]) ->
 
 
 # ------------------------------------------------------------------ the loop object
-def _to_fotf(x: Any, name: str) -> FOTF:
-    """:func:`fotf.as_fotf`: the system as an FOTF, errors naming the argument `name`."""
-    try:
-        return fotf.as_fotf(x, name)
-    except fotf.FOTFParseError as err:  # a parse error names the text, not the argument
-        raise fotf.FOTFParseError(f"{name}: {err.message}", err.text, err.position) from None
-
-
 def _is_fixed_system(x: Any) -> bool:
     """A controller given as a fixed system (no parameters): FOTF, string, number, LTI."""
     import control
@@ -435,7 +427,7 @@ def _is_fixed_system(x: Any) -> bool:
 
 def _controller_fotf(controller: Any) -> FOTF:
     if _is_fixed_system(controller):
-        return _to_fotf(controller, "controller")
+        return as_fotf(controller, "controller")
     try:
         to_fotf = controller.to_fotf
     except AttributeError:
@@ -444,7 +436,7 @@ def _controller_fotf(controller: Any) -> FOTF:
             f"fixed system (FOTF, string, number, python-control TF), got "
             f"{type(controller).__name__}"
         ) from None
-    return _to_fotf(to_fotf(), "controller.to_fotf()")
+    return as_fotf(to_fotf(), "controller.to_fotf()")
 
 
 def controller_params(controller: Any) -> dict[str, float]:
@@ -501,7 +493,7 @@ def controller_name(controller: Any) -> str:
     'C = (2)/(1)'
     """
     if _is_fixed_system(controller):
-        return f"C = {one_line(_to_fotf(controller, 'controller'))}"
+        return f"C = {one_line(as_fotf(controller, 'controller'))}"
     try:
         return str(controller.name)
     except AttributeError:
@@ -634,7 +626,7 @@ class Loop:
     """
 
     def __init__(self, plant: Any, controller: Any, name: str | None = None) -> None:
-        P = _to_fotf(plant, "plant")
+        P = as_fotf(plant, "plant")
         if P.is_zero():
             raise ValueError("plant must not be the zero system (there is no loop)")
         C = _controller_fotf(controller)

@@ -819,9 +819,8 @@ def _pp_mul(a: NDArray, ao: NDArray, b: NDArray, bo: NDArray) -> tuple[NDArray, 
 
 
 def controller_family(controller: Any) -> str:
-    """The family of a controller object: its ``family`` attribute, or for a
-    :class:`fotf.FOPID` ``"pid"`` (integer orders) or ``"fopid"``; ``"fixed"`` for a
-    system without parameters.
+    """The family of a controller object (its ``family`` attribute, as every
+    :class:`fotf.Controller` has); ``"fixed"`` for a system without parameters.
 
     Parameters
     ----------
@@ -840,11 +839,7 @@ def controller_family(controller: Any) -> str:
     ('fopid', 'pid')
     """
     family = getattr(controller, "family", None)
-    if isinstance(family, str):
-        return family
-    if isinstance(controller, fotf.FOPID):
-        return "pid" if controller.lam == 1.0 and controller.mu == 1.0 else "fopid"
-    return "fixed"
+    return family if isinstance(family, str) else "fixed"
 
 
 def loop_system(loop: Any) -> LoopSystem:

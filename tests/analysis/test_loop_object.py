@@ -208,3 +208,12 @@ def test_delay_loop_peaks_and_bandwidth_against_a_dense_grid():
     rep = loop.report()
     assert rep.closed_loop.stable and rep.closed_loop.method == "argument principle"
     assert rep.ms == loop.Ms and rep.margins == loop.margins()
+
+
+def test_a_plant_that_does_not_parse_is_named_once():
+    import fotf
+    from analysis import Loop
+
+    with pytest.raises(fotf.FOTFParseError) as info:
+        Loop("1/(s+", 1.0)
+    assert str(info.value).startswith("plant: expected") and "plant: plant" not in str(info.value)
