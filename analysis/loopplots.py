@@ -223,7 +223,9 @@ def critical_nyquist_plot(
     a.set_xlabel("Re L(jω)")
     a.set_ylabel("Im L(jω)")
     a.set_title("Nyquist plot near the critical point -1 (exact)")
-    a.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    # below the axes, as the Nichols chart's: beside them, long loop names pushed the
+    # legend past the figure's edge and the axes' tick labels off its other side
+    a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12))
     fig = a.figure
     fig.tight_layout()
     return control.ControlPlot(np.array(lines, dtype=object), axs, fig)
