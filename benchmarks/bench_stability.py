@@ -4,7 +4,7 @@ Rows (see ``benchmarks/run.py`` for the format):
 
 * the roots of the sparse polynomial ``w^n + 0.5 w^m + 1`` from orders ``sqrt(2)``
   and ``1`` approximated within ``1e-6`` (``n = 1393``, ``m = 985``) by Aberth's
-  iteration (``fotf.stability`` above degree 120), against numpy's companion-matrix
+  iteration (``fotf.stability`` above degree 64), against numpy's companion-matrix
   eigenvalues (``np.roots``) timed in the same run; error = largest distance from a
   companion root to the nearest Aberth root, relative to its modulus;
 * the whole ``FOTF.stability()`` call for that system (informational).

@@ -15,7 +15,7 @@ of the ``w`` plane, so
 
 Orders that are not exact multiples of a short rational (``sqrt(2)``) are
 approximated by rationals within ``stability.commensurate_tol``; the result says
-so in its ``reason``. Polynomials of degree above 120 in ``w`` (few terms, high
+so in its ``reason``. Polynomials of degree above 64 in ``w`` (few terms, high
 degree) are solved by Aberth's simultaneous iteration started from the Newton
 polygon, with numpy's companion-matrix roots as the fallback if it does not
 converge.
@@ -24,6 +24,8 @@ converge.
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -160,15 +162,41 @@ def _sparse_poly(
 
 
 #: above this degree the roots come from Aberth's iteration instead of np.roots
-_DENSE_MAX_DEGREE = 120
+_DENSE_MAX_DEGREE = 64
 
 
 class _RootRangeError(ValueError, ArithmeticError):
     """Roots of G that double precision cannot hold (a ValueError naming G)."""
 
 
+#: the last polynomials solved and their roots: a loop's stability verdict and its
+#: time response (the Laplace inversion's poles) solve the same denominator, and a
+#: tuner asks for both at every point
+_SOLVED: OrderedDict[tuple[bytes, bytes], NDArray[np.complex128]] = OrderedDict()
+_SOLVED_SIZE = 32
+_SOLVED_LOCK = threading.Lock()
+
+
 def _roots(coef: NDArray, powers: NDArray, what: str) -> NDArray[np.complex128]:
-    """All roots of ``sum c_k w^{n_k}`` (with multiplicity), robustly."""
+    """All roots of ``sum c_k w^{n_k}`` (with multiplicity), robustly (remembered for
+    the last :data:`_SOLVED_SIZE` polynomials; a copy is returned)."""
+    coef = np.asarray(coef, dtype=np.float64)
+    powers = np.asarray(powers, dtype=np.int64)
+    key = (coef.tobytes(), powers.tobytes())
+    with _SOLVED_LOCK:
+        known = _SOLVED.get(key)
+        if known is not None:
+            _SOLVED.move_to_end(key)
+            return known.copy()
+    roots = _solve(coef, powers, what)
+    with _SOLVED_LOCK:
+        _SOLVED[key] = roots.copy()
+        while len(_SOLVED) > _SOLVED_SIZE:
+            _SOLVED.popitem(last=False)
+    return roots
+
+
+def _solve(coef: NDArray, powers: NDArray, what: str) -> NDArray[np.complex128]:
     with np.errstate(over="ignore", under="ignore"):
         scaled = coef / np.max(np.abs(coef))
     if np.any(np.abs(scaled[coef != 0]) < np.finfo(float).tiny):
@@ -254,15 +282,19 @@ def _aberth(
             # exp(n log z) carries a relative error of about n eps)
             noise = 4 * eps * (np.abs(e) * (1.0 + powers[None, :])).sum(axis=1)
             at_noise = np.abs(p) <= noise
-            dp = (e * powers[None, :]).sum(axis=1) / za
-            ratio = p / dp
+            # the Aberth correction 1/(P'/P - sum 1/(z_i - z_j)), written with P'/P
+            # (not its inverse) so that a point where P' vanishes relative to P
+            # (far inside the roots' rings, where one term dominates) moves by
+            # -1/sum(...), towards the other approximations, instead of by inf
+            inv = (e * powers[None, :]).sum(axis=1) / (za * p)
             diff = za[:, None] - z[None, :]
             diff[np.arange(idx.size), idx] = np.inf
             s = (1.0 / diff).sum(axis=1)
-            step = ratio / (1.0 - ratio * s)
-        # a critical point (P' = 0) or two coinciding approximations: kick the
-        # point off by a small deterministic rotation instead of producing NaN
-        bad = ~np.isfinite(step) | ~np.isfinite(za - step) | (za - step == 0)
+            step = 1.0 / (inv - s)
+            step[p == 0] = 0.0
+        # two coinciding approximations: kick the point off by a small deterministic
+        # rotation instead of producing NaN
+        bad = ~np.isfinite(step) | ~np.isfinite(za - step) | (za - step == 0) & (step != 0)
         if np.any(bad):
             at_noise = at_noise & ~bad
             step[bad] = za[bad] * 1e-3 * np.exp(1j * (0.5 + idx[bad]))

@@ -9,6 +9,7 @@ import importlib
 import math
 
 import control
+import mpmath as mp
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -251,22 +252,48 @@ def test_result_fields():
 
 
 # ------------------------------------------------- high degrees (Aberth's method)
-@pytest.mark.parametrize("seed", range(4))
-def test_sparse_high_degree_roots_match_companion_eigenvalues(seed):
-    """Aberth iteration (degree > 120) against numpy's companion-matrix roots."""
+@pytest.mark.parametrize("seed, degree", [(0, 201), (1, 201), (2, 201), (3, 201), (4, 65),
+                                          (5, 80), (6, 100)])
+def test_sparse_high_degree_roots_match_companion_eigenvalues(seed, degree):
+    """Aberth iteration (degree > 64) against numpy's companion-matrix roots."""
     stab = importlib.import_module("fotf.stability")
     rng = np.random.default_rng(seed)
-    powers = np.r_[0, np.sort(rng.choice(np.arange(1, 200), 3, replace=False)), 201]
+    powers = np.r_[0, np.sort(rng.choice(np.arange(1, degree - 1), 3, replace=False)), degree]
     coef = rng.uniform(-3, 3, powers.size) * 10 ** rng.uniform(-1, 1, powers.size)
-    roots = stab._roots(coef, powers, "test")
+    roots = stab._aberth(coef, powers)
+    assert roots is not None  # converged (no fallback to np.roots)
     dense = np.zeros(powers.max() + 1)
     dense[powers.max() - powers] = coef
     ref = np.roots(dense)
-    assert roots.size == ref.size == 201
+    assert roots.size == ref.size == degree
     # every reference root has a computed root next to it, and vice versa
     d1 = np.min(np.abs(ref[:, None] - roots[None, :]), axis=1) / np.abs(ref)
     d2 = np.min(np.abs(roots[:, None] - ref[None, :]), axis=1) / np.abs(roots)
     assert max(d1.max(), d2.max()) < 1e-9
+
+
+def test_aberth_converges_on_two_close_rings_of_roots():
+    # a TID's loop drawn by the tuner (orders 1/n): 1682 roots on two rings of radii
+    # 0.9978 and 1.0006, interlaced. Aberth's step P/P' is infinite at a point kicked
+    # deep inside the rings (P' ~ 0 there relative to P); it stayed there for 400
+    # sweeps and np.roots (tens of seconds at this degree) took over
+    stab = importlib.import_module("fotf.stability")
+    coef = np.array([1.06797052, 6.05245011, 1.0, 3.41919451])
+    powers = np.array([0, 781, 841, 1682])
+    roots = stab._aberth(coef, powers)
+    assert roots is not None and roots.size == 1682
+    assert np.unique(np.round(roots, 9)).size == 1682
+    # the radii the Newton polygon gives: 781 roots near 0.9978, 901 near 1.0006
+    inner = np.abs(roots) < 0.99925
+    assert inner.sum() == 781
+    # backward error of every 12th root at 40 digits: |P(z)| / sum |c_k z^n_k|
+    mp.mp.dps = 40
+    worst = 0.0
+    for z in roots[::12]:
+        zz = mp.mpc(z.real, z.imag)
+        terms = [mp.mpf(c) * zz ** int(n) for c, n in zip(coef, powers, strict=True)]
+        worst = max(worst, float(abs(mp.fsum(terms)) / mp.fsum(abs(t) for t in terms)))
+    assert worst < 1682 * np.finfo(float).eps
 
 
 def test_high_degree_closed_form_roots():
@@ -315,3 +342,18 @@ def test_commensurate_order_is_a_clean_decimal(expr, q):
 def test_roots_beyond_double_range_name_g(G):
     with pytest.raises(ValueError, match="G: the coefficients of its denominator span"):
         fotf.poles(G)
+
+
+def test_remembered_roots_are_copies_of_a_fresh_solve():
+    # stability() and poles() of one loop solve one polynomial once; the caller may
+    # change the array it gets without changing what the next caller gets
+    stab = importlib.import_module("fotf.stability")
+    coef, powers = np.array([2.0, 3.0, 1.0]), np.array([0, 1, 3])
+    first = stab._roots(coef, powers, "test")
+    assert (coef.tobytes(), powers.tobytes()) in stab._SOLVED
+    first[:] = 0.0
+    again = stab._roots(coef, powers, "test")
+    stab._SOLVED.clear()
+    fresh = stab._roots(coef, powers, "test")
+    assert np.array_equal(again, fresh) and not np.any(fresh == 0.0)
+    assert np.allclose(np.polyval([1.0, 0.0, 3.0, 2.0], fresh), 0.0, atol=1e-13)
