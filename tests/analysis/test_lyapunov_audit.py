@@ -143,9 +143,15 @@ def test_kd_zero_step_23_reason_matches_verdict():
     assert "(23) is indefinite" not in concl.reason
 
 
-def test_large_kp_finishes():
+def test_large_kp_finishes(monkeypatch):
     import time
 
+    import fotf.config
+
+    # the LMI of a loop with kp = 1e6 is so ill-conditioned that SCS runs to its time
+    # limit (10 s by default; test_lyapunov_certify checks that limit): 1 s here, the
+    # audit's verdicts below do not depend on the SDP
+    monkeypatch.setitem(fotf.config.defaults, "lyapunov.sdp_time_limit", 1.0)
     t0 = time.monotonic()
     res = paper_fopid_audit({"kp": 1e6})
     assert time.monotonic() - t0 < 60

@@ -44,14 +44,14 @@ def _oustaloup_ss(alpha):
     return tuple(np.asarray(m, float) for m in (sys.A, sys.B, sys.C, sys.D))
 
 
-def _scalar_loop(filt_i, filt_d, t, solver="bogacki-shampine", kd=KD):
+def _scalar_loop(filt_i, filt_d, t, solver="bogacki-shampine", kd=KD, traj=None):
     """Closed loop ``h' = hd'(t) + kp e + ki yI + kd Deriv[yD]`` on each axis.
 
     ``filt_i`` / ``filt_d``: ``(A, B, C, D)`` of the integral channel and of the
-    filter in front of the Derivative block. Returns ``(e, e_left, ise_state)`` on
-    the grid ``t``.
+    filter in front of the Derivative block; ``traj`` the reference (the paper's by
+    default). Returns ``(e, e_left, ise_state)`` on the grid ``t``.
     """
-    traj = paper.trajectory()
+    traj = paper.trajectory() if traj is None else traj
     c_s, A_s, b_s = (np.array(m, float) for m in TABLEAUX[solver])
     ns = c_s.size
     AI, BI, CI, DI = filt_i
@@ -116,11 +116,14 @@ def test_derivative_block_matches_scalar_loop(controller, solver):
     else:
         c = FOPIDController(KP, KI, kd, LAM, MU, realisation="simulink", weights=WEIGHTS)
         filters = (_oustaloup_ss(-LAM), _oustaloup_ss(MU - 1.0))
-    # the paper's 60 s under ode3 (the "simulink" variant); both steps for the others
-    t_final = T_FINAL if solver == "bogacki-shampine" else 45.0
-    res = simulate(UAM(), c, paper.trajectory(), t_final, DT, solver=solver,
-                   hold_steps_in_stages=True)
-    e, e_left, ise_state = _scalar_loop(*filters, res.t, solver, kd)
+    # the paper's 60 s under ode3 (the "simulink" variant); for the others the pulse
+    # at 5 and 10 s and 15 s in all: both jumps, in a quarter of the reference's steps
+    if solver == "bogacki-shampine":
+        traj, t_final = paper.trajectory(), T_FINAL
+    else:
+        traj, t_final = paper.trajectory(step_times=(5.0, 10.0)), 15.0
+    res = simulate(UAM(), c, traj, t_final, DT, solver=solver, hold_steps_in_stages=True)
+    e, e_left, ise_state = _scalar_loop(*filters, res.t, solver, kd, traj)
     np.testing.assert_allclose(res.e, e, rtol=0, atol=1e-11)
     ise = _trapezoid_ise(e, e_left, res.t)
     np.testing.assert_allclose(res.metrics().ise, ise, rtol=1e-10)

@@ -48,6 +48,17 @@ def test_numba_kernels_are_the_python_functions_compiled():
         np.testing.assert_allclose(h, model.end_effector(q), rtol=1e-14, atol=1e-15)
 
 
+def test_kernels_parameter_vector_is_a_writable_copy():
+    # the type the compiled loop passes (numba compiles a kernel once per argument
+    # type: a read-only p compiled the mass matrix and the bias a second time)
+    model = DynamicUAM(DynamicParams(payload=0.1))
+    p = model.compiled_kernels().p
+    assert p.flags.writeable and p.flags.c_contiguous
+    np.testing.assert_array_equal(p, model.params.as_array())
+    p[:] = 0.0
+    np.testing.assert_array_equal(model.compiled_kernels().p, model.params.as_array())
+
+
 def _free_flight(model: DynamicUAM, bias_scale: float, tol: float):
     """No inputs, no damping: 10 s of ballistic flight, the arm and the vehicle tumbling."""
     k = model.compiled_kernels()

@@ -82,7 +82,10 @@ class DynamicKernels:
     end_effector : numba dispatcher
         ``end_effector(q, p, out)``: writes the end-effector position ``(3,)``.
     p : numpy.ndarray
-        :meth:`DynamicParams.as_array` of the model.
+        :meth:`DynamicParams.as_array` of the model: a writable copy, the argument
+        type the compiled loop passes too (numba compiles one version of a kernel
+        per argument type; a read-only vector would compile each kernel again,
+        about 10 s).
     """
 
     mass_matrix: Any
@@ -647,7 +650,7 @@ class DynamicUAM:
         """
         g = self._gen
         return DynamicKernels(g.mass_matrix_nb, g.bias_nb, g.input_map_nb, g.energy_nb,
-                              g.end_effector_nb, self._p)
+                              g.end_effector_nb, np.array(self._p))
 
     def symbolic(self) -> Any:
         """The symbolic derivation (:func:`uam.dynamics.derivation.symbolic_dynamics`).

@@ -235,7 +235,7 @@ def _vehicle(model: DynamicUAM, loops: InnerLoops) -> Vehicle:
     p = model.params
     A = p.mixer()
     lim = np.asarray(p.joint_limits, dtype=float)
-    return Vehicle(np.array(model.compiled_kernels().p), UAM(p.lengths).params.as_array(),
+    return Vehicle(model.compiled_kernels().p, UAM(p.lengths).params.as_array(),
                    CONVENTIONS.index("geometric"), loops.velocity_bandwidth,
                    loops.attitude_bandwidth, loops.joint_bandwidth, loops.saturate, A,
                    np.linalg.inv(A), float(p.thrust_min), float(p.thrust_max),
