@@ -20,6 +20,11 @@ STAMP := $(VENV)/.installed-$(VENV_KEY)
 LOCK := $(if $(shell command -v flock),flock "$(VENV).lock")
 export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND := Agg
+# bytecode of the clone's modules is written (__pycache__, ignored by git) even where the
+# environment turns it off: each of the run's processes (the test workers, Sphinx, the
+# kernels) would otherwise compile every module again, and pytest rewrite every test
+# module (about 4 s of a worker's start)
+export PYTHONDONTWRITEBYTECODE :=
 # one BLAS thread per process: the tests run in 2 processes on 2 cores, and OpenBLAS's
 # threads on small matrices (expm in step_info) cost up to 5x under that load
 export OPENBLAS_NUM_THREADS ?= 1
