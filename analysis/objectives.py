@@ -1286,14 +1286,23 @@ def objective(
         raise ValueError(
             "method='parseval' is the ISE over [0, inf): it needs horizon='infinite'"
         )
-    tol = _check_rtol(rtol)
+    _check_rtol(rtol)
     if generic:
         sysm = loop_system(loop.with_params(**params) if params else loop)
         _require_stable_loop(sysm)
-        tol = _check_rtol(rtol, isinstance(sysm.G, DelayedStep))
     else:
         sysm = axis_system(kind, params, variant)
         _require_stable(sysm)
+    return _system_objective(sysm, objective, sc, rtol, horizon, method)
+
+
+def _system_objective(sysm: Any, objective: str, sc: Scenario, rtol: float | None = None,
+                      horizon: str = "scenario", method: str = "auto") -> float:
+    """:func:`objective` of a loop already built (:func:`axis_system` or
+    :func:`loop_system`) and found stable, its arguments checked: the tuner's route,
+    which builds and checks each candidate's loop once for the objective and the
+    constraints."""
+    tol = _check_rtol(rtol, isinstance(sysm.G, DelayedStep))
     if horizon == "infinite" and isinstance(sysm.G, DelayedStep):
         raise ValueError(
             "horizon='infinite' is not available for a loop with a delay (Parseval's "

@@ -59,15 +59,16 @@ from .objectives import (
     _choice,
     _is_loop,
     _loop_variant_for,
+    _require_stable,
     _require_stable_loop,
     _simulate,
+    _system_objective,
     axis_system,
     check_params,
     check_plant,
     controller_family,
     loop_response,
     loop_system,
-    objective,
 )
 
 __all__ = ["DEFAULT_BOUNDS", "STRATEGIES", "TuneResult", "tune"]
@@ -120,7 +121,7 @@ class _Evaluator:
         if self.loop is not None:
             sysm = loop_system(self.loop.with_params(**p))
             _require_stable_loop(sysm)
-            value = float(objective(sysm.loop, None, self.objective, scenario=self.scenario))
+            value = _system_objective(sysm, self.objective, self.scenario)
             return value, constraint_values(sysm, limits, self.scenario) if limits else {}
         sysm = axis_system(self.kind, p, _loop_variant_for(self.variant))
         umax = None
@@ -134,9 +135,8 @@ class _Evaluator:
             value = float(np.sum(getattr(res.metrics(), self.objective)))
             umax = float(np.max(np.abs(res.U)))
         else:
-            value = float(
-                objective(self.kind, p, self.objective, "loop", self.variant, self.scenario)
-            )
+            _require_stable(sysm)
+            value = _system_objective(sysm, self.objective, self.scenario)
         cons = constraint_values(sysm, limits, self.scenario, umax) if limits else {}
         return value, cons
 

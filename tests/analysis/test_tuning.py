@@ -366,3 +366,36 @@ def test_a_controller_with_nothing_to_search_is_refused():
     loop = Loop("1/(s + 1)", fotf.ParametricFOTF("1 + K/s", {"K": 0.0}), name="C")
     with pytest.raises(ValueError, match="no parameter of .* has a default search box"):
         tune(loop, progress=False)
+
+
+@pytest.mark.parametrize("loop", ["fopid", "loop"])
+def test_each_candidate_loop_is_built_once(loop, monkeypatch):
+    # the objective and the constraints of a candidate read one built loop (they built
+    # it twice, and checked its stability twice, before); the values are objective()'s
+    import analysis.objectives as objectives
+    import analysis.tuning as tuning
+
+    name = "loop_system" if loop == "loop" else "axis_system"
+    built = []
+    real = getattr(objectives, name)
+
+    def counting(*args, **kwargs):
+        built.append(args)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(tuning, name, counting)
+    monkeypatch.setattr(objectives, name, counting)
+    target = Loop("1/(s + 1)", fotf.FOPID.pid(1.0, 0.5, 0.1)) if loop == "loop" else "fopid"
+    res = tune(target, constraints={"ms": 2.0}, maxiter=1, popsize=2, polish=False, seed=3,
+               progress=False)
+    # one build per evaluated point, and a few after the search (the best point and
+    # the start evaluated again, the tuned loop's response): twice as many before
+    assert len(res.history) >= 10
+    assert len(res.history) < len(built) <= len(res.history) + 3
+    best = res.history.loc[res.history["value"].idxmin()]
+    names = [n for n in ("kp", "ki", "kd", "lam", "mu") if n in res.history]
+    params = {n: float(best[n]) for n in names}
+    monkeypatch.undo()
+    expect = objective(target, params) if loop != "loop" else objective(
+        target.with_params(**params))
+    assert best["objective"] == pytest.approx(expect, rel=1e-12)
