@@ -85,9 +85,10 @@ kernels-dynamic: venv
 	@$(BIN)/python -c "from uam import paper; paper.table1(model='dynamic', inner_bandwidth=5.0, \
 	  payload=0.0, t_final=0.05, amplitude=0.01)" >/dev/null
 
-# the developer's loop: ruff and the tests in tests/ not marked slow (no doctests, no Sphinx)
+# the developer's loop: ruff and the tests in tests/ not marked slow (no doctests, no
+# Sphinx), in $(JOBS) processes like make test (about a minute of CPU in all)
 quick: lint
-	$(BIN)/python -m pytest -q -m "not slow" --durations=5 tests
+	$(BIN)/python -m pytest -q -n $(JOBS) -m "not slow" --durations=5 tests
 
 # rewrite tests/slow_tests.txt: the tests that take >= 0.3 s of CPU time (tests/timing.py),
 # in one process (-p no:xdist) so that each is timed alone
