@@ -105,7 +105,7 @@ from typing import Any
 import control
 import numpy as np
 from numpy.typing import NDArray
-from scipy import integrate
+from scipy import integrate, signal
 
 import fotf
 from fotf import FOTF
@@ -466,8 +466,11 @@ def _rational_ss(G: FOTF) -> tuple[NDArray, NDArray, NDArray] | None:
     den = np.zeros(int(G.den_orders.max()) - shift + 1)
     num[(num.size - 1 - (G.num_orders - shift)).astype(int)] = G.num
     den[(den.size - 1 - (G.den_orders - shift)).astype(int)] = G.den
-    sys = control.ss(control.tf(num, den))
-    return np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C)
+    # the controller canonical form, as control.ss(control.tf(num, den)) builds it when
+    # slycot is absent (a tuner asks for it at every candidate: the TransferFunction
+    # and StateSpace objects cost ten times the realisation)
+    A, B, C, _ = signal.tf2ss(num, den)
+    return A, B, C
 
 
 def _impulse(G: FOTF, t: NDArray[np.float64]) -> NDArray[np.float64]:
