@@ -360,3 +360,25 @@ def test_filtered_pid_simulation_agrees_with_its_loop():
     sim = objective("pid", None, evaluate="simulation", variant="simulink-filtered")
     loop = objective("pid", None, variant="simulink-filtered")
     assert np.allclose(sim, loop, rtol=1e-2)
+
+
+@pytest.mark.parametrize("G", [
+    FOTF([1.0], [1.0], [2.0, 3.0, 0.1], [2.0, 1.0, 0.0]),            # the paper's PID error
+    FOTF([1.0, -0.5], [1.0, 0.0], [1.0, 0.3, 2.0, 0.7], [3.0, 2.0, 1.0, 0.0]),
+    FOTF([2.0, 1.0], [2.0, 0.0], [1.0, 1.0, 4.0], [2.0, 1.0, 0.0]),  # biproper
+])
+def test_rational_realisation_is_python_controls(G):
+    # the controller canonical form control.ss(control.tf(...)) builds with scipy
+    import control
+
+    from analysis.objectives import _rational_ss
+
+    num = np.zeros(int(G.num_orders.max()) + 1)
+    num[(num.size - 1 - G.num_orders).astype(int)] = G.num
+    den = np.zeros(int(G.den_orders.max()) + 1)
+    den[(den.size - 1 - G.den_orders).astype(int)] = G.den
+    ref = control.tf2ss(control.tf(num, den), method="scipy")
+    A, B, C = _rational_ss(G)
+    for ours, theirs in ((A, ref.A), (B, ref.B), (C, ref.C)):
+        np.testing.assert_array_equal(ours, np.asarray(theirs))
+    assert _rational_ss(FOTF([1.0], [0.5], [1.0, 1.0], [1.5, 0.0])) is None
