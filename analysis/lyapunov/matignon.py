@@ -295,13 +295,52 @@ def _horner(coef_desc: Sequence[Fraction], re: Fraction, im: Fraction) -> tuple[
     return pr, pi
 
 
+def _polished_roots(mp_coef: list, coef_desc: Sequence[Fraction], digits: int) -> list | None:
+    """The companion-matrix roots in doubles, polished by Newton's iteration at
+    `digits` digits; ``None`` unless every root converged and they stay distinct
+    (then :func:`mpmath.polyroots` starts from scratch)."""
+    with np.errstate(all="ignore"):
+        start = np.roots([float(c) for c in coef_desc])
+    if start.size != len(coef_desc) - 1 or not np.all(np.isfinite(start)):
+        return None
+    tol = mpmath.mpf(10) ** (5 - digits)
+    roots = []
+    for r in start:
+        z = mpmath.mpc(float(r.real), float(r.imag))
+        for _ in range(10 + digits // 10):  # quadratic: 16 -> 32 -> 64 -> ... digits
+            p, dp = mpmath.polyval(mp_coef, z, derivative=True)
+            if dp == 0:
+                return None
+            step = p / dp
+            z -= step
+            if abs(step) <= tol * max(1, abs(z)):
+                break
+        else:
+            return None
+        roots.append(z)
+    for i, a in enumerate(roots):  # two starts drawn to one root: not all roots found
+        if any(abs(a - b) <= 1e-8 * max(1, abs(a)) for b in roots[i + 1:]):
+            return None
+    return roots
+
+
 def _approx_roots(coef_desc: Sequence[Fraction], digits: int) -> list[tuple[Fraction, Fraction]]:
+    """Approximate roots at `digits` digits (the discs around them are then proved).
+
+    Newton's iteration from the double-precision roots converges in a few steps for
+    simple roots (the polynomial is square-free here); where it does not, or two
+    roots coincide, ``mpmath.polyroots`` (Durand-Kerner) from scratch, about a
+    second at degree 50.
+    """
     with mpmath.workdps(digits):
         mp_coef = [mpmath.mpf(c.numerator) / c.denominator for c in coef_desc]
-        try:
-            roots = mpmath.polyroots(mp_coef, maxsteps=50 + 4 * digits, extraprec=2 * digits)
-        except mpmath.libmp.NoConvergence:
-            roots = [complex(r) for r in np.roots([float(c) for c in coef_desc])]
+        roots = _polished_roots(mp_coef, coef_desc, digits)
+        if roots is None:
+            try:
+                roots = mpmath.polyroots(mp_coef, maxsteps=50 + 4 * digits,
+                                         extraprec=2 * digits)
+            except mpmath.libmp.NoConvergence:
+                roots = [complex(r) for r in np.roots([float(c) for c in coef_desc])]
         roots = roots if isinstance(roots, list) else [roots]
         return [(_mp_to_fraction(mpmath.re(r)), _mp_to_fraction(mpmath.im(r))) for r in roots]
 

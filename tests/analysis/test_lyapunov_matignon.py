@@ -100,3 +100,29 @@ def test_time_budget_gives_undecided_not_a_guess():
         reset_defaults()
     assert boundary.stable is None and "lyapunov.time_budget" in boundary.reason
     assert clear.stable is True
+
+
+def test_approximate_roots_are_polyroots_to_the_working_precision():
+    # Newton from the double roots (the fast path) lands on the roots mpmath's
+    # Durand-Kerner finds from scratch, to the working precision
+    from fractions import Fraction
+
+    from analysis.lyapunov import matignon
+
+    rng = np.random.default_rng(4)
+    coef = [Fraction(1)] + [Fraction(int(v), 7) for v in rng.integers(-20, 21, 40)]
+    coef[-1] = coef[-1] or Fraction(3)
+    mp_coef = [mpmath.mpf(c.numerator) / c.denominator for c in coef]
+    with mpmath.workdps(50):
+        fast = matignon._polished_roots(mp_coef, coef, 50)
+        ref = mpmath.polyroots(mp_coef, maxsteps=300, extraprec=100)
+        assert fast is not None and len(fast) == 40
+        worst = max(min(abs(a - b) for b in ref) / max(1, abs(a)) for a in fast)
+    assert worst < mpmath.mpf(10) ** -44
+    # a double root: two starts drawn to it, so the fast path declines
+    double = [Fraction(1), Fraction(-2), Fraction(1)]  # (w - 1)^2
+    with mpmath.workdps(50):
+        assert matignon._polished_roots([mpmath.mpf(int(c)) for c in double], double, 50) is None
+    z = matignon._approx_roots(double, 50)
+    assert len(z) == 2 and all(abs(float(x) - 1) < 1e-10 and abs(float(y)) < 1e-10
+                               for x, y in z)
