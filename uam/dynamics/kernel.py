@@ -459,9 +459,12 @@ def run(grid, veh, law, gust, q0, qd0, rec):  # pragma: no cover - compiled
     vs = np.empty((4, 9))
     rec.status[0] = OK
     rec.last[0] = N + 1
+    # stage 0 as a typed int64, like the later stages' index: the literal 0 typed the
+    # tuple (Literal[int](0), int64, float64), and numba compiled _stage twice
+    first = np.int64(0)
     for n in range(N + 1):
         _sample(n, q, grid, veh, law, rec, sc, z)
-        if not _stage((0, n, t[n]), (q, qd, z), grid, veh, law, gust, rec, sc,
+        if not _stage((first, n, t[n]), (q, qd, z), grid, veh, law, gust, rec, sc,
                       (a[0], U, w)):
             rec.status[0] = SINGULAR
             rec.last[0] = n
