@@ -279,8 +279,11 @@ def _reuse_numpydoc_template() -> None:
         template = compiled.get(id(builder))
         if template is None:
             result = original(obj, what=what, doc=doc, config=config, builder=builder)
-            compiled[id(builder)] = config["template"]
+            # a numpydoc that no longer passes its template this way: left as it is
+            compiled[id(builder)] = config.get("template", False)
             return result
+        if template is False:
+            return original(obj, what=what, doc=doc, config=config, builder=builder)
         config["template"] = template
         return scrape.get_doc_object(obj, what=what, doc=doc, config=config,
                                      class_doc=sphinx_scrape.SphinxClassDoc,
