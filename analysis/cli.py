@@ -98,14 +98,19 @@ def _plant_arg(text: str) -> str:
     return text
 
 
-def _positive_float(text: str) -> float:
+def _finite_float(text: str, ok: Callable[[float], bool], expected: str) -> float:
+    """`text` as a finite float for which `ok` holds, else argparse's error naming `expected`."""
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
-    if not np.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+        value = math.nan
+    if not math.isfinite(value) or not ok(value):
+        raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
     return value
+
+
+def _positive_float(text: str) -> float:
+    return _finite_float(text, lambda v: v > 0, "a positive number")
 
 
 def _values(text: str) -> list[float]:
@@ -510,13 +515,7 @@ def _run_simulate(args: argparse.Namespace) -> int:
 
 
 def _nonnegative_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}")
-    return value
+    return _finite_float(text, lambda v: v >= 0, "a number >= 0")
 
 
 def _table1_options(args: argparse.Namespace) -> dict[str, Any]:

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import fotf
+from tests.uam.test_batch_threads import threads
 from uam import FOPIDController, PIDController, Trajectory
 from uam.dynamics import (
     DynamicStopError,
@@ -22,11 +23,8 @@ LOOPS = InnerLoops(5.0)
 
 def batch_on(n, *args, **kwargs):
     """simulate_dynamic_batch on `n` threads (the knob restored after)."""
-    fotf.set_defaults(uam__simulate__batch_threads=n)
-    try:
+    with threads(n):
         return simulate_dynamic_batch(*args, **kwargs)
-    finally:
-        fotf.set_defaults(uam__simulate__batch_threads=None)
 
 
 @pytest.fixture(scope="module")
