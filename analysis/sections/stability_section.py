@@ -112,8 +112,11 @@ def conclusion(loop: Loop, cert: object) -> str:
         return "unstable closed loop: not usable"
     if cert.certified:
         verdict = f"certified ({cert.route})"
-    elif isinstance(cert, NoCertificate):
+    elif isinstance(cert, NoCertificate) and loop.L.delay:
         verdict = "no Lyapunov route (delay): stability by the Nyquist count"
+    elif isinstance(cert, NoCertificate):  # e.g. a state dimension beyond the exact routines'
+        verdict = ("no Lyapunov route (no pseudo-state realisation, see the certificate): "
+                   "stability by fotf.stability, in floating point")
     else:
         verdict = "stability not certified by Lyapunov"
     return f"stable (PM {fmt_angle(rep.margins.pm)}°, Ms {fmt_value(rep.ms)}), {verdict}"

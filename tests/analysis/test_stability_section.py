@@ -54,3 +54,18 @@ def test_delayed_loop_has_no_root_locus_and_says_why(tmp_path):
     loops = parse_loops(["pid:kp=1"], plant="exp(-0.2*s)/(s + 1)")
     sec = stability_section.build(tmp_path, loops)
     assert f"{loops[0].name}: no root locus (delay 0.2 s" in sec.markdown
+
+
+def test_conclusion_of_a_loop_without_realisation_does_not_blame_a_delay():
+    # q = 0.01: a state dimension of 223, beyond the exact routines' limit; there is no
+    # delay, and the verdict is fotf.stability's (the summary said "(delay)" and
+    # "the Nyquist count" for every loop without a certificate)
+    from analysis import Loop
+    from analysis.loop import NoCertificate
+
+    lp = Loop("2/(3 s^1.23 + 1)", fotf.FOPID.pid(1.5, 0.3, 0.0))
+    cert = lp.certificate()
+    assert isinstance(cert, NoCertificate) and "max_degree" in cert.reason
+    text = stability_section.conclusion(lp, cert)
+    assert text.startswith("stable (PM ")
+    assert "(delay)" not in text and "Nyquist" not in text and "fotf.stability" in text
